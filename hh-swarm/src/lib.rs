@@ -1,1 +1,3 @@
-//! hh-swarm
+//! hh-swarm: a physics simulation of self-assembling swarm robots on a building facade.
+
+pub mod controller;

@@ -1,0 +1,221 @@
+//! The controller interface, after ARGoS's `CCI_Controller` (`Init` / `ControlStep` / `Reset`).
+//!
+//! A controller is the software running on one robot. It sees only what that robot senses
+//! ([`Sensors`]) and what its radio received ([`Envelope`]s in its inbox), and it acts only
+//! through [`Actuators`]: wheel speeds, the gripper, and the radio's outbox. It can never reach
+//! the world, other robots' state, or the physics engine. Experiment logic (dirt, objectives) lives
+//! apart, in the domains' loop functions.
+//!
+//! Frames: the facade is the (x, z) plane of the paper, z up; in code the second coordinate is
+//! called `y` by nalgebra but means the paper's z. Headings are radians, counter-clockwise from +x.
+//! Bearings are relative to the robot's heading, wrapped to (−π, π], positive to the left.
+
+use nalgebra::{Point2, Vector2};
+use serde::{Deserialize, Serialize};
+
+/// A robot's identity, which is also its radio address. Ids are dense: `0..robot_count`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub struct RobotId(pub u32);
+
+impl RobotId {
+    /// The id as an index into per-robot arrays.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl std::fmt::Display for RobotId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "robot {}", self.0)
+    }
+}
+
+/// A position on the facade (metres) and a heading (radians, counter-clockwise from +x).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    pub position: Point2<f64>,
+    pub heading: f64,
+}
+
+impl Pose {
+    pub fn new(x: f64, y: f64, heading: f64) -> Self {
+        Self { position: Point2::new(x, y), heading }
+    }
+
+    /// Unit vector along the heading.
+    pub fn forward(&self) -> Vector2<f64> {
+        Vector2::new(self.heading.cos(), self.heading.sin())
+    }
+}
+
+/// One IR ray of the obstacle-sensor ring: its bearing and, if something is within range, the
+/// distance to it (metres, from the body's edge).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct IrRay {
+    pub bearing: f64,
+    pub distance_m: Option<f64>,
+}
+
+/// The nearest obstacle seen by the IR ring: what the avoidance law of Sect. 4.3 reads
+/// (`d_obs`, `θ_obs`). Robots, obstacles and barriers all reflect IR.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ObstacleReading {
+    /// Distance from the body's edge to the obstacle, metres (`d_obs`).
+    pub distance_m: f64,
+    /// Bearing of the obstacle relative to the heading, radians in (−π, π] (`θ_obs`).
+    pub bearing: f64,
+}
+
+/// The gap ("cliff") sensors: downward-looking probes just ahead of the body. `true` means the
+/// probe sees no surface under it (a gap or the facade's edge).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CliffReading {
+    pub left: bool,
+    pub centre: bool,
+    pub right: bool,
+}
+
+impl CliffReading {
+    pub fn any(&self) -> bool {
+        self.left || self.centre || self.right
+    }
+}
+
+/// A neighbour seen by the range-and-bearing sensor.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Neighbour {
+    pub id: RobotId,
+    /// Neighbour position minus own position, in the facade frame, metres.
+    pub offset: Vector2<f64>,
+    /// Centre-to-centre distance, metres.
+    pub distance_m: f64,
+    /// Bearing relative to own heading, radians in (−π, π].
+    pub bearing: f64,
+    /// The neighbour's heading in the facade frame, radians.
+    pub heading: f64,
+    /// Whether this robot and the neighbour are joined by a gripper link.
+    pub docked: bool,
+}
+
+/// Everything one robot senses in one tick. Buffers are reused from tick to tick.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Sensors {
+    /// Tick number since the start of the run.
+    pub tick: u64,
+    /// Simulated time since the start of the run, seconds.
+    pub time_s: f64,
+    /// Own pose (localisation).
+    pub pose: Pose,
+    /// Odometry: distance travelled during the last tick, metres (≥ 0).
+    pub odometry_m: f64,
+    /// Own linear speed during the last tick, m/s (signed: negative when reversing).
+    pub speed_mps: f64,
+    /// The IR ring, one entry per ray.
+    pub ir: Vec<IrRay>,
+    /// The nearest IR reading, if any ray hit something.
+    pub nearest_obstacle: Option<ObstacleReading>,
+    /// The gap sensors.
+    pub cliff: CliffReading,
+    /// Fraction of the footprint over a surface, in [0, 1] (the suction cups feel it).
+    pub support: f64,
+    /// Neighbours within the range-and-bearing sensor's range, nearest first.
+    pub neighbours: Vec<Neighbour>,
+    /// Robots this one holds by a gripper link.
+    pub docked_to: Vec<RobotId>,
+    /// The domain's sensor slot (the dirt sensor in the cleaning domain), written by the domain's
+    /// loop functions after each physics step; 0 when no domain sensor is installed.
+    pub domain_reading: f64,
+}
+
+impl Default for Pose {
+    fn default() -> Self {
+        Self::new(0.0, 0.0, 0.0)
+    }
+}
+
+/// A radio message as delivered to an inbox.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Envelope<M> {
+    pub from: RobotId,
+    /// `None` for a broadcast.
+    pub to: Option<RobotId>,
+    /// Tick at which it was sent.
+    pub sent_tick: u64,
+    pub payload: M,
+}
+
+/// What a gripper should do this tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum GripperCommand {
+    /// Keep the current links.
+    #[default]
+    Hold,
+    /// Dock to this neighbour; takes effect only if it is within docking range and both robots
+    /// have a free gripper slot.
+    Dock(RobotId),
+    /// Release the link to this neighbour.
+    Undock(RobotId),
+    /// Release every link this robot holds.
+    UndockAll,
+}
+
+/// What a controller sets in one control step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Actuators<M> {
+    /// Commanded linear velocity, m/s; clamped to the robot's limit by the simulation.
+    pub linear_mps: f64,
+    /// Commanded angular velocity, rad/s; clamped to the robot's limit by the simulation.
+    pub angular_radps: f64,
+    pub gripper: GripperCommand,
+    /// Messages to send: `(None, m)` broadcasts, `(Some(id), m)` unicasts.
+    pub outbox: Vec<(Option<RobotId>, M)>,
+}
+
+impl<M> Default for Actuators<M> {
+    fn default() -> Self {
+        Self { linear_mps: 0.0, angular_radps: 0.0, gripper: GripperCommand::Hold, outbox: Vec::new() }
+    }
+}
+
+impl<M> Actuators<M> {
+    pub fn broadcast(&mut self, message: M) {
+        self.outbox.push((None, message));
+    }
+
+    pub fn send(&mut self, to: RobotId, message: M) {
+        self.outbox.push((Some(to), message));
+    }
+
+    pub fn set_velocity(&mut self, linear_mps: f64, angular_radps: f64) {
+        self.linear_mps = linear_mps;
+        self.angular_radps = angular_radps;
+    }
+}
+
+/// The software of one robot. The simulation calls `init` once, then `control_step` every tick,
+/// and `reset` to start over; the trace records `tag` beside the robot's pose.
+pub trait Controller {
+    /// What this controller's radio carries.
+    type Message: Clone;
+
+    /// Called once before the first tick. `seed` is this robot's own seed, derived from the run
+    /// seed and the id: a controller that needs randomness seeds its own RNG from it.
+    fn init(&mut self, id: RobotId, seed: u64);
+
+    /// One control step: read the sensors and the inbox (messages delivered since the last step),
+    /// set the actuators. `actuators` arrives reset (zero velocity, `Hold`, empty outbox).
+    fn control_step(
+        &mut self,
+        sensors: &Sensors,
+        inbox: &[Envelope<Self::Message>],
+        actuators: &mut Actuators<Self::Message>,
+    );
+
+    /// Return to the state `init` left.
+    fn reset(&mut self);
+
+    /// A short label recorded in the trace (the current behaviour, say).
+    fn tag(&self) -> &str {
+        ""
+    }
+}
