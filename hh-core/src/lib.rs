@@ -1,5 +1,43 @@
-//! hh-core: a domain-free hyper-heuristic engine with online learning.
+//! hh-core: a domain-free hyper-heuristic engine with online learning, after Yu et al.,
+//! "Hyper-heuristic Online Learning for Self-assembling Swarm Robots" (Sect. 3).
+//!
+//! The folders name the concepts of the paper's Fig. 1:
+//! - [`heuristic`]: the low-level heuristics of the repository;
+//! - [`objective`]: turns an interval into `f_t`;
+//! - [`credit`], [`scoring`]: what is remembered and learned (Eq. 1–3);
+//! - [`select`]: greedy, roulette wheel, simple random, ε-greedy, softmax;
+//! - [`change`]: change detection (Page–Hinkley) for dynamic bandits;
+//! - [`accept`]: always-accept and the group threshold δ;
+//! - [`agent`]: the unit each robot carries (observe, propose, vote, commit);
+//! - [`engine`]: the single-agent loop with termination, observers and checkpoints.
+//!
+//! The paper's choice function, plain UCB1 and DaCosta et al.'s dynamic multi-armed bandit are
+//! three configurations of the same parts ([`AgentConfig::default`], [`AgentConfig::ucb1`],
+//! [`AgentConfig::dynamic_mab`]): no engine code differs between them.
 
+pub mod accept;
+pub mod agent;
+pub mod change;
+pub mod credit;
+pub mod engine;
+pub mod error;
 pub mod heuristic;
+pub mod objective;
+pub mod scoring;
+pub mod select;
 
+pub use accept::{Acceptance, AlwaysAccept, GroupThreshold, Tally};
+pub use agent::{Agent, AgentConfig};
+pub use change::{AnyDetector, ChangeDetector, NoChangeDetection, PageHinkley};
+pub use credit::{AnyCredit, ChoiceFunction, CreditAssignment, CreditConfig, MeanReward};
+pub use engine::{
+    Checkpoint, Engine, IterationEvent, MaxIterations, Observer, RunReport, Status, StopReason,
+    TargetValue, Termination, Until, WallTime,
+};
+pub use error::{ConfigError, ObjectiveError};
 pub use heuristic::Heuristic;
+pub use objective::Objective;
+pub use scoring::{LearningParams, ScoreTable};
+pub use select::{
+    AnySelector, EpsilonGreedy, Greedy, RouletteWheel, Selector, SimpleRandom, Softmax,
+};

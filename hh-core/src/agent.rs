@@ -1,0 +1,339 @@
+//! The per-agent unit a robot carries (Sect. 3.2 and 4.2, Fig. 2): a score table, a credit
+//! assignment, a selection rule, a change detector and its own seeded RNG.
+//!
+//! Its life in one iteration: [`Agent::observe`] the objective value of the interval that
+//! ended, [`Agent::propose`] a candidate, [`Agent::vote`] on other agents' candidates by running
+//! its own selector, and [`Agent::commit`] the group's choice.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::change::{AnyDetector, ChangeDetector};
+use crate::credit::{AnyCredit, CreditAssignment, CreditConfig};
+use crate::error::{ConfigError, ObjectiveError};
+use crate::scoring::{LearningParams, ScoreTable};
+use crate::select::{AnySelector, Selector};
+
+/// An agent's whole configuration as plain data (serde, loadable from a scenario file).
+/// `Default` is the paper's: Table 1, choice function, roulette wheel, no change detection.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AgentConfig {
+    pub learning: LearningParams,
+    pub credit: CreditConfig,
+    pub selector: AnySelector,
+    pub change_detection: AnyDetector,
+}
+
+impl Default for AnySelector {
+    fn default() -> Self {
+        Self::Roulette
+    }
+}
+
+impl AgentConfig {
+    /// The paper's hyper-heuristic with the given selector.
+    pub fn paper(selector: AnySelector) -> Self {
+        Self {
+            selector,
+            ..Self::default()
+        }
+    }
+
+    /// Plain UCB1, assembled from the same parts: mean reward + `c·sqrt(2 ln Σn / n_i)`, no
+    /// smoothing (θ = 1), greedy selection.
+    pub fn ucb1(c: f64) -> Self {
+        Self {
+            learning: LearningParams {
+                theta: 1.0,
+                gamma: c,
+                ..LearningParams::PAPER
+            },
+            credit: CreditConfig::MeanReward,
+            selector: AnySelector::Greedy,
+            change_detection: AnyDetector::None,
+        }
+    }
+
+    /// DaCosta et al.'s dynamic multi-armed bandit: UCB1 whose statistics restart when the
+    /// Page–Hinkley test (tolerance `ph_delta`, threshold `ph_lambda`) detects a change.
+    pub fn dynamic_mab(c: f64, ph_delta: f64, ph_lambda: f64) -> Result<Self, ConfigError> {
+        Ok(Self {
+            change_detection: AnyDetector::page_hinkley(ph_delta, ph_lambda)?,
+            ..Self::ucb1(c)
+        })
+    }
+}
+
+/// One agent's learning and decision state. Everything here is plain data: serialise it
+/// (serde) to checkpoint, deserialise to resume; a resumed agent continues bit for bit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Agent<S = AnySelector, C = AnyCredit, D = AnyDetector> {
+    table: ScoreTable,
+    credit: C,
+    selector: S,
+    detector: D,
+    rng: ChaCha8Rng,
+    current: usize,
+    previous: Option<usize>,
+    iteration: u64,
+    restarts: u64,
+}
+
+impl Agent {
+    /// An agent over `k` heuristics with `config`, seeded with `seed`.
+    pub fn new(k: usize, config: &AgentConfig, seed: u64) -> Result<Self, ConfigError> {
+        let credit = config.credit.build(k)?;
+        Self::from_parts(
+            config.learning,
+            credit,
+            config.selector.validate()?,
+            config.change_detection.clone(),
+            seed,
+        )
+    }
+}
+
+impl<S: Selector, C: CreditAssignment, D: ChangeDetector> Agent<S, C, D> {
+    /// Assembles an agent from its parts; any of them may be a user's own implementation.
+    /// The initial heuristic is drawn by the selector from the (equal) initial scores.
+    pub fn from_parts(
+        learning: LearningParams,
+        credit: C,
+        selector: S,
+        detector: D,
+        seed: u64,
+    ) -> Result<Self, ConfigError> {
+        let k = credit.heuristic_count();
+        let table = ScoreTable::new(k, learning)?;
+        let mut agent = Self {
+            table,
+            credit,
+            selector,
+            detector,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            current: 0,
+            previous: None,
+            iteration: 0,
+            restarts: 0,
+        };
+        agent.current = agent.propose();
+        Ok(agent)
+    }
+
+    /// Starts from `heuristic` instead of a drawn one (Fig. 1, "initialise").
+    pub fn with_initial(mut self, heuristic: usize) -> Result<Self, ConfigError> {
+        self.check_index("initial heuristic", heuristic)?;
+        self.current = heuristic;
+        Ok(self)
+    }
+
+    /// The number of heuristics in the repository.
+    pub fn heuristic_count(&self) -> usize {
+        self.table.counts().len()
+    }
+
+    /// The heuristic in charge now.
+    pub fn current(&self) -> usize {
+        self.current
+    }
+
+    /// The heuristic that ran before the current one.
+    pub fn previous(&self) -> Option<usize> {
+        self.previous
+    }
+
+    /// The scores the selector sees.
+    pub fn scores(&self) -> &[f64] {
+        self.table.scores()
+    }
+
+    /// How often each heuristic has run.
+    pub fn counts(&self) -> &[u64] {
+        self.table.counts()
+    }
+
+    /// Iterations observed so far (including rejected non-finite values).
+    pub fn iteration(&self) -> u64 {
+        self.iteration
+    }
+
+    /// How often a detected change restarted the statistics.
+    pub fn restarts(&self) -> u64 {
+        self.restarts
+    }
+
+    pub fn selector(&self) -> &S {
+        &self.selector
+    }
+
+    pub fn credit(&self) -> &C {
+        &self.credit
+    }
+
+    /// Ends an interval: records `value` (the objective `f_t`, higher is better) for the current
+    /// heuristic and updates all k scores (Eq. 1–3). A NaN or infinite value is an error for this
+    /// iteration and leaves every score, count and memory exactly as it was.
+    pub fn observe(&mut self, value: f64) -> Result<(), ObjectiveError> {
+        self.iteration += 1;
+        if !value.is_finite() {
+            return Err(ObjectiveError::NotFinite {
+                iteration: self.iteration,
+                value,
+            });
+        }
+        let ran = self.current;
+        self.credit.record(ran, self.previous, value);
+        self.table.count_run(ran);
+        if self.detector.observe(value) {
+            self.restarts += 1;
+            self.credit.reset();
+            self.table.reset();
+            self.detector.reset();
+            return Ok(());
+        }
+        self.table.update(&self.credit, ran);
+        Ok(())
+    }
+
+    /// Runs the selector on this agent's own scores: its candidate for the next interval.
+    pub fn propose(&mut self) -> usize {
+        self.selector.select(self.table.scores(), &mut self.rng)
+    }
+
+    /// Votes on another agent's candidate (Fig. 2): runs its own selector and accepts iff its
+    /// own pick matches the candidate.
+    pub fn vote(&mut self, candidate: usize) -> bool {
+        self.propose() == candidate
+    }
+
+    /// Takes the group's choice as the heuristic for the next interval.
+    pub fn commit(&mut self, heuristic: usize) -> Result<(), ConfigError> {
+        self.check_index("committed heuristic", heuristic)?;
+        self.previous = Some(self.current);
+        self.current = heuristic;
+        Ok(())
+    }
+
+    /// Writes the selector's probability of choosing each heuristic now into `out`.
+    pub fn selection_probabilities(&self, out: &mut [f64]) {
+        self.selector.probabilities(self.table.scores(), out);
+    }
+
+    fn check_index(&self, field: &'static str, index: usize) -> Result<(), ConfigError> {
+        let count = self.heuristic_count();
+        if index < count {
+            Ok(())
+        } else {
+            Err(ConfigError::UnknownHeuristic {
+                field,
+                index,
+                count,
+            })
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nan_objective_is_an_error_and_changes_nothing() {
+        let mut agent = Agent::new(3, &AgentConfig::default(), 1).unwrap();
+        agent.observe(1.0).unwrap();
+        let before = agent.clone();
+        let err = agent.observe(f64::NAN).unwrap_err();
+        assert!(err.to_string().contains("NaN"), "{err}");
+        assert_eq!(agent.scores(), before.scores());
+        assert_eq!(agent.counts(), before.counts());
+        assert!(agent.observe(f64::NEG_INFINITY).is_err());
+        assert!(agent.scores().iter().all(|s| s.is_finite()));
+    }
+
+    #[test]
+    fn vote_accepts_only_a_matching_pick() {
+        let config = AgentConfig::paper(AnySelector::Greedy);
+        let mut agent = Agent::new(3, &config, 5).unwrap().with_initial(1).unwrap();
+        agent.observe(10.0).unwrap();
+        agent.commit(0).unwrap();
+        agent.observe(0.0).unwrap();
+        agent.commit(2).unwrap();
+        agent.observe(0.0).unwrap();
+        let best = agent
+            .scores()
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap()
+            .0;
+        assert_eq!(best, 1);
+        assert!(agent.vote(1));
+        assert!(!agent.vote(0));
+    }
+
+    #[test]
+    fn commit_rejects_an_unknown_heuristic() {
+        let mut agent = Agent::new(2, &AgentConfig::default(), 0).unwrap();
+        assert!(matches!(
+            agent.commit(7),
+            Err(ConfigError::UnknownHeuristic { index: 7, .. })
+        ));
+    }
+
+    #[test]
+    fn ucb1_is_built_from_the_same_parts_and_matches_its_formula() {
+        let mut agent = Agent::new(2, &AgentConfig::ucb1(1.0), 3)
+            .unwrap()
+            .with_initial(0)
+            .unwrap();
+        agent.observe(1.0).unwrap();
+        agent.commit(1).unwrap();
+        agent.observe(0.5).unwrap();
+        // UCB1 after one pull each: mean + sqrt(2 ln 2 / 1).
+        let bonus = (2.0 * 2f64.ln()).sqrt();
+        assert!((agent.scores()[0] - (1.0 + bonus)).abs() < 1e-12);
+        assert!((agent.scores()[1] - (0.5 + bonus)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn dynamic_mab_restarts_after_a_drop_in_reward() {
+        let config = AgentConfig::dynamic_mab(1.0, 0.05, 1.0).unwrap();
+        let mut agent = Agent::new(2, &config, 3).unwrap().with_initial(0).unwrap();
+        for _ in 0..20 {
+            agent.observe(1.0).unwrap();
+        }
+        assert_eq!(agent.restarts(), 0);
+        for _ in 0..10 {
+            agent.observe(-1.0).unwrap();
+        }
+        assert!(agent.restarts() >= 1);
+    }
+
+    #[test]
+    fn invalid_config_is_reported_with_its_field() {
+        let mut config = AgentConfig::default();
+        config.credit = CreditConfig::ChoiceFunction {
+            alpha: f64::INFINITY,
+            beta: 0.0,
+        };
+        assert!(
+            Agent::new(3, &config, 0)
+                .unwrap_err()
+                .to_string()
+                .contains("alpha")
+        );
+        config = AgentConfig::paper(AnySelector::EpsilonGreedy { epsilon: 2.0 });
+        assert!(
+            Agent::new(3, &config, 0)
+                .unwrap_err()
+                .to_string()
+                .contains("epsilon")
+        );
+        assert_eq!(
+            Agent::new(0, &AgentConfig::default(), 0).unwrap_err(),
+            ConfigError::NoHeuristics
+        );
+    }
+}

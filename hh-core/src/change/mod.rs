@@ -1,0 +1,60 @@
+//! Change detection: notice that the rewards of the running heuristic shifted, so the learned
+//! statistics are stale and should be forgotten (DaCosta et al. [5], the "dynamic" bandit).
+
+mod page_hinkley;
+
+pub use page_hinkley::PageHinkley;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ConfigError;
+
+/// Watches the stream of rewards; `observe` returns true when a change is detected.
+pub trait ChangeDetector {
+    fn observe(&mut self, reward: f64) -> bool;
+    /// Forget everything seen (called after a detected change restarts the statistics).
+    fn reset(&mut self);
+}
+
+/// Never detects a change: the paper's setting.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct NoChangeDetection;
+
+impl ChangeDetector for NoChangeDetection {
+    fn observe(&mut self, _reward: f64) -> bool {
+        false
+    }
+
+    fn reset(&mut self) {}
+}
+
+/// The change detectors by name, for configuration.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum AnyDetector {
+    #[default]
+    None,
+    PageHinkley(PageHinkley),
+}
+
+impl AnyDetector {
+    /// Page–Hinkley with tolerance `delta` and threshold `lambda` (both ≥ 0).
+    pub fn page_hinkley(delta: f64, lambda: f64) -> Result<Self, ConfigError> {
+        PageHinkley::new(delta, lambda).map(Self::PageHinkley)
+    }
+}
+
+impl ChangeDetector for AnyDetector {
+    fn observe(&mut self, reward: f64) -> bool {
+        match self {
+            Self::None => false,
+            Self::PageHinkley(ph) => ph.observe(reward),
+        }
+    }
+
+    fn reset(&mut self) {
+        if let Self::PageHinkley(ph) = self {
+            ph.reset();
+        }
+    }
+}

@@ -1,0 +1,255 @@
+//! Heuristic scores and their online learning (Sect. 3.2, Eq. 1–3).
+//!
+//! - Eq. 1: `h_t^i = C_t^i + γ M_t^i`, where `C_t^i` is the credit assignment's performance
+//!   term (for the paper's choice function `α f_t + β f_t^{ij}`).
+//! - Eq. 2: `M_t^i = sqrt(2 ln Σ_j n_j / n_i)`, the multi-armed-bandit term.
+//! - Eq. 3: `ĥ_t^i = θ h_t^i + (1 − θ) ĥ_{t−1}^i`.
+//!
+//! How the three points the paper leaves open are decided here:
+//! 1. **All k scores are updated at the end of every iteration**, as the paper says: a
+//!    heuristic that did not run is scored with its last observed objective value and its
+//!    current bandit term (its `n_i` is unchanged but `Σ n_j` grew, so its `M` grows: the longer
+//!    it waits, the more attractive it becomes).
+//! 2. **An unexplored heuristic (`n_i = 0`)** would have `M = ∞`. It is given a finite score
+//!    instead: the highest score among explored heuristics plus [`LearningParams::unexplored_margin`]
+//!    (> 0), so it is strictly the most attractive and greedy tries every heuristic once within
+//!    its first k decisions. Before anything is explored every score is the initial score ĥ_0.
+//!    With the bandit term off (γ = 0) an unexplored heuristic simply keeps ĥ_0.
+//! 3. **`f_t^{ij}`** is the last objective value observed when i ran right after j, with j the
+//!    heuristic that has just run (see [`crate::credit::ChoiceFunction`]).
+
+use serde::{Deserialize, Serialize};
+
+use crate::credit::CreditAssignment;
+use crate::error::{ConfigError, check_finite, check_range};
+
+/// The hyper-parameters of Eq. 1–3 besides the credit weights. `Default` is Table 1.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct LearningParams {
+    /// Learning rate θ of Eq. 3, in [0, 1] (Table 1: 0.29). Higher favours recent knowledge.
+    pub theta: f64,
+    /// Weight γ of the bandit term in Eq. 1 (Table 1: 0.9). 0 switches the term off.
+    pub gamma: f64,
+    /// ĥ_0: the score every heuristic starts with (no prior knowledge: all equal).
+    pub initial_score: f64,
+    /// How far above the best explored score an unexplored heuristic is placed (> 0).
+    pub unexplored_margin: f64,
+}
+
+impl LearningParams {
+    pub const PAPER: Self = Self {
+        theta: 0.29,
+        gamma: 0.9,
+        initial_score: 0.0,
+        unexplored_margin: 1.0,
+    };
+
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check_range("theta", self.theta, 0.0, 1.0)?;
+        check_range("gamma", self.gamma, 0.0, f64::MAX)?;
+        check_finite("initial_score", self.initial_score)?;
+        if !(self.unexplored_margin.is_finite() && self.unexplored_margin > 0.0) {
+            return Err(ConfigError::OutOfRange {
+                field: "unexplored_margin",
+                value: self.unexplored_margin,
+                min: f64::MIN_POSITIVE,
+                max: f64::MAX,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for LearningParams {
+    fn default() -> Self {
+        Self::PAPER
+    }
+}
+
+/// Eq. 2: the bandit term for a heuristic used `n_i ≥ 1` times out of `total` decisions.
+pub fn bandit_term(total: u64, n_i: u64) -> f64 {
+    debug_assert!(n_i >= 1 && total >= n_i);
+    (2.0 * (total as f64).ln() / n_i as f64).sqrt()
+}
+
+/// One agent's score table: use counts `n_i`, learned scores ĥ and the scores a selector sees.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScoreTable {
+    params: LearningParams,
+    counts: Vec<u64>,
+    total: u64,
+    learned: Vec<f64>,
+    visible: Vec<f64>,
+}
+
+impl ScoreTable {
+    /// A fresh table for `k ≥ 1` heuristics, all at ĥ_0.
+    pub fn new(k: usize, params: LearningParams) -> Result<Self, ConfigError> {
+        params.validate()?;
+        if k == 0 {
+            return Err(ConfigError::NoHeuristics);
+        }
+        let h0 = params.initial_score;
+        Ok(Self {
+            params,
+            counts: vec![0; k],
+            total: 0,
+            learned: vec![h0; k],
+            visible: vec![h0; k],
+        })
+    }
+
+    pub fn params(&self) -> &LearningParams {
+        &self.params
+    }
+
+    /// The scores the selector sees (Eq. 3's ĥ, with the rule for unexplored heuristics).
+    pub fn scores(&self) -> &[f64] {
+        &self.visible
+    }
+
+    /// How often each heuristic has run (`n_i`).
+    pub fn counts(&self) -> &[u64] {
+        &self.counts
+    }
+
+    /// Counts one more run of `heuristic`.
+    pub fn count_run(&mut self, heuristic: usize) {
+        self.counts[heuristic] += 1;
+        self.total += 1;
+    }
+
+    /// End-of-iteration update of all k scores (Eq. 1–3), `just_ran` being the heuristic whose
+    /// interval has just ended (the `j` of the pair term).
+    pub fn update(&mut self, credit: &impl CreditAssignment, just_ran: usize) {
+        let LearningParams { theta, gamma, .. } = self.params;
+        for i in 0..self.counts.len() {
+            if self.counts[i] == 0 {
+                continue;
+            }
+            let Some(performance) = credit.credit(i, Some(just_ran)) else {
+                continue;
+            };
+            let h = performance + gamma * bandit_term(self.total, self.counts[i]);
+            self.learned[i] = theta * h + (1.0 - theta) * self.learned[i];
+        }
+        self.refresh_visible();
+    }
+
+    /// Forgets all learning: counts and scores back to the start.
+    pub fn reset(&mut self) {
+        self.counts.fill(0);
+        self.total = 0;
+        self.learned.fill(self.params.initial_score);
+        self.visible.fill(self.params.initial_score);
+    }
+
+    fn refresh_visible(&mut self) {
+        let best_explored = self
+            .counts
+            .iter()
+            .zip(&self.learned)
+            .filter(|&(&n, _)| n > 0)
+            .map(|(_, &h)| h)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let unexplored = if self.params.gamma > 0.0 && best_explored.is_finite() {
+            best_explored + self.params.unexplored_margin
+        } else {
+            self.params.initial_score
+        };
+        for ((v, &n), &h) in self.visible.iter_mut().zip(&self.counts).zip(&self.learned) {
+            *v = if n > 0 { h } else { unexplored };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::credit::ChoiceFunction;
+
+    fn table(k: usize) -> (ScoreTable, ChoiceFunction) {
+        (
+            ScoreTable::new(k, LearningParams::PAPER).unwrap(),
+            ChoiceFunction::new(k, 0.99, 0.01).unwrap(),
+        )
+    }
+
+    fn run(t: &mut ScoreTable, cf: &mut ChoiceFunction, i: usize, prev: Option<usize>, f: f64) {
+        cf.record(i, prev, f);
+        t.count_run(i);
+        t.update(cf, i);
+    }
+
+    #[test]
+    fn first_update_follows_eq_1_to_3() {
+        let (mut t, mut cf) = table(3);
+        run(&mut t, &mut cf, 0, None, 2.0);
+        // Σn = 1 so M = sqrt(2 ln 1 / 1) = 0; h = 0.99·2 + 0.01·2; ĥ = 0.29 h + 0.71 · 0.
+        let expect = 0.29 * (0.99 * 2.0 + 0.01 * 2.0);
+        assert!((t.scores()[0] - expect).abs() < 1e-12);
+    }
+
+    #[test]
+    fn heuristics_that_did_not_run_are_updated_too() {
+        let (mut t, mut cf) = table(2);
+        run(&mut t, &mut cf, 0, None, 1.0);
+        run(&mut t, &mut cf, 1, Some(0), 1.0);
+        let before = t.scores()[0];
+        run(&mut t, &mut cf, 1, Some(1), 1.0);
+        // Heuristic 0 did not run, but its score moved (its last f and a larger bandit term).
+        assert_ne!(t.scores()[0], before);
+        let m = bandit_term(3, 1);
+        let h = 0.99 * 1.0 + 0.01 * 1.0 + 0.9 * m;
+        assert!((t.scores()[0] - (0.29 * h + 0.71 * before)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn unexplored_heuristics_score_strictly_above_the_explored_ones() {
+        let (mut t, mut cf) = table(4);
+        run(&mut t, &mut cf, 2, None, 50.0);
+        let s = t.scores();
+        assert!(s[0] > s[2] && s[1] > s[2] && s[3] > s[2] && s[0].is_finite());
+    }
+
+    #[test]
+    fn without_the_bandit_term_unexplored_heuristics_keep_the_initial_score() {
+        let params = LearningParams {
+            gamma: 0.0,
+            initial_score: 0.25,
+            ..LearningParams::PAPER
+        };
+        let mut t = ScoreTable::new(2, params).unwrap();
+        let mut cf = ChoiceFunction::new(2, 0.99, 0.01).unwrap();
+        run(&mut t, &mut cf, 0, None, 50.0);
+        assert_eq!(t.scores()[1], 0.25);
+    }
+
+    #[test]
+    fn invalid_params_name_the_field() {
+        let err = ScoreTable::new(
+            3,
+            LearningParams {
+                theta: 1.3,
+                ..LearningParams::PAPER
+            },
+        )
+        .unwrap_err();
+        assert!(err.to_string().starts_with("theta"), "{err}");
+        let err = ScoreTable::new(
+            3,
+            LearningParams {
+                unexplored_margin: 0.0,
+                ..LearningParams::PAPER
+            },
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("unexplored_margin"), "{err}");
+        assert_eq!(
+            ScoreTable::new(0, LearningParams::PAPER).unwrap_err(),
+            ConfigError::NoHeuristics
+        );
+    }
+}

@@ -1,0 +1,210 @@
+//! Heuristic selection (Sect. 3.2, "Heuristic Selection"): turn the score table into a choice.
+//!
+//! Every selector has a selection distribution ([`Selector::probabilities`]) and samples from it
+//! ([`Selector::select`]); ties are broken at random with the injected RNG, so a selection is a
+//! pure function of the scores and the RNG state.
+
+mod epsilon_greedy;
+mod greedy;
+mod random;
+mod roulette;
+mod softmax;
+
+pub use epsilon_greedy::EpsilonGreedy;
+pub use greedy::Greedy;
+pub use random::SimpleRandom;
+pub use roulette::RouletteWheel;
+pub use softmax::Softmax;
+
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+use crate::error::ConfigError;
+
+/// Chooses one heuristic index from a table of finite scores (higher is better).
+pub trait Selector {
+    /// Picks an index in `0..scores.len()`. `scores` is never empty.
+    fn select(&mut self, scores: &[f64], rng: &mut dyn Rng) -> usize;
+
+    /// Writes the probability of each index being selected into `out` (same length as
+    /// `scores`); the entries sum to one.
+    fn probabilities(&self, scores: &[f64], out: &mut [f64]);
+}
+
+/// Samples an index from non-negative weights with a positive sum.
+pub(crate) fn sample_weighted(
+    weights: impl Iterator<Item = f64> + Clone,
+    total: f64,
+    rng: &mut dyn Rng,
+) -> usize {
+    let target = rng.random::<f64>() * total;
+    let mut acc = 0.0;
+    let mut last_positive = 0;
+    for (i, w) in weights.enumerate() {
+        if w > 0.0 {
+            acc += w;
+            last_positive = i;
+            if target < acc {
+                return i;
+            }
+        }
+    }
+    // Rounding left `target` at the very top of the wheel: the last slot with weight owns it.
+    last_positive
+}
+
+/// Picks uniformly among the indices whose score equals the maximum.
+pub(crate) fn argmax_random_tie(scores: &[f64], rng: &mut dyn Rng) -> usize {
+    let best = max_score(scores);
+    let ties = scores.iter().filter(|&&s| s == best).count();
+    let pick = if ties == 1 {
+        0
+    } else {
+        rng.random_range(0..ties)
+    };
+    scores
+        .iter()
+        .enumerate()
+        .filter(|&(_, &s)| s == best)
+        .nth(pick)
+        .map_or(0, |(i, _)| i)
+}
+
+pub(crate) fn max_score(scores: &[f64]) -> f64 {
+    scores.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Uniform distribution over the argmax set.
+pub(crate) fn argmax_probabilities(scores: &[f64], out: &mut [f64]) {
+    let best = max_score(scores);
+    let ties = scores.iter().filter(|&&s| s == best).count() as f64;
+    for (p, &s) in out.iter_mut().zip(scores) {
+        *p = if s == best { 1.0 / ties } else { 0.0 };
+    }
+}
+
+/// The selectors by name, for configuration files and the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum AnySelector {
+    Greedy,
+    Roulette,
+    Random,
+    EpsilonGreedy { epsilon: f64 },
+    Softmax { temperature: f64 },
+}
+
+impl AnySelector {
+    /// Checks the parameters of the parametrised selectors.
+    pub fn validate(self) -> Result<Self, ConfigError> {
+        match self {
+            Self::EpsilonGreedy { epsilon } => EpsilonGreedy::new(epsilon).map(|_| self),
+            Self::Softmax { temperature } => Softmax::new(temperature).map(|_| self),
+            _ => Ok(self),
+        }
+    }
+
+    /// The stable short name (`roulette`, `greedy`, `random`, `epsilon-greedy`, `softmax`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Greedy => "greedy",
+            Self::Roulette => "roulette",
+            Self::Random => "random",
+            Self::EpsilonGreedy { .. } => "epsilon-greedy",
+            Self::Softmax { .. } => "softmax",
+        }
+    }
+}
+
+impl Selector for AnySelector {
+    fn select(&mut self, scores: &[f64], rng: &mut dyn Rng) -> usize {
+        match *self {
+            Self::Greedy => Greedy.select(scores, rng),
+            Self::Roulette => RouletteWheel.select(scores, rng),
+            Self::Random => SimpleRandom.select(scores, rng),
+            Self::EpsilonGreedy { epsilon } => EpsilonGreedy { epsilon }.select(scores, rng),
+            Self::Softmax { temperature } => Softmax { temperature }.select(scores, rng),
+        }
+    }
+
+    fn probabilities(&self, scores: &[f64], out: &mut [f64]) {
+        match *self {
+            Self::Greedy => Greedy.probabilities(scores, out),
+            Self::Roulette => RouletteWheel.probabilities(scores, out),
+            Self::Random => SimpleRandom.probabilities(scores, out),
+            Self::EpsilonGreedy { epsilon } => EpsilonGreedy { epsilon }.probabilities(scores, out),
+            Self::Softmax { temperature } => Softmax { temperature }.probabilities(scores, out),
+        }
+    }
+}
+
+impl std::fmt::Display for AnySelector {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for AnySelector {
+    type Err = String;
+
+    /// Parses the three selectors of the paper by name (`roulette`, `greedy`, `random`).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "roulette" | "roulette-wheel" => Ok(Self::Roulette),
+            "greedy" => Ok(Self::Greedy),
+            "random" | "simple-random" => Ok(Self::Random),
+            other => Err(format!(
+                "unknown selector `{other}`: expected roulette, greedy or random"
+            )),
+        }
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod test_support {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::Selector;
+
+    /// Frequencies of each index over `draws` selections.
+    pub fn frequencies(selector: &mut dyn Selector, scores: &[f64], draws: usize) -> Vec<f64> {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut counts = vec![0usize; scores.len()];
+        for _ in 0..draws {
+            counts[selector.select(scores, &mut rng)] += 1;
+        }
+        counts
+            .into_iter()
+            .map(|c| c as f64 / draws as f64)
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn selectors_parse_by_their_paper_names() {
+        assert_eq!("roulette".parse::<AnySelector>(), Ok(AnySelector::Roulette));
+        assert_eq!("greedy".parse::<AnySelector>(), Ok(AnySelector::Greedy));
+        assert_eq!("random".parse::<AnySelector>(), Ok(AnySelector::Random));
+        assert!("best".parse::<AnySelector>().unwrap_err().contains("best"));
+    }
+
+    #[test]
+    fn parametrised_selectors_are_validated() {
+        assert!(
+            AnySelector::EpsilonGreedy { epsilon: 1.5 }
+                .validate()
+                .is_err()
+        );
+        assert!(
+            AnySelector::Softmax { temperature: 0.0 }
+                .validate()
+                .is_err()
+        );
+        assert!(AnySelector::Softmax { temperature: 0.5 }.validate().is_ok());
+    }
+}
