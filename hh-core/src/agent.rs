@@ -26,12 +26,6 @@ pub struct AgentConfig {
     pub change_detection: AnyDetector,
 }
 
-impl Default for AnySelector {
-    fn default() -> Self {
-        Self::Roulette
-    }
-}
-
 impl AgentConfig {
     /// The paper's hyper-heuristic with the given selector.
     pub fn paper(selector: AnySelector) -> Self {
@@ -313,10 +307,12 @@ mod tests {
 
     #[test]
     fn invalid_config_is_reported_with_its_field() {
-        let mut config = AgentConfig::default();
-        config.credit = CreditConfig::ChoiceFunction {
-            alpha: f64::INFINITY,
-            beta: 0.0,
+        let mut config = AgentConfig {
+            credit: CreditConfig::ChoiceFunction {
+                alpha: f64::INFINITY,
+                beta: 0.0,
+            },
+            ..AgentConfig::default()
         };
         assert!(
             Agent::new(3, &config, 0)

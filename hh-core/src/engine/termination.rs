@@ -119,7 +119,7 @@ mod tests {
             TargetValue(1.0).check(&status(1, Some(1.0))),
             Some(StopReason::TargetReached)
         );
-        let mut until = Until::new("even", |s: &Status| s.iteration % 2 == 0);
+        let mut until = Until::new("even", |s: &Status| s.iteration.is_multiple_of(2));
         assert_eq!(
             until.check(&status(4, None)),
             Some(StopReason::Condition("even".into()))

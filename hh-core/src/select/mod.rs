@@ -84,14 +84,20 @@ pub(crate) fn argmax_probabilities(scores: &[f64], out: &mut [f64]) {
 }
 
 /// The selectors by name, for configuration files and the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum AnySelector {
     Greedy,
+    /// The paper's default.
+    #[default]
     Roulette,
     Random,
-    EpsilonGreedy { epsilon: f64 },
-    Softmax { temperature: f64 },
+    EpsilonGreedy {
+        epsilon: f64,
+    },
+    Softmax {
+        temperature: f64,
+    },
 }
 
 impl AnySelector {
