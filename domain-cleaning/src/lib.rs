@@ -1,1 +1,12 @@
-//! domain-cleaning
+//! domain-cleaning: the facade-cleaning domain of Sect. 5 — the dirt layer and dirt sensor, the
+//! cleaning objective, and the statistics, plots and report of the paper's experiments.
+
+pub mod dirt;
+mod error;
+mod objective;
+mod params;
+
+pub use dirt::{CellKind, CleaningTally, DirtGrid};
+pub use error::CleaningError;
+pub use objective::CleaningEfficiency;
+pub use params::{CleaningParams, MAX_CELL_M};
