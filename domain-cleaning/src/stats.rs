@@ -1,0 +1,238 @@
+//! The statistics of Sect. 5.2 and 5.3: improvement of learning over no learning, the curve
+//! e(t) (Fig. 7) and its trend, and the Mann–Whitney U test and variances behind Fig. 8.
+
+use serde::{Deserialize, Serialize};
+use statrs::stats_tests::Alternative;
+use statrs::stats_tests::mannwhitneyu::{MannWhitneyUMethod, mannwhitneyu};
+
+use crate::CleaningError;
+
+/// Result of a two-sided Mann–Whitney U test.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MannWhitney {
+    /// U of the first sample (the number of pairs it wins, ties counting one half).
+    pub u: f64,
+    /// Two-sided p-value.
+    pub p: f64,
+}
+
+/// Two-sided Mann–Whitney U test of `a` against `b` (Sect. 5.3), after statrs 0.19:
+/// exact p for small samples without ties, otherwise the normal approximation with tie
+/// correction and continuity correction — the same choices as scipy's `mannwhitneyu` default.
+/// `what` names the comparison in errors.
+pub fn mann_whitney(a: &[f64], b: &[f64], what: &str) -> Result<MannWhitney, CleaningError> {
+    mannwhitneyu(a, b, MannWhitneyUMethod::Automatic, Alternative::TwoSided)
+        .map(|(u, p)| MannWhitney { u, p })
+        .map_err(|source| CleaningError::MannWhitney {
+            what: what.to_owned(),
+            source,
+        })
+}
+
+/// Arithmetic mean; `what` names the series in errors.
+pub fn mean(values: &[f64], what: &'static str) -> Result<f64, CleaningError> {
+    check(values, 1, what)?;
+    Ok(values.iter().sum::<f64>() / values.len() as f64)
+}
+
+/// Sample variance (denominator n − 1).
+pub fn sample_variance(values: &[f64], what: &'static str) -> Result<f64, CleaningError> {
+    check(values, 2, what)?;
+    let m = mean(values, what)?;
+    let squares: f64 = values.iter().map(|v| (v - m) * (v - m)).sum();
+    Ok(squares / (values.len() - 1) as f64)
+}
+
+/// Improvement of learning over no learning, percent (Sect. 5.2):
+/// `(Σ learning − Σ no_learning) / Σ no_learning × 100`, computed on the means of the two samples
+/// so that it stays right when their run counts differ (for equal counts it is the same number).
+pub fn improvement_percent(learning: &[f64], no_learning: &[f64]) -> Result<f64, CleaningError> {
+    let (l, nl) = (
+        mean(learning, "learning")?,
+        mean(no_learning, "no_learning")?,
+    );
+    if nl == 0.0 {
+        return Err(CleaningError::ZeroDenominator {
+            what: "improvement_percent",
+            value: nl,
+        });
+    }
+    Ok((l - nl) / nl * 100.0)
+}
+
+/// The efficiency gained by learning up to each iteration (Sect. 5.2, Fig. 7):
+/// `e(t) = Σ_{i≤t} (f_i^L − f_i^NL) / Σ_{i≤t} f_i^NL`, t = 1..n, from the per-iteration values of
+/// the two arms (mean area cleaned in iteration i).
+pub fn efficiency_gain(learning: &[f64], no_learning: &[f64]) -> Result<Vec<f64>, CleaningError> {
+    check(learning, 1, "learning")?;
+    check(no_learning, 1, "no_learning")?;
+    if learning.len() != no_learning.len() {
+        return Err(CleaningError::LengthMismatch {
+            what: "efficiency_gain",
+            left: learning.len(),
+            right: no_learning.len(),
+        });
+    }
+    let mut sums = (0.0, 0.0);
+    learning
+        .iter()
+        .zip(no_learning)
+        .map(|(l, nl)| {
+            sums = (sums.0 + l, sums.1 + nl);
+            if sums.1 == 0.0 {
+                Err(CleaningError::ZeroDenominator {
+                    what: "efficiency_gain",
+                    value: sums.1,
+                })
+            } else {
+                Ok((sums.0 - sums.1) / sums.1)
+            }
+        })
+        .collect()
+}
+
+/// A straight line `y = intercept + slope · x`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LinearTrend {
+    pub intercept: f64,
+    pub slope: f64,
+}
+
+impl LinearTrend {
+    pub fn at(&self, x: f64) -> f64 {
+        self.intercept + self.slope * x
+    }
+}
+
+/// Least-squares line through the points `(t, values[t − 1])`, t = 1..n (the trend line of
+/// Fig. 7, with x the iteration number).
+pub fn linear_trend(values: &[f64]) -> Result<LinearTrend, CleaningError> {
+    check(values, 2, "linear_trend")?;
+    let n = values.len() as f64;
+    let x_mean = (n + 1.0) / 2.0;
+    let y_mean = mean(values, "linear_trend")?;
+    let (sxy, sxx) = values
+        .iter()
+        .enumerate()
+        .fold((0.0, 0.0), |(sxy, sxx), (i, y)| {
+            let dx = (i + 1) as f64 - x_mean;
+            (sxy + dx * (y - y_mean), sxx + dx * dx)
+        });
+    let slope = sxy / sxx;
+    Ok(LinearTrend {
+        intercept: y_mean - slope * x_mean,
+        slope,
+    })
+}
+
+/// Fraction of the values strictly above 0, in [0, 1] (Sect. 5.2: "95 % of the points are
+/// above 0").
+pub fn share_above_zero(values: &[f64]) -> Result<f64, CleaningError> {
+    check(values, 1, "share_above_zero")?;
+    Ok(values.iter().filter(|&&v| v > 0.0).count() as f64 / values.len() as f64)
+}
+
+/// At least `needed` values, all finite.
+fn check(values: &[f64], needed: usize, what: &'static str) -> Result<(), CleaningError> {
+    if values.len() < needed {
+        return Err(CleaningError::TooFewValues {
+            what,
+            needed,
+            got: values.len(),
+        });
+    }
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(CleaningError::NonFinite {
+            what,
+            index,
+            value: values[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use statrs::distribution::ContinuousCDF;
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-12
+    }
+
+    #[test]
+    fn mann_whitney_matches_scipy_on_its_documentation_example() {
+        // scipy.stats.mannwhitneyu(male, female) → U = 17.0, p = 0.1111111111111111 (exact).
+        let male = [19.0, 22.0, 16.0, 29.0, 24.0];
+        let female = [20.0, 11.0, 17.0, 12.0];
+        let r = mann_whitney(&male, &female, "male vs female").unwrap();
+        assert_eq!(r.u, 17.0);
+        assert!(close(r.p, 0.1111111111111111), "{}", r.p);
+    }
+
+    #[test]
+    fn mann_whitney_is_tie_corrected_as_in_scipy() {
+        // scipy.stats.mannwhitneyu([1..6], [6..10]) → U = 0.5, p = 0.010411098147110422
+        // (asymptotic, tie-corrected, with continuity correction).
+        let a = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        let b = [6.0, 7.0, 8.0, 9.0, 10.0];
+        let r = mann_whitney(&a, &b, "ties").unwrap();
+        assert_eq!(r.u, 0.5);
+        assert!(close(r.p, 0.010411098147110422), "{}", r.p);
+        // By hand: n1 = 6, n2 = 5, N = 11, one tie of two (t³ − t = 6):
+        // σ = sqrt(n1 n2 / 12 · (N + 1 − 6 / (N (N − 1)))) = sqrt(2.5 · (12 − 6/110)),
+        // z = (|U − n1 n2 / 2| − ½) / σ, p = 2 (1 − Φ(z)).
+        let sigma = (2.5_f64 * (12.0 - 6.0 / 110.0)).sqrt();
+        let z = ((0.5_f64 - 15.0).abs() - 0.5) / sigma;
+        let normal = statrs::distribution::Normal::standard();
+        let p_by_hand = 2.0 * (1.0 - ContinuousCDF::cdf(&normal, z));
+        assert!(close(r.p, p_by_hand), "{} vs {p_by_hand}", r.p);
+    }
+
+    #[test]
+    fn mann_whitney_names_the_comparison_on_bad_input() {
+        let err = mann_whitney(&[], &[1.0], "roulette vs random in flat").unwrap_err();
+        assert!(
+            err.to_string().contains("roulette vs random in flat"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn mean_and_sample_variance_by_hand() {
+        let v = [2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0];
+        assert!(close(mean(&v, "v").unwrap(), 5.0));
+        // Σ (x − 5)² = 9 + 1 + 1 + 1 + 0 + 0 + 4 + 16 = 32; / 7.
+        assert!(close(sample_variance(&v, "v").unwrap(), 32.0 / 7.0));
+        assert!(sample_variance(&[1.0], "v").is_err());
+        let err = mean(&[1.0, f64::NAN], "area").unwrap_err();
+        assert!(err.to_string().contains("`area`"), "{err}");
+    }
+
+    #[test]
+    fn improvement_percent_by_hand() {
+        // Σ L = 12, Σ NL = 10 → 20 %.
+        assert!(close(
+            improvement_percent(&[5.0, 7.0], &[4.0, 6.0]).unwrap(),
+            20.0
+        ));
+        assert!(improvement_percent(&[1.0], &[0.0]).is_err());
+    }
+
+    #[test]
+    fn efficiency_gain_accumulates_both_arms() {
+        let e = efficiency_gain(&[2.0, 1.0, 3.0], &[1.0, 2.0, 2.0]).unwrap();
+        // t = 1: (2 − 1)/1; t = 2: (3 − 3)/3; t = 3: (6 − 5)/5.
+        assert_eq!(e, vec![1.0, 0.0, 0.2]);
+        assert!(close(share_above_zero(&e).unwrap(), 2.0 / 3.0));
+        assert!(efficiency_gain(&[1.0], &[1.0, 2.0]).is_err());
+    }
+
+    #[test]
+    fn linear_trend_by_hand() {
+        // Points (1, 1), (2, 3), (3, 2): x̄ = 2, ȳ = 2, Sxy = (−1)(−1) + 0 + (1)(0) = 1, Sxx = 2.
+        let fit = linear_trend(&[1.0, 3.0, 2.0]).unwrap();
+        assert!(close(fit.slope, 0.5) && close(fit.intercept, 1.0));
+        assert!(close(fit.at(4.0), 3.0));
+    }
+}
