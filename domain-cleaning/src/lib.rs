@@ -5,6 +5,7 @@ pub mod dirt;
 mod error;
 mod objective;
 mod params;
+pub mod plots;
 pub mod stats;
 
 pub use dirt::{CellKind, CleaningTally, DirtGrid};
