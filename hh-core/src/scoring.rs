@@ -17,6 +17,9 @@
 //!    With the bandit term off (γ = 0) an unexplored heuristic simply keeps ĥ_0.
 //! 3. **`f_t^{ij}`** is the last objective value observed when i ran right after j, with j the
 //!    heuristic that has just run (see [`crate::credit::ChoiceFunction`]).
+//!
+//! Any finite objective values and parameters give finite scores: every step of Eq. 1–3
+//! saturates at ±[`SCORE_LIMIT`] instead of overflowing to infinity.
 
 use serde::{Deserialize, Serialize};
 
@@ -66,6 +69,15 @@ impl Default for LearningParams {
     fn default() -> Self {
         Self::PAPER
     }
+}
+
+/// The largest magnitude a learned score takes (half of `f64::MAX`): the headroom above it lets
+/// an unexplored heuristic always be placed strictly above the best explored one.
+pub const SCORE_LIMIT: f64 = f64::MAX / 2.0;
+
+/// Clamps a result that may have overflowed (to ±∞) into `[−SCORE_LIMIT, SCORE_LIMIT]`.
+pub(crate) fn saturate(x: f64) -> f64 {
+    x.clamp(-SCORE_LIMIT, SCORE_LIMIT)
 }
 
 /// Eq. 2: the bandit term for a heuristic used `n_i ≥ 1` times out of `total` decisions.
@@ -132,8 +144,9 @@ impl ScoreTable {
             let Some(performance) = credit.credit(i, Some(just_ran)) else {
                 continue;
             };
-            let h = performance + gamma * bandit_term(self.total, self.counts[i]);
-            self.learned[i] = theta * h + (1.0 - theta) * self.learned[i];
+            let exploration = saturate(gamma * bandit_term(self.total, self.counts[i]));
+            let h = saturate(saturate(performance) + exploration);
+            self.learned[i] = saturate(theta * h + (1.0 - theta) * self.learned[i]);
         }
         self.refresh_visible();
     }
@@ -155,7 +168,10 @@ impl ScoreTable {
             .map(|(_, &h)| h)
             .fold(f64::NEG_INFINITY, f64::max);
         let unexplored = if self.params.gamma > 0.0 && best_explored.is_finite() {
-            best_explored + self.params.unexplored_margin
+            // Strictly above even when the margin is lost in rounding (|ĥ| ≤ SCORE_LIMIT).
+            (best_explored + self.params.unexplored_margin)
+                .min(f64::MAX)
+                .max(best_explored.next_up())
         } else {
             self.params.initial_score
         };

@@ -2,6 +2,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ChangeDetector;
 use crate::error::{ConfigError, check_range};
+use crate::scoring::saturate;
 
 /// The Page–Hinkley test as used by DaCosta et al.'s dynamic multi-armed bandit: with
 /// `r̄_t` the running mean of the rewards, `m_t = Σ (r_t − r̄_t + δ)` and `M_t = max m`, a
@@ -33,8 +34,9 @@ impl PageHinkley {
 impl ChangeDetector for PageHinkley {
     fn observe(&mut self, reward: f64) -> bool {
         self.count += 1;
-        self.mean += (reward - self.mean) / self.count as f64;
-        self.cumulative += reward - self.mean + self.delta;
+        // Saturated so that huge rewards never overflow the statistics (see `SCORE_LIMIT`).
+        self.mean = saturate(self.mean + saturate(reward - self.mean) / self.count as f64);
+        self.cumulative = saturate(self.cumulative + saturate(reward - self.mean) + self.delta);
         self.max_cumulative = self.max_cumulative.max(self.cumulative);
         self.max_cumulative - self.cumulative > self.lambda
     }

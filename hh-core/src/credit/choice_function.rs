@@ -2,6 +2,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{CreditAssignment, check_count};
 use crate::error::{ConfigError, check_finite};
+use crate::scoring::saturate;
 
 /// The performance part of the choice function, Eq. 1: `α f_t^i + β f_t^{ij}`.
 ///
@@ -62,7 +63,9 @@ impl CreditAssignment for ChoiceFunction {
         let f_pair = previous
             .and_then(|j| self.pair_value(heuristic, j))
             .unwrap_or(f);
-        Some(self.alpha * f + self.beta * f_pair)
+        Some(saturate(
+            saturate(self.alpha * f) + saturate(self.beta * f_pair),
+        ))
     }
 
     fn reset(&mut self) {

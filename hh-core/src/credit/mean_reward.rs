@@ -2,6 +2,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{CreditAssignment, check_count};
 use crate::error::ConfigError;
+use crate::scoring::saturate;
 
 /// The empirical mean of the rewards each heuristic earned: the exploitation term of UCB1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -26,7 +27,7 @@ impl CreditAssignment for MeanReward {
     }
 
     fn record(&mut self, heuristic: usize, _previous: Option<usize>, value: f64) {
-        self.sums[heuristic] += value;
+        self.sums[heuristic] = saturate(self.sums[heuristic] + value);
         self.counts[heuristic] += 1;
     }
 

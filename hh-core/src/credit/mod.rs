@@ -26,7 +26,8 @@ pub trait CreditAssignment {
     fn record(&mut self, heuristic: usize, previous: Option<usize>, value: f64);
 
     /// The performance credit of `heuristic` if it were to run right after `previous`, or
-    /// `None` if it has never been observed.
+    /// `None` if it has never been observed. It must not be NaN; an infinite credit saturates
+    /// at ±[`crate::scoring::SCORE_LIMIT`].
     fn credit(&self, heuristic: usize, previous: Option<usize>) -> Option<f64>;
 
     /// Forgets everything (after a detected change).

@@ -16,34 +16,71 @@ pub struct RouletteWheel;
 /// The floor given to the lowest score, as a fraction of the spread.
 const FLOOR_FRACTION: f64 = 0.01;
 
-impl RouletteWheel {
-    /// The shift added to every score (0 when all scores are positive), and the weights' sum.
-    fn shift_and_total(scores: &[f64]) -> (f64, f64) {
+/// The wheel for one table of scores: `weight(s)` is the documented weight divided by the
+/// largest score magnitude, so the probabilities are the same but no finite scores can overflow
+/// the sum, even near `f64::MAX`. Scores that become equal once scaled count as equal.
+struct Wheel {
+    /// Scores are divided by this (> 0) before use.
+    unit: f64,
+    /// Added to every scaled score.
+    shift: f64,
+    /// All weights are equal: a uniform wheel.
+    uniform: bool,
+}
+
+impl Wheel {
+    fn new(scores: &[f64]) -> Self {
         let min = scores.iter().copied().fold(f64::INFINITY, f64::min);
         let max = max_score(scores);
-        let shift = if min > 0.0 {
-            0.0
-        } else if max > min {
-            -min + FLOOR_FRACTION * (max - min)
+        let unit = min.abs().max(max.abs());
+        let (lo, hi) = (min / unit, max / unit);
+        if unit == 0.0 || hi == lo {
+            Self {
+                unit: 1.0,
+                shift: 0.0,
+                uniform: true,
+            }
+        } else if min > 0.0 {
+            Self {
+                unit,
+                shift: 0.0,
+                uniform: false,
+            }
         } else {
-            // All equal and non-positive: a uniform wheel.
-            1.0 - min
-        };
-        let total = scores.iter().map(|s| s + shift).sum();
-        (shift, total)
+            // Scaled scores lie in [−1, 1], so the shifted weights lie in (0, 2.02].
+            Self {
+                unit,
+                shift: -lo + FLOOR_FRACTION * (hi - lo),
+                uniform: false,
+            }
+        }
+    }
+
+    fn weight(&self, score: f64) -> f64 {
+        if self.uniform {
+            1.0
+        } else {
+            score / self.unit + self.shift
+        }
+    }
+
+    fn total(&self, scores: &[f64]) -> f64 {
+        scores.iter().map(|&s| self.weight(s)).sum()
     }
 }
 
 impl Selector for RouletteWheel {
     fn select(&mut self, scores: &[f64], rng: &mut dyn Rng) -> usize {
-        let (shift, total) = Self::shift_and_total(scores);
-        sample_weighted(scores.iter().map(|s| s + shift), total, rng)
+        let wheel = Wheel::new(scores);
+        let total = wheel.total(scores);
+        sample_weighted(scores.iter().map(|&s| wheel.weight(s)), total, rng)
     }
 
     fn probabilities(&self, scores: &[f64], out: &mut [f64]) {
-        let (shift, total) = Self::shift_and_total(scores);
-        for (p, s) in out.iter_mut().zip(scores) {
-            *p = (s + shift) / total;
+        let wheel = Wheel::new(scores);
+        let total = wheel.total(scores);
+        for (p, &s) in out.iter_mut().zip(scores) {
+            *p = wheel.weight(s) / total;
         }
     }
 }
