@@ -1,3 +1,11 @@
 //! hh-swarm: a physics simulation of self-assembling swarm robots on a building facade.
 
+mod assembly;
 pub mod controller;
+pub mod facade;
+mod physics;
+pub mod radio;
+pub mod robot;
+mod sensing;
+pub mod sim;
+pub mod wander;

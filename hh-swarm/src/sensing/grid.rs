@@ -1,0 +1,148 @@
+//! A uniform grid of robot positions, rebuilt every tick by counting sort into reused buffers
+//! (no allocation once warm). Neighbour and IR candidate queries visit only nearby cells.
+
+use nalgebra::Point2;
+
+use crate::facade::Rect;
+
+pub(crate) struct RobotGrid {
+    origin: Point2<f64>,
+    cell_m: f64,
+    columns: usize,
+    rows: usize,
+    /// `starts[c]..starts[c + 1]` are the items of cell `c`.
+    starts: Vec<u32>,
+    items: Vec<u32>,
+    /// The cell of each robot this tick (`u32::MAX` when not in the grid).
+    cell_of: Vec<u32>,
+}
+
+impl RobotGrid {
+    /// A grid over `bounds` (grown by one cell on every side) with cells of `cell_m` metres.
+    pub(crate) fn new(bounds: Rect, cell_m: f64) -> Self {
+        let columns = (bounds.width_m() / cell_m).ceil() as usize + 2;
+        let rows = (bounds.height_m() / cell_m).ceil() as usize + 2;
+        Self {
+            origin: Point2::new(bounds.x_min - cell_m, bounds.y_min - cell_m),
+            cell_m,
+            columns,
+            rows,
+            starts: vec![0; columns * rows + 1],
+            items: Vec::new(),
+            cell_of: Vec::new(),
+        }
+    }
+
+    fn cell(&self, p: Point2<f64>) -> (usize, usize) {
+        let col = ((p.x - self.origin.x) / self.cell_m).floor();
+        let row = ((p.y - self.origin.y) / self.cell_m).floor();
+        let clamp = |v: f64, n: usize| {
+            if v.is_finite() {
+                (v.max(0.0) as usize).min(n - 1)
+            } else {
+                0
+            }
+        };
+        (clamp(col, self.columns), clamp(row, self.rows))
+    }
+
+    /// Rebuilds the grid from `positions[i]` for each robot `i` that is `Some`.
+    pub(crate) fn rebuild(&mut self, positions: impl Iterator<Item = Option<Point2<f64>>> + Clone) {
+        self.starts.fill(0);
+        self.cell_of.clear();
+        let mut count = 0;
+        for p in positions.clone() {
+            let cell = match p {
+                Some(p) => {
+                    let (col, row) = self.cell(p);
+                    let c = row * self.columns + col;
+                    self.starts[c + 1] += 1;
+                    count += 1;
+                    c as u32
+                }
+                None => u32::MAX,
+            };
+            self.cell_of.push(cell);
+        }
+        for c in 0..self.columns * self.rows {
+            self.starts[c + 1] += self.starts[c];
+        }
+        self.items.resize(count, 0);
+        // Fill back to front so each cell lists its robots in increasing index order.
+        for (i, &c) in self.cell_of.iter().enumerate().rev() {
+            if c != u32::MAX {
+                let c = c as usize;
+                self.starts[c + 1] -= 1;
+                self.items[self.starts[c + 1] as usize] = i as u32;
+            }
+        }
+        // Each starts[c + 1] now holds the beginning of cell c: shift down by one.
+        let cells = self.columns * self.rows;
+        for c in 0..cells {
+            self.starts[c] = self.starts[c + 1];
+        }
+        self.starts[cells] = count as u32;
+    }
+
+    /// Calls `f(index)` for every robot in a cell within `radius_m` (metres) of `p` along each axis.
+    /// A superset of the robots within `radius_m`: the caller checks the distance.
+    pub(crate) fn for_each_near(&self, p: Point2<f64>, radius_m: f64, mut f: impl FnMut(usize)) {
+        let (c0, r0) = self.cell(Point2::new(p.x - radius_m, p.y - radius_m));
+        let (c1, r1) = self.cell(Point2::new(p.x + radius_m, p.y + radius_m));
+        for row in r0..=r1 {
+            let base = row * self.columns;
+            let (lo, hi) = (
+                self.starts[base + c0] as usize,
+                self.starts[base + c1 + 1] as usize,
+            );
+            for &i in &self.items[lo..hi] {
+                f(i as usize);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_finds_exactly_the_robots_a_brute_force_finds() {
+        let bounds = Rect::new(0.0, 0.0, 10.0, 10.0);
+        let mut grid = RobotGrid::new(bounds, 1.3);
+        let mut points = Vec::new();
+        let mut s: u64 = 12345;
+        for i in 0..300 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let x = (s >> 11) as f64 / (1u64 << 53) as f64 * 10.0;
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let y = (s >> 11) as f64 / (1u64 << 53) as f64 * 10.0;
+            points.push(if i % 7 == 0 {
+                None
+            } else {
+                Some(Point2::new(x, y))
+            });
+        }
+        grid.rebuild(points.iter().copied());
+        for _ in 0..2 {
+            for p in points.iter().flatten() {
+                let mut found = Vec::new();
+                grid.for_each_near(*p, 2.0, |i| {
+                    if (points[i].unwrap() - p).norm() <= 2.0 {
+                        found.push(i)
+                    }
+                });
+                found.sort();
+                let expected: Vec<usize> = (0..points.len())
+                    .filter(|&i| points[i].is_some_and(|q| (q - p).norm() <= 2.0))
+                    .collect();
+                assert_eq!(found, expected);
+            }
+            grid.rebuild(points.iter().copied());
+        }
+    }
+}

@@ -1,0 +1,212 @@
+//! The robots' sensors (Fig. 4 and Sect. 4.3), each a geometric query on the current state:
+//!
+//! - **IR ring**: `ir_ray_count` rays evenly spaced from straight ahead, each reporting the
+//!   distance from the body's edge to the first obstacle, barrier or robot within `ir_range_m`.
+//!   Robots this one is docked to are masked (the gripper holds them at the body's edge; a ray
+//!   would always read 0 and stall the avoidance law of every structure).
+//! - **Cliff probes**: three points `cliff_probe_ahead_m` beyond the body's edge, straight ahead
+//!   and at ±`cliff_probe_bearing_rad`; a probe reads `true` when no surface is under it.
+//! - **Range and bearing**: every robot within `neighbour_range_m`, centre to centre, with its
+//!   offset, bearing, heading and whether it is docked to this one; nearest first.
+//! - Own pose, odometry, speed, support and docking links, copied from the simulation state.
+//!
+//! Candidates come from uniform grids (robots: rebuilt each tick; obstacles and barriers: built
+//! once); ray casts against them are exact.
+
+mod grid;
+mod ray;
+mod statics;
+
+use nalgebra::{Point2, Vector2};
+
+use crate::assembly::Links;
+use crate::controller::{CliffReading, IrRay, Neighbour, ObstacleReading, RobotId, Sensors};
+use crate::facade::Facade;
+use crate::robot::RobotParams;
+use crate::sim::RobotState;
+use grid::RobotGrid;
+use statics::StaticGrid;
+
+/// Wraps an angle to (−π, π].
+pub(crate) fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let mut a = a % TAU;
+    if a > PI {
+        a -= TAU;
+    } else if a <= -PI {
+        a += TAU;
+    }
+    a
+}
+
+/// The sensing pipeline with its grids and scratch buffers (reused from tick to tick).
+pub(crate) struct Sensing {
+    robots: RobotGrid,
+    statics: StaticGrid,
+    /// (cos, sin) of each IR ray's bearing, and the bearing.
+    rays: Vec<(f64, f64, f64)>,
+    /// Cliff probe offsets in the robot frame (left, centre, right), metres.
+    probes: [Vector2<f64>; 3],
+    near_statics: Vec<u32>,
+    near_robots: Vec<u32>,
+    params: RobotParams,
+}
+
+impl Sensing {
+    pub(crate) fn new(facade: &Facade, params: &RobotParams) -> Self {
+        let robot_cell_m = params
+            .neighbour_range_m
+            .max(2.0 * params.radius_m + params.ir_range_m);
+        let rays = (0..params.ir_ray_count)
+            .map(|k| {
+                let b = wrap_angle(std::f64::consts::TAU * k as f64 / params.ir_ray_count as f64);
+                (b.cos(), b.sin(), b)
+            })
+            .collect();
+        let d = params.radius_m + params.cliff_probe_ahead_m;
+        let b = params.cliff_probe_bearing_rad;
+        Self {
+            robots: RobotGrid::new(facade.bounds(), robot_cell_m),
+            statics: StaticGrid::new(facade, 1.0),
+            rays,
+            probes: [
+                Vector2::new(d * b.cos(), d * b.sin()),
+                Vector2::new(d, 0.0),
+                Vector2::new(d * b.cos(), -d * b.sin()),
+            ],
+            near_statics: Vec::new(),
+            near_robots: Vec::new(),
+            params: params.clone(),
+        }
+    }
+
+    /// Fills `sensors[i]` for every live robot `i`.
+    pub(crate) fn sense(
+        &mut self,
+        facade: &Facade,
+        robots: &[RobotState],
+        links: &Links,
+        tick: u64,
+        time_s: f64,
+        sensors: &mut [Sensors],
+    ) {
+        self.robots
+            .rebuild(robots.iter().map(|r| r.alive.then_some(r.pose.position)));
+        let params = &self.params;
+        let r = params.radius_m;
+        let ir_reach = r + params.ir_range_m;
+        let neighbour_range2 = params.neighbour_range_m * params.neighbour_range_m;
+        let robot_ir_range2 = (ir_reach + r) * (ir_reach + r);
+        let query_m = params.neighbour_range_m.max(ir_reach + r);
+        for (i, (state, s)) in robots.iter().zip(sensors.iter_mut()).enumerate() {
+            if !state.alive {
+                continue;
+            }
+            let p = state.pose.position;
+            let (sin_h, cos_h) = state.pose.heading.sin_cos();
+            s.tick = tick;
+            s.time_s = time_s;
+            s.pose = state.pose;
+            s.odometry_m = state.odometry_m;
+            s.speed_mps = state.speed_mps;
+            s.support = state.support;
+            s.domain_reading = state.domain_reading;
+            s.docked_to.clear();
+            s.docked_to.extend_from_slice(links.partners(i));
+
+            // Range and bearing, and the robots the IR ring may see.
+            s.neighbours.clear();
+            self.near_robots.clear();
+            let near_robots = &mut self.near_robots;
+            self.robots.for_each_near(p, query_m, |j| {
+                if j == i {
+                    return;
+                }
+                let other = &robots[j];
+                let offset = other.pose.position - p;
+                let d2 = offset.norm_squared();
+                let docked = links.linked(i, j);
+                if d2 <= robot_ir_range2 && !docked {
+                    near_robots.push(j as u32);
+                }
+                if d2 <= neighbour_range2 {
+                    s.neighbours.push(Neighbour {
+                        id: RobotId(j as u32),
+                        offset,
+                        distance_m: d2.sqrt(),
+                        bearing: wrap_angle(offset.y.atan2(offset.x) - state.pose.heading),
+                        heading: other.pose.heading,
+                        docked,
+                    });
+                }
+            });
+            s.neighbours.sort_unstable_by(|a, b| {
+                a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id))
+            });
+
+            // IR ring.
+            self.statics.near(p, ir_reach, &mut self.near_statics);
+            s.ir.resize(
+                self.rays.len(),
+                IrRay {
+                    bearing: 0.0,
+                    distance_m: None,
+                },
+            );
+            let mut nearest: Option<ObstacleReading> = None;
+            for (ray, &(cb, sb, bearing)) in s.ir.iter_mut().zip(&self.rays) {
+                let dir = Vector2::new(cos_h * cb - sin_h * sb, sin_h * cb + cos_h * sb);
+                let mut t = ir_reach;
+                for &k in &self.near_statics {
+                    if let Some(hit) = self.statics.shape(k).cast(p, dir) {
+                        t = t.min(hit);
+                    }
+                }
+                for &j in &self.near_robots {
+                    if let Some(hit) = ray::ray_disk(p, dir, robots[j as usize].pose.position, r) {
+                        t = t.min(hit);
+                    }
+                }
+                ray.bearing = bearing;
+                ray.distance_m = (t < ir_reach).then(|| (t - r).max(0.0));
+                if let Some(d) = ray.distance_m
+                    && nearest.is_none_or(|n| d < n.distance_m)
+                {
+                    nearest = Some(ObstacleReading {
+                        distance_m: d,
+                        bearing,
+                    });
+                }
+            }
+            s.nearest_obstacle = nearest;
+
+            // Cliff probes.
+            let probe = |v: &Vector2<f64>| {
+                let q = Point2::new(
+                    p.x + cos_h * v.x - sin_h * v.y,
+                    p.y + sin_h * v.x + cos_h * v.y,
+                );
+                !facade.is_over_surface(q)
+            };
+            s.cliff = CliffReading {
+                left: probe(&self.probes[0]),
+                centre: probe(&self.probes[1]),
+                right: probe(&self.probes[2]),
+            };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_angle_maps_into_half_open_interval() {
+        use std::f64::consts::PI;
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(0.5) - 0.5).abs() < 1e-12);
+        assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-12);
+    }
+}

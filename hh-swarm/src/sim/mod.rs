@@ -1,0 +1,468 @@
+//! The simulation loop (Sect. 5.1, after ARGoS's fixed tick order): a fixed tick, 32 ms by
+//! default, runs one ordered list of phases, written once in [`Simulation::step_with`]:
+//!
+//! 1. **sense** — every live robot's [`Sensors`] are filled from the current state;
+//! 2. **control** — each controller reads its sensors and inbox and sets its actuators;
+//! 3. **gripper and radio out** — dock/undock commands, in id order; outboxes go to the radio;
+//! 4. **drive** — commands are clamped to Fig. 4's limits, docked structures resolve their
+//!    members' commands into one rigid twist (see `assembly`), velocities go to the bodies;
+//! 5. **physics** — one rapier2d step (contacts, joints);
+//! 6. **odometry** — new poses, distance and speed over the tick;
+//! 7. **falls** — support is measured; robots below `fall_below_support` fall and are removed,
+//!    unless at most `max_unsupported_links` links from a fully supported robot of their
+//!    structure;
+//! 8. **radio delivery** — messages due are put into inboxes for the next control step;
+//! 9. **loop functions** — the domain's `post_step` sees the new state.
+//!
+//! Deterministic: the same facade, parameters, start poses, controllers and seed give
+//! bit-identical trajectories. The hot loop reuses its buffers and allocates nothing once warm
+//! (inboxes, outboxes and neighbour lists keep their capacity).
+
+mod config;
+mod kill;
+mod view;
+
+pub use config::{SimConfig, SimError, derive_seed};
+pub use view::{LoopFunctions, RobotView, WorldView};
+
+use nalgebra::Vector2;
+
+use crate::assembly::{Command, Links, TwistSolver};
+use crate::controller::{Actuators, Controller, GripperCommand, Pose, RobotId, Sensors};
+use crate::facade::Facade;
+use crate::physics::Physics;
+use crate::radio::{Radio, RadioStats};
+use crate::robot::RobotParams;
+use crate::sensing::Sensing;
+
+/// A robot's state between ticks.
+#[derive(Clone, Debug)]
+pub(crate) struct RobotState {
+    pub(crate) pose: Pose,
+    pub(crate) alive: bool,
+    pub(crate) odometry_m: f64,
+    pub(crate) speed_mps: f64,
+    pub(crate) support: f64,
+    pub(crate) domain_reading: f64,
+}
+
+/// Support at or above this counts as full (a robot wholly over a surface).
+const FULL_SUPPORT: f64 = 1.0 - 1e-9;
+
+/// A swarm of robots, each run by its own controller `C`, on a facade.
+pub struct Simulation<C: Controller> {
+    facade: Facade,
+    params: RobotParams,
+    config: SimConfig,
+    physics: Physics,
+    sensing: Sensing,
+    robots: Vec<RobotState>,
+    controllers: Vec<C>,
+    sensors: Vec<Sensors>,
+    actuators: Vec<Actuators<C::Message>>,
+    commands: Vec<Command>,
+    radio: Radio<C::Message>,
+    links: Links,
+    twist: TwistSolver,
+    hops: Vec<u32>,
+    falling: Vec<usize>,
+    tick: u64,
+    lost: usize,
+}
+
+impl<C: Controller> Simulation<C> {
+    /// Builds a simulation with robot `i` at `starts[i]` run by `controllers[i]` (whose `init` is
+    /// called here with its derived seed). Start poses must be finite, have at least
+    /// `fall_below_support` support, and overlap neither obstacles, barriers nor each other.
+    pub fn new(
+        facade: Facade,
+        params: RobotParams,
+        config: SimConfig,
+        starts: &[Pose],
+        mut controllers: Vec<C>,
+    ) -> Result<Self, SimError> {
+        params.validate()?;
+        if !(config.tick_s.is_finite() && config.tick_s > 0.0) {
+            return Err(SimError::InvalidTick(config.tick_s));
+        }
+        if starts.len() != controllers.len() {
+            return Err(SimError::CountMismatch {
+                starts: starts.len(),
+                controllers: controllers.len(),
+            });
+        }
+        check_starts(&facade, &params, starts)?;
+        let n = starts.len();
+        let radio = Radio::new(config.radio.clone(), n, derive_seed(config.seed, 0))?;
+        let mut physics = Physics::new(&facade, config.tick_s);
+        let mut robots = Vec::with_capacity(n);
+        for start in starts {
+            physics.add_robot(start, &params);
+            robots.push(RobotState {
+                pose: *start,
+                alive: true,
+                odometry_m: 0.0,
+                speed_mps: 0.0,
+                support: facade.support(start.position, params.radius_m),
+                domain_reading: 0.0,
+            });
+        }
+        for (i, c) in controllers.iter_mut().enumerate() {
+            c.init(RobotId(i as u32), derive_seed(config.seed, i as u64 + 1));
+        }
+        let sensing = Sensing::new(&facade, &params);
+        Ok(Self {
+            physics,
+            sensing,
+            robots,
+            controllers,
+            sensors: vec![Sensors::default(); n],
+            actuators: (0..n).map(|_| Actuators::default()).collect(),
+            commands: starts
+                .iter()
+                .map(|s| Command {
+                    position: s.position,
+                    linear: Vector2::zeros(),
+                    angular_radps: 0.0,
+                })
+                .collect(),
+            radio,
+            links: Links::new(n),
+            twist: TwistSolver::default(),
+            hops: Vec::new(),
+            falling: Vec::new(),
+            tick: 0,
+            lost: 0,
+            facade,
+            params,
+            config,
+        })
+    }
+
+    /// One tick without loop functions.
+    pub fn step(&mut self) {
+        self.step_with(&mut ());
+    }
+
+    /// Runs `ticks` ticks, calling `loop_functions` after each.
+    pub fn run<L: LoopFunctions>(&mut self, ticks: u64, loop_functions: &mut L) {
+        for _ in 0..ticks {
+            self.step_with(loop_functions);
+        }
+    }
+
+    /// One tick: the phases of the module docs, in order.
+    pub fn step_with<L: LoopFunctions>(&mut self, loop_functions: &mut L) {
+        self.sense();
+        self.control();
+        self.gripper_and_radio_out();
+        self.drive();
+        self.physics.step();
+        self.odometry();
+        self.falls();
+        let robots = &self.robots;
+        self.radio.deliver(self.tick, |i| robots[i].alive);
+        self.tick += 1;
+        let mut view = WorldView {
+            tick: self.tick,
+            time_s: self.time_s(),
+            tick_s: self.config.tick_s,
+            facade: &self.facade,
+            robots: &mut self.robots,
+            links: &self.links,
+            lost: self.lost,
+        };
+        loop_functions.post_step(&mut view);
+    }
+
+    fn sense(&mut self) {
+        let time_s = self.time_s();
+        self.sensing.sense(
+            &self.facade,
+            &self.robots,
+            &self.links,
+            self.tick,
+            time_s,
+            &mut self.sensors,
+        );
+    }
+
+    fn control(&mut self) {
+        for (i, c) in self.controllers.iter_mut().enumerate() {
+            if !self.robots[i].alive {
+                continue;
+            }
+            let a = &mut self.actuators[i];
+            a.linear_mps = 0.0;
+            a.angular_radps = 0.0;
+            a.gripper = GripperCommand::Hold;
+            a.outbox.clear();
+            c.control_step(&self.sensors[i], self.radio.inbox(RobotId(i as u32)), a);
+        }
+    }
+
+    fn gripper_and_radio_out(&mut self) {
+        let n = self.robots.len();
+        for i in 0..n {
+            if !self.robots[i].alive {
+                continue;
+            }
+            match self.actuators[i].gripper {
+                GripperCommand::Hold => {}
+                GripperCommand::Dock(other) => self.dock(i, other.index()),
+                GripperCommand::Undock(other) => self.undock(i, other.index()),
+                GripperCommand::UndockAll => self.undock_all(i),
+            }
+            let robots = &self.robots;
+            for (to, message) in self.actuators[i].outbox.drain(..) {
+                self.radio
+                    .send(RobotId(i as u32), to, message, self.tick, n, |j| {
+                        robots[j].alive.then_some(robots[j].pose.position)
+                    });
+            }
+        }
+    }
+
+    /// Docks `a` to `b` if `b` is a live robot within `dock_range_m` edge to edge, the two are
+    /// not yet linked, and both have a free gripper slot.
+    fn dock(&mut self, a: usize, b: usize) {
+        if a == b || b >= self.robots.len() || !self.robots[b].alive || self.links.linked(a, b) {
+            return;
+        }
+        let max = self.params.max_links;
+        if self.links.count(a) >= max || self.links.count(b) >= max {
+            return;
+        }
+        let gap = (self.robots[a].pose.position - self.robots[b].pose.position).norm()
+            - 2.0 * self.params.radius_m;
+        if gap > self.params.dock_range_m {
+            return;
+        }
+        if let Some(joint) = self.physics.dock(a, b) {
+            self.links.add(a, b, joint);
+        }
+    }
+
+    fn undock(&mut self, a: usize, b: usize) {
+        if b < self.robots.len()
+            && let Some(joint) = self.links.remove(a, b)
+        {
+            self.physics.undock(joint);
+        }
+    }
+
+    fn undock_all(&mut self, a: usize) {
+        while let Some(b) = self.links.partners(a).first().map(|p| p.index()) {
+            self.undock(a, b);
+        }
+    }
+
+    fn drive(&mut self) {
+        for (i, (r, c)) in self.robots.iter().zip(self.commands.iter_mut()).enumerate() {
+            let a = &self.actuators[i];
+            let (v, w) = if r.alive {
+                self.params.clamp_command(a.linear_mps, a.angular_radps)
+            } else {
+                (0.0, 0.0)
+            };
+            c.position = r.pose.position;
+            c.linear = r.pose.forward() * v;
+            c.angular_radps = w;
+        }
+        if self.links.any() {
+            self.links.relabel();
+            let (links, robots) = (&self.links, &self.robots);
+            let lambda = self.params.wheel_half_track_m * self.params.wheel_half_track_m;
+            self.twist.resolve(
+                &mut self.commands,
+                |i| (robots[i].alive && links.count(i) > 0).then(|| links.structure(i)),
+                lambda,
+            );
+        }
+        for (i, c) in self.commands.iter().enumerate() {
+            if self.robots[i].alive {
+                self.physics.set_velocity(i, c.linear, c.angular_radps);
+            }
+        }
+    }
+
+    fn odometry(&mut self) {
+        for (i, r) in self.robots.iter_mut().enumerate() {
+            let Some(new) = self.physics.pose(i) else {
+                continue;
+            };
+            let delta = new.position - r.pose.position;
+            r.odometry_m = delta.norm();
+            r.speed_mps = delta.dot(&r.pose.forward()) / self.config.tick_s;
+            r.pose = new;
+        }
+    }
+
+    fn falls(&mut self) {
+        let mut any_weak = false;
+        for r in self.robots.iter_mut().filter(|r| r.alive) {
+            r.support = self.facade.support(r.pose.position, self.params.radius_m);
+            any_weak |= r.support < self.params.fall_below_support;
+        }
+        if !any_weak {
+            return;
+        }
+        if self.links.any() {
+            let robots = &self.robots;
+            self.links.hops_from(
+                |i| robots[i].alive && robots[i].support >= FULL_SUPPORT,
+                &mut self.hops,
+            );
+        }
+        self.falling.clear();
+        for (i, r) in self.robots.iter().enumerate() {
+            let held = self.links.count(i) > 0
+                && self.hops[i] as usize <= self.params.max_unsupported_links;
+            if r.alive && r.support < self.params.fall_below_support && !held {
+                self.falling.push(i);
+            }
+        }
+        for k in 0..self.falling.len() {
+            let i = self.falling[k];
+            self.undock_all(i);
+            self.physics.remove_robot(i);
+            self.robots[i].alive = false;
+            self.lost += 1;
+        }
+    }
+
+    // ── read access ─────────────────────────────────────────────────────────
+
+    /// Ticks completed.
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    /// Simulated time, seconds.
+    pub fn time_s(&self) -> f64 {
+        self.tick as f64 * self.config.tick_s
+    }
+
+    pub fn facade(&self) -> &Facade {
+        &self.facade
+    }
+
+    pub fn params(&self) -> &RobotParams {
+        &self.params
+    }
+
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Number of robot ids, live and fallen.
+    pub fn robot_count(&self) -> usize {
+        self.robots.len()
+    }
+
+    /// Robots lost to falls.
+    pub fn lost_count(&self) -> usize {
+        self.lost
+    }
+
+    /// Live robots, in id order.
+    pub fn live_robots(&self) -> impl Iterator<Item = RobotView> + '_ {
+        self.robots
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| view::robot_view(i, r))
+    }
+
+    /// One robot, if it has not fallen.
+    pub fn robot(&self, id: RobotId) -> Option<RobotView> {
+        self.robots
+            .get(id.index())
+            .and_then(|r| view::robot_view(id.index(), r))
+    }
+
+    pub fn is_alive(&self, id: RobotId) -> bool {
+        self.robots.get(id.index()).is_some_and(|r| r.alive)
+    }
+
+    /// Every docking link as `(a, b)` with `a < b`.
+    pub fn links(&self) -> impl Iterator<Item = (RobotId, RobotId)> + '_ {
+        self.links.pairs()
+    }
+
+    /// The robots `id` holds by gripper links.
+    pub fn docked_to(&self, id: RobotId) -> &[RobotId] {
+        if id.index() < self.robots.len() {
+            self.links.partners(id.index())
+        } else {
+            &[]
+        }
+    }
+
+    /// What robot `id` sensed at the start of the last tick.
+    pub fn sensors(&self, id: RobotId) -> Option<&Sensors> {
+        self.sensors.get(id.index())
+    }
+
+    pub fn controllers(&self) -> &[C] {
+        &self.controllers
+    }
+
+    pub fn controller(&self, id: RobotId) -> Option<&C> {
+        self.controllers.get(id.index())
+    }
+
+    pub fn controller_mut(&mut self, id: RobotId) -> Option<&mut C> {
+        self.controllers.get_mut(id.index())
+    }
+
+    pub fn radio_stats(&self) -> RadioStats {
+        self.radio.stats()
+    }
+}
+
+fn check_starts(facade: &Facade, params: &RobotParams, starts: &[Pose]) -> Result<(), SimError> {
+    let r = params.radius_m;
+    for (index, s) in starts.iter().enumerate() {
+        let (x, y) = (s.position.x, s.position.y);
+        if !(x.is_finite() && y.is_finite() && s.heading.is_finite()) {
+            return Err(SimError::NonFiniteStart { index });
+        }
+        let support = facade.support(s.position, r);
+        if support < params.fall_below_support {
+            return Err(SimError::StartOffSurface {
+                index,
+                x,
+                y,
+                support,
+                needed: params.fall_below_support,
+            });
+        }
+        let blocked = facade
+            .obstacles()
+            .iter()
+            .any(|o| o.distance_to(s.position) < r)
+            || facade
+                .barriers()
+                .iter()
+                .any(|b| b.distance_to(s.position) < r);
+        if blocked {
+            return Err(SimError::StartOnObstacle { index, x, y });
+        }
+    }
+    let mut order: Vec<usize> = (0..starts.len()).collect();
+    order.sort_by(|&a, &b| starts[a].position.x.total_cmp(&starts[b].position.x));
+    for (k, &a) in order.iter().enumerate() {
+        for &b in &order[k + 1..] {
+            if starts[b].position.x - starts[a].position.x >= 2.0 * r {
+                break;
+            }
+            if (starts[a].position - starts[b].position).norm() < 2.0 * r - 1e-9 {
+                return Err(SimError::StartsOverlap {
+                    first: a.min(b),
+                    second: a.max(b),
+                });
+            }
+        }
+    }
+    Ok(())
+}
