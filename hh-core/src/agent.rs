@@ -61,7 +61,8 @@ impl AgentConfig {
 }
 
 /// One agent's learning and decision state. Everything here is plain data: serialise it
-/// (serde) to checkpoint, deserialise to resume; a resumed agent continues bit for bit.
+/// (serde) to checkpoint, deserialise to resume; a resumed agent continues bit for bit (with a
+/// format that keeps `f64` exactly: see [`crate::Checkpoint`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Agent<S = AnySelector, C = AnyCredit, D = AnyDetector> {
     table: ScoreTable,

@@ -60,6 +60,10 @@ struct Progress {
 
 /// Everything needed to resume a run exactly where it was (the domain's own solution state
 /// excepted: that belongs to the caller).
+///
+/// Any serde format that keeps `f64` exactly will do. With `serde_json`, enable its
+/// `float_roundtrip` feature: by default it may parse a float one ULP off, and the resumed run
+/// then drifts from the uninterrupted one.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint<S = AnySelector, C = AnyCredit, D = AnyDetector> {
     pub agent: Agent<S, C, D>,
