@@ -1,0 +1,543 @@
+//! The obstacle and gap avoidance mechanism of Sect. 4.3, shared by every behaviour.
+//!
+//! **Obstacles** — a potential field on the nearest IR reading (`d_obs`, `θ_obs`):
+//!
+//! ```text
+//! v_multi = 1 − exp(−K_rise · d_obs / R_avoid)
+//! ω_multi = K_ω (π/2 − θ_obs)   if π > θ_obs > 0
+//!           K_ω (−π/2 − θ_obs)  otherwise
+//! ```
+//!
+//! *Sign convention.* Our bearings are in (−π, π], positive to the left, and a positive ω turns
+//! left (counter-clockwise), so the paper's law taken literally would steer *into* an obstacle
+//! ahead-left. The paper's θ_obs is evidently measured the other way round; read in our convention
+//! the law is its mirror image:
+//!
+//! ```text
+//! ω_multi = K_ω (θ_obs − π/2)   if π > θ_obs > 0   (obstacle on the left: turn right)
+//!           K_ω (θ_obs + π/2)   otherwise          (obstacle on the right or dead ahead: turn left)
+//! ```
+//!
+//! which turns the robot until the obstacle is abeam, on the side where it already is, so the robot
+//! slides along and around it — the paper's "avoid and go around".
+//!
+//! *How we apply it* (the paper leaves this open):
+//! - the law acts only on an obstacle within `R_avoid` of the body's edge and in the front half
+//!   (|θ_obs| < π/2): an obstacle behind a robot driving forwards is not in its way, and in the
+//!   front half the law always turns away from the obstacle;
+//! - `v = v_desired · v_multi` (a true multiplier), and `ω = ω_desired + ω_multi` (ω_multi is a
+//!   turn rate in rad/s, since a multiplier of a desired ω of zero could never turn a robot that
+//!   drives straight at a wall). With K_ω = 10 the correction saturates the 0.66 rad/s limit
+//!   except within a few degrees of abeam, where the desired ω takes over again;
+//! - beyond `R_avoid` nothing is changed, so `v_multi` jumps from 1 − e^{−K_rise} (0.63 with
+//!   Table 1) to 1 there: the law as written has no smooth hand-over;
+//! - rays that hit the robot's own docked partners, or a neighbour it is deliberately docking
+//!   with, are not obstacles (see [`Exemptions`]).
+//!
+//! **Gaps** — "If a gap is detected, the robot will rotate in a random direction until it orients
+//! away from the gap, and continue to move" ([`GapEscape`]). A robot inside a bridge does not avoid
+//! gaps: the behaviour says so through [`Exemptions::ignore_gaps`].
+
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+use crate::controller::{Neighbour, ObstacleReading, RobotId, Sensors};
+use rand::{Rng, RngExt};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// A velocity command for a differential-drive robot.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Twist {
+    /// Linear velocity along the heading, m/s (negative reverses).
+    pub linear_mps: f64,
+    /// Angular velocity, rad/s, positive counter-clockwise (to the left).
+    pub angular_radps: f64,
+}
+
+impl Twist {
+    pub const STOP: Twist = Twist {
+        linear_mps: 0.0,
+        angular_radps: 0.0,
+    };
+
+    pub fn new(linear_mps: f64, angular_radps: f64) -> Self {
+        Self {
+            linear_mps,
+            angular_radps,
+        }
+    }
+}
+
+/// The robot's speed limits (Fig. 4: 0.5 m/s, 0.66 rad/s). The simulation clamps too; behaviours
+/// clamp first so that what they command is what the robot does.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SpeedLimits {
+    /// Maximum |linear velocity|, m/s.
+    pub linear_mps: f64,
+    /// Maximum |angular velocity|, rad/s.
+    pub angular_radps: f64,
+}
+
+impl Default for SpeedLimits {
+    fn default() -> Self {
+        Self {
+            linear_mps: 0.5,
+            angular_radps: 0.66,
+        }
+    }
+}
+
+impl SpeedLimits {
+    /// The command with each component clamped to its limit (NaN becomes 0).
+    pub fn clamp(&self, twist: Twist) -> Twist {
+        let clamp = |x: f64, max: f64| if x.is_nan() { 0.0 } else { x.clamp(-max, max) };
+        Twist::new(
+            clamp(twist.linear_mps, self.linear_mps),
+            clamp(twist.angular_radps, self.angular_radps),
+        )
+    }
+}
+
+/// The avoidance parameters: Table 1 (K_rise, K_ω, R_avoid) plus the two the paper leaves open.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct AvoidanceParams {
+    /// K_rise, dimensionless (Table 1: 1.0).
+    pub k_rise: f64,
+    /// K_ω, rad/s per radian of bearing error (Table 1: 10.0).
+    pub k_omega: f64,
+    /// R_avoid, metres from the body's edge (Table 1: 0.46 m); also the distance within which the
+    /// law acts.
+    pub r_avoid_m: f64,
+    /// Turn rate of the gap escape, rad/s (default 0.66, the robot's limit).
+    pub gap_turn_radps: f64,
+    /// How far a robot keeps turning after its gap probes clear, radians (default 0.5), so that
+    /// it faces away from the edge rather than along it.
+    pub gap_clearance_rad: f64,
+    /// Body radius, metres (Fig. 4: 0.3 m): used to tell which IR rays hit an exempt neighbour.
+    pub body_radius_m: f64,
+}
+
+impl Default for AvoidanceParams {
+    fn default() -> Self {
+        Self {
+            k_rise: 1.0,
+            k_omega: 10.0,
+            r_avoid_m: 0.46,
+            gap_turn_radps: 0.66,
+            gap_clearance_rad: 0.5,
+            body_radius_m: 0.3,
+        }
+    }
+}
+
+impl AvoidanceParams {
+    /// `v_multi = 1 − exp(−K_rise d_obs / R_avoid)` (Sect. 4.3), in [0, 1) for d_obs ≥ 0.
+    pub fn v_multi(&self, d_obs_m: f64) -> f64 {
+        1.0 - (-self.k_rise * d_obs_m.max(0.0) / self.r_avoid_m).exp()
+    }
+
+    /// `ω_multi`, rad/s, in our bearing convention (see the module docs):
+    /// `K_ω (θ_obs − π/2)` if π > θ_obs > 0, else `K_ω (θ_obs + π/2)`.
+    pub fn omega_multi(&self, theta_obs: f64) -> f64 {
+        if theta_obs > 0.0 && theta_obs < PI {
+            self.k_omega * (theta_obs - FRAC_PI_2)
+        } else {
+            self.k_omega * (theta_obs + FRAC_PI_2)
+        }
+    }
+
+    /// Applies the obstacle law to a desired command, if `obstacle` is within R_avoid and ahead.
+    pub fn avoid(&self, obstacle: Option<ObstacleReading>, desired: Twist) -> Twist {
+        match obstacle {
+            Some(o) if self.is_in_the_way(o) => Twist::new(
+                desired.linear_mps * self.v_multi(o.distance_m),
+                desired.angular_radps + self.omega_multi(o.bearing),
+            ),
+            _ => desired,
+        }
+    }
+
+    /// Whether the law acts on this reading: within R_avoid of the body's edge and in the front
+    /// half (|θ_obs| < π/2).
+    pub fn is_in_the_way(&self, obstacle: ObstacleReading) -> bool {
+        obstacle.distance_m <= self.r_avoid_m && obstacle.bearing.abs() < FRAC_PI_2
+    }
+}
+
+/// Neighbours and readings the avoidance must not react to.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Exemptions {
+    /// A neighbour the robot is deliberately approaching to dock with.
+    pub docking_target: Option<RobotId>,
+    /// The robot is part of a bridge: gap readings are expected and must not turn it.
+    pub ignore_gaps: bool,
+}
+
+/// The nearest IR reading that does not come from an exempt neighbour: a docked partner (always
+/// exempt: it touches the body) or the docking target. Without exempt neighbours in sight this is
+/// `sensors.nearest_obstacle` itself, at no cost.
+pub fn nearest_obstacle(
+    sensors: &Sensors,
+    body_radius_m: f64,
+    docking_target: Option<RobotId>,
+) -> Option<ObstacleReading> {
+    nearest_obstacle_excluding(sensors, body_radius_m, |n| {
+        n.docked || Some(n.id) == docking_target
+    })
+}
+
+/// The nearest IR reading whose ray does not end on a neighbour for which `exempt` holds. Without
+/// such a neighbour in sight this is `sensors.nearest_obstacle` itself, at no cost.
+pub fn nearest_obstacle_excluding(
+    sensors: &Sensors,
+    body_radius_m: f64,
+    exempt: impl Fn(&Neighbour) -> bool,
+) -> Option<ObstacleReading> {
+    if !sensors.neighbours.iter().any(&exempt) {
+        return sensors.nearest_obstacle;
+    }
+    obstacle_readings(sensors, body_radius_m, exempt)
+        .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
+}
+
+/// The IR readings whose rays do not end on a neighbour for which `exempt` holds: a ray belongs
+/// to a neighbour if its hit point lies on that neighbour's body (radius `body_radius_m`, like
+/// this robot's). With `|_| true` only static obstacles and barriers remain.
+pub fn obstacle_readings<'a>(
+    sensors: &'a Sensors,
+    body_radius_m: f64,
+    exempt: impl Fn(&Neighbour) -> bool + 'a,
+) -> impl Iterator<Item = ObstacleReading> + 'a {
+    let tolerance_m = 0.05 * body_radius_m.max(0.1);
+    sensors.ir.iter().filter_map(move |ray| {
+        let distance_m = ray.distance_m?;
+        let direction = sensors.pose.heading + ray.bearing;
+        let hit = Vector2::new(direction.cos(), direction.sin()) * (body_radius_m + distance_m);
+        let on_exempt = sensors
+            .neighbours
+            .iter()
+            .any(|n| exempt(n) && (hit - n.offset).norm() <= body_radius_m + tolerance_m);
+        (!on_exempt).then_some(ObstacleReading {
+            distance_m,
+            bearing: ray.bearing,
+        })
+    })
+}
+
+/// The gap rule of Sect. 4.3: on a gap ("cliff") reading, rotate in place in a random direction
+/// until the probes are clear and the robot has turned `gap_clearance_rad` further, then let the
+/// behaviour drive on. The direction is drawn at random once per escape (so the robot does not
+/// dither) when the gap is dead ahead (the centre probe, or both side probes); when only one side
+/// probe sees it, the robot turns away from that side, the only way that clears it quickly.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GapEscape {
+    state: Option<Escape>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Escape {
+    /// +1 turns left, −1 right.
+    direction: f64,
+    /// Heading when the probes cleared, radians; `None` while they still see the gap.
+    cleared_at_heading: Option<f64>,
+}
+
+impl GapEscape {
+    /// Whether an escape is under way.
+    pub fn is_active(&self) -> bool {
+        self.state.is_some()
+    }
+
+    /// Forgets any escape in progress (a behaviour's `begin`).
+    pub fn reset(&mut self) {
+        self.state = None;
+    }
+
+    /// The turn-in-place command while escaping, or `None` when the behaviour may drive.
+    pub fn update(
+        &mut self,
+        params: &AvoidanceParams,
+        sensors: &Sensors,
+        rng: &mut dyn Rng,
+    ) -> Option<Twist> {
+        let heading = sensors.pose.heading;
+        if sensors.cliff.any() {
+            let direction = match self.state {
+                Some(escape) => escape.direction,
+                None if sensors.cliff.left && !sensors.cliff.right => -1.0,
+                None if sensors.cliff.right && !sensors.cliff.left => 1.0,
+                None => {
+                    if rng.random_bool(0.5) {
+                        1.0
+                    } else {
+                        -1.0
+                    }
+                }
+            };
+            self.state = Some(Escape {
+                direction,
+                cleared_at_heading: None,
+            });
+            return Some(Twist::new(0.0, direction * params.gap_turn_radps));
+        }
+        let escape = self.state.as_mut()?;
+        let cleared_at = *escape.cleared_at_heading.get_or_insert(heading);
+        if wrap_angle(heading - cleared_at).abs() >= params.gap_clearance_rad {
+            self.state = None;
+            return None;
+        }
+        Some(Twist::new(0.0, escape.direction * params.gap_turn_radps))
+    }
+}
+
+/// What the avoidance did to a command in one tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Reaction {
+    /// Nothing in the way: the command passed unchanged.
+    Clear,
+    /// The obstacle law acted on this reading.
+    Obstacle(ObstacleReading),
+    /// The robot is turning away from a gap.
+    Gap,
+}
+
+/// Obstacle and gap avoidance together, the one call a behaviour (or a wander controller) makes
+/// each tick: the gap escape takes precedence over the obstacle law.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Avoidance {
+    pub params: AvoidanceParams,
+    gap: GapEscape,
+}
+
+impl Avoidance {
+    pub fn new(params: AvoidanceParams) -> Self {
+        Self {
+            params,
+            gap: GapEscape::default(),
+        }
+    }
+
+    /// Forgets any gap escape in progress.
+    pub fn reset(&mut self) {
+        self.gap.reset();
+    }
+
+    /// The desired command made safe, and what was done to it.
+    pub fn steer(
+        &mut self,
+        sensors: &Sensors,
+        desired: Twist,
+        exemptions: Exemptions,
+        rng: &mut dyn Rng,
+    ) -> (Twist, Reaction) {
+        if exemptions.ignore_gaps {
+            self.gap.reset();
+        } else if let Some(turn) = self.gap.update(&self.params, sensors, rng) {
+            return (turn, Reaction::Gap);
+        }
+        match nearest_obstacle(
+            sensors,
+            self.params.body_radius_m,
+            exemptions.docking_target,
+        ) {
+            Some(o) if self.params.is_in_the_way(o) => {
+                (self.params.avoid(Some(o), desired), Reaction::Obstacle(o))
+            }
+            _ => (desired, Reaction::Clear),
+        }
+    }
+}
+
+/// An angle wrapped to (−π, π].
+pub fn wrap_angle(angle: f64) -> f64 {
+    let wrapped = angle.rem_euclid(2.0 * PI);
+    if wrapped > PI {
+        wrapped - 2.0 * PI
+    } else {
+        wrapped
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::{CliffReading, IrRay, Pose};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn reading(distance_m: f64, bearing: f64) -> ObstacleReading {
+        ObstacleReading {
+            distance_m,
+            bearing,
+        }
+    }
+
+    fn neighbour(id: u32, offset: Vector2<f64>, docked: bool) -> Neighbour {
+        Neighbour {
+            id: RobotId(id),
+            offset,
+            distance_m: offset.norm(),
+            bearing: offset.y.atan2(offset.x),
+            heading: 0.0,
+            docked,
+        }
+    }
+
+    #[test]
+    fn v_multi_follows_the_exponential_rise() {
+        let p = AvoidanceParams::default();
+        assert_eq!(p.v_multi(0.0), 0.0);
+        assert!((p.v_multi(0.46) - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
+        assert!(p.v_multi(0.1) < p.v_multi(0.3));
+    }
+
+    #[test]
+    fn omega_multi_turns_away_from_an_obstacle_ahead() {
+        let p = AvoidanceParams::default();
+        assert!(p.omega_multi(0.3) < 0.0, "obstacle ahead-left: turn right");
+        assert!(p.omega_multi(-0.3) > 0.0, "obstacle ahead-right: turn left");
+        assert!(
+            p.omega_multi(FRAC_PI_2).abs() < 1e-12,
+            "obstacle abeam: go straight"
+        );
+        assert!((p.omega_multi(0.3) - 10.0 * (0.3 - FRAC_PI_2)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn avoidance_slows_and_turns_only_within_r_avoid_and_ahead() {
+        let p = AvoidanceParams::default();
+        let desired = Twist::new(0.5, 0.0);
+        assert_eq!(
+            p.avoid(Some(reading(0.5, 0.2)), desired),
+            desired,
+            "beyond R_avoid"
+        );
+        assert_eq!(p.avoid(Some(reading(0.2, 2.5)), desired), desired, "behind");
+        let out = p.avoid(Some(reading(0.2, 0.2)), desired);
+        assert!(out.linear_mps < 0.5 && out.linear_mps > 0.0);
+        assert!(out.angular_radps < 0.0);
+    }
+
+    #[test]
+    fn speed_limits_clamp_each_component() {
+        let limits = SpeedLimits::default();
+        assert_eq!(limits.clamp(Twist::new(2.0, -3.0)), Twist::new(0.5, -0.66));
+        assert_eq!(
+            limits.clamp(Twist::new(f64::NAN, 0.1)),
+            Twist::new(0.0, 0.1)
+        );
+    }
+
+    #[test]
+    fn docked_partner_and_docking_target_are_not_obstacles() {
+        // Robot at the origin facing +x; a docked partner touching it on the left, a docking target
+        // just ahead, and a wall on the right at 0.4 m.
+        let ray = |bearing: f64, d: f64| IrRay {
+            bearing,
+            distance_m: Some(d),
+        };
+        let sensors = Sensors {
+            ir: vec![ray(FRAC_PI_2, 0.0), ray(0.0, 0.05), ray(-FRAC_PI_2, 0.4)],
+            nearest_obstacle: Some(reading(0.0, FRAC_PI_2)),
+            neighbours: vec![
+                neighbour(1, Vector2::new(0.0, 0.6), true),
+                neighbour(2, Vector2::new(0.65, 0.0), false),
+            ],
+            ..Sensors::default()
+        };
+        assert_eq!(
+            nearest_obstacle(&sensors, 0.3, None),
+            Some(reading(0.05, 0.0))
+        );
+        assert_eq!(
+            nearest_obstacle(&sensors, 0.3, Some(RobotId(2))),
+            Some(reading(0.4, -FRAC_PI_2))
+        );
+    }
+
+    #[test]
+    fn gap_escape_turns_until_clear_then_a_little_further() {
+        let params = AvoidanceParams::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut escape = GapEscape::default();
+        let mut sensors = Sensors {
+            cliff: CliffReading {
+                left: false,
+                centre: true,
+                right: false,
+            },
+            ..Sensors::default()
+        };
+        let first = escape
+            .update(&params, &sensors, &mut rng)
+            .expect("turns on a gap");
+        assert_eq!(first.linear_mps, 0.0);
+        let direction = first.angular_radps.signum();
+        // Probes clear at heading 1.0: it keeps turning the same way for another 0.5 rad.
+        sensors.cliff = CliffReading::default();
+        sensors.pose = Pose::new(0.0, 0.0, 1.0);
+        assert_eq!(
+            escape
+                .update(&params, &sensors, &mut rng)
+                .map(|t| t.angular_radps.signum()),
+            Some(direction)
+        );
+        sensors.pose.heading = 1.3;
+        assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        sensors.pose.heading = 1.6;
+        assert_eq!(escape.update(&params, &sensors, &mut rng), None);
+        assert!(!escape.is_active());
+    }
+
+    #[test]
+    fn gap_on_one_side_turns_the_other_way() {
+        let params = AvoidanceParams::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let sensors = Sensors {
+            cliff: CliffReading {
+                left: true,
+                centre: false,
+                right: false,
+            },
+            ..Sensors::default()
+        };
+        let turn = GapEscape::default()
+            .update(&params, &sensors, &mut rng)
+            .unwrap();
+        assert!(turn.angular_radps < 0.0);
+    }
+
+    #[test]
+    fn a_robot_in_a_bridge_ignores_gaps() {
+        let mut avoidance = Avoidance::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let sensors = Sensors {
+            cliff: CliffReading {
+                left: true,
+                centre: true,
+                right: true,
+            },
+            ..Sensors::default()
+        };
+        let desired = Twist::new(0.4, 0.0);
+        let bridge = Exemptions {
+            ignore_gaps: true,
+            ..Exemptions::default()
+        };
+        assert_eq!(
+            avoidance.steer(&sensors, desired, bridge, &mut rng),
+            (desired, Reaction::Clear)
+        );
+        let (free, reaction) = avoidance.steer(&sensors, desired, Exemptions::default(), &mut rng);
+        assert_eq!((free.linear_mps, reaction), (0.0, Reaction::Gap));
+    }
+
+    #[test]
+    fn wrap_angle_maps_into_minus_pi_pi() {
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-0.5) + 0.5).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,270 @@
+//! Bridging (Sect. 4.3, Fig. 3b): "the swarm … connect[s] and form[s] a bridge structure … to
+//! cross gaps and small obstacles, as a connection is formed between robots to keep them from
+//! falling when they lose contact with the surface."
+//!
+//! - **Forming** ([`super::formation`]): the lowest id in sight leads; the others dock in single
+//!   file behind it, each facing the leader's heading.
+//! - **Crossing**: once every robot in sight is in the chain (or `assembly_timeout_s` after
+//!   `begin`, or as soon as a member feels the chain moving) the chain drives straight ahead. Its
+//!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
+//!   barriers and static obstacles ([`super::shuttle`]; robots ahead are not barriers: a freed
+//!   leader drives on in front of the chain).
+//! - **Undocking on the far surface**: a member notes where it regained full support after losing
+//!   some (it has crossed a gap, and the far edge is behind it). It releases a partner once that
+//!   partner's centre has passed the same line, so the chain peels off from the front, link by
+//!   link, and never lets go of a robot still over the gap. A member with no links left after
+//!   crossing is free: it drives on, with the full avoidance, for the rest of the interval.
+//!
+//! A gap is a cliff reading with no IR obstacle ahead, a barrier an IR obstacle. A leader nobody
+//! joins by the time-out drives on alone as a free robot (a lone robot cannot bridge).
+
+use nalgebra::{Point2, Vector2};
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+
+use super::formation::{DockingParams, Formation, Role, Shape, join_command, misfit_partner};
+use super::shuttle::{Leg, Shuttle, ShuttleParams};
+use super::steering::{Cruise, Driver};
+use super::{BehaviourIo, BehaviourParams};
+use crate::avoidance::Exemptions;
+use crate::controller::{GripperCommand, Sensors};
+use hh_core::Heuristic;
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct BridgingParams {
+    /// Speed of the chain, m/s (default 0.3).
+    pub speed_mps: f64,
+    pub shuttle: ShuttleParams,
+    /// Shortest and longest time a free robot holds a heading after crossing, seconds
+    /// (default 5–15 s).
+    pub free_heading_interval_s: (f64, f64),
+}
+
+impl Default for BridgingParams {
+    fn default() -> Self {
+        Self {
+            speed_mps: 0.3,
+            shuttle: ShuttleParams::default(),
+            free_heading_interval_s: (5.0, 15.0),
+        }
+    }
+}
+
+/// Support at or above this counts as full (the footprint is wholly over a surface).
+const FULL_SUPPORT: f64 = 0.999;
+
+/// Where a member stands with respect to a gap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Crossing {
+    /// Full support since the chain set off.
+    Before,
+    /// Part of the footprint has been over a gap.
+    OverGap,
+    /// Full support regained at `line` while travelling `direction` (unit, facade frame): a
+    /// robot whose centre is past that line along `direction` is across.
+    Across {
+        line: Point2<f64>,
+        direction: Vector2<f64>,
+    },
+}
+
+impl Crossing {
+    fn update(&mut self, sensors: &Sensors) {
+        let full = sensors.support >= FULL_SUPPORT;
+        *self = match *self {
+            Self::Before | Self::Across { .. } if !full => Self::OverGap,
+            Self::OverGap if full => {
+                let direction = sensors.pose.forward() * sensors.speed_mps.signum();
+                Self::Across {
+                    line: sensors.pose.position,
+                    direction,
+                }
+            }
+            unchanged => unchanged,
+        };
+    }
+
+    /// Whether a robot at `offset` from this one is across the gap this one crossed.
+    fn is_across(&self, sensors: &Sensors, offset: Vector2<f64>) -> bool {
+        match *self {
+            Self::Across { line, direction } => {
+                (sensors.pose.position + offset - line).dot(&direction) >= 0.0
+            }
+            _ => false,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    Forming,
+    Moving,
+    /// Crossed and let go (or never joined): a free robot until the next `begin`.
+    Free,
+}
+
+/// The bridging behaviour; see the module docs.
+#[derive(Clone, Debug)]
+pub struct Bridging {
+    params: BridgingParams,
+    docking: DockingParams,
+    body_radius_m: f64,
+    driver: Driver,
+    formation: Formation,
+    shuttle: Shuttle,
+    crossing: Crossing,
+    cruise: Cruise,
+    phase: Phase,
+    begun_s: f64,
+}
+
+impl Bridging {
+    pub fn new(params: &BehaviourParams) -> Self {
+        Self {
+            params: params.bridging,
+            docking: params.docking,
+            body_radius_m: params.avoidance.body_radius_m,
+            driver: params.driver(),
+            formation: Formation::default(),
+            shuttle: Shuttle::default(),
+            crossing: Crossing::Before,
+            cruise: Cruise::default(),
+            phase: Phase::Forming,
+            begun_s: 0.0,
+        }
+    }
+
+    fn set_free(&mut self, sensors: &Sensors, rng: &mut dyn Rng) {
+        self.phase = Phase::Free;
+        self.cruise
+            .renew(sensors.time_s, self.params.free_heading_interval_s, rng);
+        self.cruise.heading = sensors.pose.heading;
+    }
+
+    /// A free robot drives on, with the full avoidance.
+    fn drive_on(&mut self, io: &mut BehaviourIo<'_>, rng: &mut dyn Rng) {
+        let sensors = io.sensors;
+        let steering = self.driver.steering;
+        let interval = self.params.free_heading_interval_s;
+        let desired = self
+            .cruise
+            .desired(&steering, &sensors.pose, sensors.time_s, interval, rng);
+        let reaction = self.driver.drive_free(io, desired, rng);
+        self.cruise.follow_gap_escape(reaction, &sensors.pose);
+    }
+
+    /// A chain member on the move: drive the chain, track the crossing, release partners that
+    /// are across.
+    fn cross(&mut self, io: &mut BehaviourIo<'_>) {
+        let sensors = io.sensors;
+        self.crossing.update(sensors);
+        let released = sensors
+            .neighbours
+            .iter()
+            .find(|n| n.docked && self.crossing.is_across(sensors, n.offset))
+            .map(|n| n.id);
+        let leg = Leg {
+            axis_heading: sensors.pose.heading,
+            speed_mps: self.params.speed_mps,
+            gaps_block: false,
+        };
+        let twist =
+            self.shuttle
+                .member_command(&self.params.shuttle, sensors, self.body_radius_m, leg);
+        self.driver.command(
+            io,
+            twist,
+            released.map_or(GripperCommand::Hold, GripperCommand::Undock),
+        );
+    }
+}
+
+impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
+    fn name(&self) -> &str {
+        "bridging"
+    }
+
+    fn begin(&mut self, io: &mut BehaviourIo<'a>, _rng: &mut dyn Rng) {
+        self.driver.reset();
+        self.shuttle = Shuttle::default();
+        self.crossing = Crossing::Before;
+        self.phase = Phase::Forming;
+        self.begun_s = io.sensors.time_s;
+    }
+
+    fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
+        let sensors = io.sensors;
+        let docked = !sensors.docked_to.is_empty();
+        if self.phase == Phase::Moving
+            && !docked
+            && matches!(self.crossing, Crossing::Across { .. })
+        {
+            self.set_free(sensors, rng);
+        }
+        if self.phase == Phase::Free {
+            return self.drive_on(io, rng);
+        }
+        let r = self.body_radius_m;
+        let behind_anchor = |heading: f64| Shape {
+            axis: -Vector2::new(heading.cos(), heading.sin()),
+            two_sided: false,
+        };
+        let survey = self
+            .formation
+            .survey(io.id, sensors, &self.docking, r, behind_anchor);
+        let timed_out = sensors.time_s - self.begun_s >= self.docking.assembly_timeout_s;
+        if docked && (survey.complete || timed_out || sensors.speed_mps.abs() > 0.05) {
+            self.phase = Phase::Moving;
+        }
+        let steering = self.driver.steering;
+        match survey.role {
+            _ if docked && self.phase == Phase::Moving => self.cross(io),
+            Role::Anchor | Role::Member if docked => {
+                let gripper = misfit_partner(&self.formation, sensors)
+                    .map_or(GripperCommand::Hold, GripperCommand::Undock);
+                self.driver.command(io, Default::default(), gripper);
+            }
+            Role::Anchor if timed_out || sensors.neighbours.is_empty() => {
+                self.set_free(sensors, rng);
+                self.drive_on(io, rng);
+            }
+            Role::Anchor => {
+                self.driver.drive(
+                    io,
+                    Default::default(),
+                    GripperCommand::Hold,
+                    Exemptions::default(),
+                    rng,
+                );
+            }
+            Role::Join { end, .. } => {
+                let (twist, gripper) = join_command(
+                    &self.docking,
+                    &steering,
+                    sensors,
+                    r,
+                    &survey.role,
+                    survey.anchor_heading,
+                );
+                let exemptions = Exemptions {
+                    docking_target: Some(end),
+                    ignore_gaps: false,
+                };
+                self.driver.drive(io, twist, gripper, exemptions, rng);
+            }
+            Role::Wait { .. } | Role::Member => {
+                let (twist, gripper) = join_command(
+                    &self.docking,
+                    &steering,
+                    sensors,
+                    r,
+                    &survey.role,
+                    survey.anchor_heading,
+                );
+                self.driver
+                    .drive(io, twist, gripper, Exemptions::default(), rng);
+            }
+        }
+    }
+}

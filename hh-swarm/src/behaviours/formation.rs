@@ -1,0 +1,438 @@
+//! Self-assembly without radio (sweeping's vertical line, bridging's chain): who anchors a
+//! structure, which slot a free robot takes, and when it grips — decided by every robot from
+//! its own neighbour sensing.
+//!
+//! - **Anchor**: the robot with the lowest id among itself and the neighbours it sees. It holds
+//!   still while the structure forms.
+//! - **Slots**: the structure grows from the anchor along an axis (both ways for the line, one
+//!   way for the chain), one body diameter plus `slot_gap_m` apart. A robot finds the occupied
+//!   slots by walking out from the anchor: the next slot is one spacing beyond the last occupant,
+//!   and a neighbour within `slot_tolerance_m` of it occupies it.
+//! - **Claims**: each free end slot is claimed by the free robot nearest to it (ties to the lower
+//!   id); every robot computes the same claims from what it sees, so two robots rarely race for
+//!   one slot. Unclaimed robots queue `queue_distance_m` from the nearest free slot.
+//! - **Gripping**: the claimant drives to its slot, entering along the axis from outside, turns to
+//!   the slot's heading, and docks to the end member once within the gripper's range.
+//!
+//! A docked robot is a member. Docking takes real time: that is the cost of choosing a docking
+//! behaviour.
+
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+use super::steering::Steering;
+use crate::avoidance::Twist;
+use crate::controller::{GripperCommand, RobotId, Sensors};
+
+/// How structures are formed (shared by sweeping and bridging).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DockingParams {
+    /// Edge-to-edge gap between neighbouring slots, metres (default 0.01 m).
+    pub slot_gap_m: f64,
+    /// A neighbour this close to a slot's centre occupies it, metres (default 0.25 m).
+    pub slot_tolerance_m: f64,
+    /// A robot grips when its edge is this close to the end member's, metres (default 0.04 m,
+    /// inside the gripper's 0.05 m range).
+    pub grip_range_m: f64,
+    /// Largest sideways offset from the axis at which a robot grips, metres (default 0.12 m).
+    pub grip_lateral_m: f64,
+    /// Heading error within which a robot grips, radians (default 0.1 rad).
+    pub grip_heading_rad: f64,
+    /// Distance from the nearest free slot at which an unclaimed robot waits, metres
+    /// (default 1.2 m).
+    pub queue_distance_m: f64,
+    /// The structure moves off this long after `begin` even if robots are still joining, seconds
+    /// (default 20 s, half a decision interval).
+    pub assembly_timeout_s: f64,
+}
+
+impl Default for DockingParams {
+    fn default() -> Self {
+        Self {
+            slot_gap_m: 0.01,
+            slot_tolerance_m: 0.25,
+            grip_range_m: 0.04,
+            grip_lateral_m: 0.12,
+            grip_heading_rad: 0.1,
+            queue_distance_m: 1.2,
+            assembly_timeout_s: 20.0,
+        }
+    }
+}
+
+/// The shape a structure grows in.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shape {
+    /// Unit vector (facade frame) from the anchor to slot +1.
+    pub axis: Vector2<f64>,
+    /// Whether slots −1, −2, … exist too (the line grows both ways, the chain only backwards).
+    pub two_sided: bool,
+}
+
+/// What this robot is in the forming structure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Role {
+    /// The lowest id in sight: holds still while others join.
+    Anchor,
+    /// Docked into the structure.
+    Member,
+    /// Claims slot `slot` next to member `end`; `slot_offset` is the slot's centre relative to
+    /// this robot and `outward` the axis direction pointing away from the structure there.
+    Join {
+        end: RobotId,
+        slot: i32,
+        slot_offset: Vector2<f64>,
+        end_offset: Vector2<f64>,
+        outward: Vector2<f64>,
+    },
+    /// Another robot claims the free slots; the nearest is at `slot_offset`.
+    Wait { slot_offset: Vector2<f64> },
+}
+
+/// One robot's reading of the structure around it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Survey {
+    pub role: Role,
+    /// The anchor's heading, radians.
+    pub anchor_heading: f64,
+    /// Whether every robot in sight occupies a slot (nobody left to wait for).
+    pub complete: bool,
+}
+
+/// A robot as the survey sees it: its id and its offset from the surveying robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Body {
+    id: RobotId,
+    offset: Vector2<f64>,
+}
+
+/// A free slot at one end of the structure.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct End {
+    slot: i32,
+    /// Slot centre relative to the surveying robot.
+    centre: Vector2<f64>,
+    outward: Vector2<f64>,
+    /// The member the slot's occupant will dock to.
+    member: Body,
+}
+
+impl End {
+    fn join(&self) -> Role {
+        Role::Join {
+            end: self.member.id,
+            slot: self.slot,
+            slot_offset: self.centre,
+            end_offset: self.member.offset,
+            outward: self.outward,
+        }
+    }
+}
+
+/// The survey, with buffers reused from tick to tick.
+#[derive(Clone, Debug, Default)]
+pub struct Formation {
+    occupants: Vec<RobotId>,
+}
+
+impl Formation {
+    /// Reads the structure from `sensors` as robot `id`, for a structure of `shape` (given the
+    /// anchor's heading) made of disks of `body_radius_m`.
+    pub fn survey(
+        &mut self,
+        id: RobotId,
+        sensors: &Sensors,
+        params: &DockingParams,
+        body_radius_m: f64,
+        shape_for_anchor_heading: impl Fn(f64) -> Shape,
+    ) -> Survey {
+        let me = Body {
+            id,
+            offset: Vector2::zeros(),
+        };
+        let lowest = sensors
+            .neighbours
+            .iter()
+            .filter(|n| n.id < id)
+            .min_by_key(|n| n.id);
+        let (anchor, anchor_heading) = match lowest {
+            Some(n) => (
+                Body {
+                    id: n.id,
+                    offset: n.offset,
+                },
+                n.heading,
+            ),
+            None => (me, sensors.pose.heading),
+        };
+        let shape = shape_for_anchor_heading(anchor_heading);
+        let spacing_m = 2.0 * body_radius_m + params.slot_gap_m;
+        let docked = !sensors.docked_to.is_empty();
+        let bodies = || {
+            sensors
+                .neighbours
+                .iter()
+                .map(|n| Body {
+                    id: n.id,
+                    offset: n.offset,
+                })
+                .chain([me])
+        };
+
+        self.occupants.clear();
+        self.occupants.push(anchor.id);
+        let mut ends: [Option<End>; 2] = [None, None];
+        // Set when this robot sits in a slot without having gripped the member before it yet.
+        let mut arrived = None;
+        let sides: &[i32] = if shape.two_sided { &[1, -1] } else { &[1] };
+        for (end, &side) in ends.iter_mut().zip(sides) {
+            let outward = shape.axis * f64::from(side);
+            let (mut slot, mut last) = (0, anchor);
+            loop {
+                let centre = last.offset + outward * spacing_m;
+                let free = End {
+                    slot: slot + side,
+                    centre,
+                    outward,
+                    member: last,
+                };
+                let occupant = bodies()
+                    .filter(|b| !self.occupants.contains(&b.id))
+                    .find(|b| (b.offset - centre).norm() <= params.slot_tolerance_m);
+                let Some(occupant) = occupant.filter(|_| self.occupants.len() < MAX_SLOTS) else {
+                    *end = Some(free);
+                    break;
+                };
+                if occupant.id == id && !docked {
+                    arrived = Some(free);
+                }
+                self.occupants.push(occupant.id);
+                (slot, last) = (slot + side, occupant);
+            }
+        }
+        let occupants = &self.occupants;
+        let is_free = |b: &Body| !occupants.contains(&b.id);
+        let complete = sensors.neighbours.iter().all(|n| occupants.contains(&n.id));
+
+        let role = if anchor.id == id {
+            Role::Anchor
+        } else if docked {
+            Role::Member
+        } else if let Some(slot) = arrived {
+            slot.join()
+        } else {
+            // Each free end goes to the free robot nearest to it (ties to the lower id), the end
+            // with the nearest candidate first; a robot claims at most one end.
+            let nearest_free = |end: &End, excluded: Option<RobotId>| {
+                bodies()
+                    .filter(|b| is_free(b) && Some(b.id) != excluded)
+                    .map(|b| ((b.offset - end.centre).norm(), b.id))
+                    .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            };
+            let distance = |end: &Option<End>| {
+                end.as_ref()
+                    .and_then(|e| nearest_free(e, None))
+                    .map_or(f64::INFINITY, |c| c.0)
+            };
+            if distance(&ends[1]) < distance(&ends[0]) {
+                ends.swap(0, 1);
+            }
+            let mut taken = None;
+            let mut role = None;
+            for end in ends.iter().flatten() {
+                match nearest_free(end, taken) {
+                    Some((_, claimant)) if claimant == id => {
+                        role = Some(end.join());
+                        break;
+                    }
+                    Some((_, claimant)) => taken = Some(claimant),
+                    None => {}
+                }
+            }
+            let nearest = ends
+                .iter()
+                .flatten()
+                .min_by(|a, b| a.centre.norm().total_cmp(&b.centre.norm()));
+            role.unwrap_or(Role::Wait {
+                slot_offset: nearest.map_or(anchor.offset, |e| e.centre),
+            })
+        };
+        Survey {
+            role,
+            anchor_heading,
+            complete,
+        }
+    }
+}
+
+/// Longest structure a survey follows, slots.
+const MAX_SLOTS: usize = 64;
+
+/// The command that takes a claimant into its slot and grips: drive to a lead-in point on the
+/// axis outside the slot (nearer the slot the better aligned the robot already is), enter along
+/// the axis, turn on the spot to `slot_heading`, then dock to the end member.
+pub fn join_command(
+    params: &DockingParams,
+    steering: &Steering,
+    sensors: &Sensors,
+    body_radius_m: f64,
+    role: &Role,
+    slot_heading: f64,
+) -> (Twist, GripperCommand) {
+    let pose = &sensors.pose;
+    match *role {
+        Role::Join {
+            end,
+            slot_offset,
+            end_offset,
+            outward,
+            ..
+        } => {
+            let from_slot = -slot_offset;
+            let along = from_slot.dot(&outward);
+            let lateral = (from_slot - outward * along).norm();
+            let edge_gap = end_offset.norm() - 2.0 * body_radius_m;
+            if edge_gap <= params.grip_range_m && lateral <= params.grip_lateral_m {
+                return match steering.turn_to(pose, slot_heading, params.grip_heading_rad) {
+                    Some(turn) => (turn, GripperCommand::Hold),
+                    None => (Twist::STOP, GripperCommand::Dock(end)),
+                };
+            }
+            let lead_in_m = (1.5 * lateral + 2.0 * (-along).max(0.0)).min(0.8);
+            (
+                steering.steer_towards(pose, slot_offset + outward * lead_in_m, 0.3),
+                GripperCommand::Hold,
+            )
+        }
+        Role::Wait { slot_offset } => {
+            let distance_m = slot_offset.norm();
+            let twist = if distance_m > params.queue_distance_m {
+                steering.steer_towards(
+                    pose,
+                    slot_offset * (1.0 - params.queue_distance_m / distance_m),
+                    0.5,
+                )
+            } else {
+                Twist::STOP
+            };
+            (twist, GripperCommand::Hold)
+        }
+        Role::Anchor | Role::Member => (Twist::STOP, GripperCommand::Hold),
+    }
+}
+
+/// The first docked partner that is not on the structure's slots (left over from an earlier
+/// behaviour, or docked askew), to be released.
+pub fn misfit_partner(formation: &Formation, sensors: &Sensors) -> Option<RobotId> {
+    sensors
+        .docked_to
+        .iter()
+        .copied()
+        .find(|p| !formation.occupants.contains(p))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::behaviours::test_support::neighbour;
+    use std::f64::consts::FRAC_PI_2;
+
+    const LINE: Shape = Shape {
+        axis: Vector2::new(0.0, 1.0),
+        two_sided: true,
+    };
+
+    fn survey_as(id: u32, sensors: &Sensors) -> Survey {
+        Formation::default().survey(RobotId(id), sensors, &DockingParams::default(), 0.3, |_| {
+            LINE
+        })
+    }
+
+    #[test]
+    fn lowest_id_in_sight_anchors() {
+        let sensors = Sensors {
+            neighbours: vec![neighbour(4, Vector2::new(2.0, 0.0), 0.0)],
+            ..Sensors::default()
+        };
+        assert_eq!(survey_as(1, &sensors).role, Role::Anchor);
+        assert!(!survey_as(1, &sensors).complete, "robot 4 has not joined");
+        assert!(matches!(
+            survey_as(7, &sensors).role,
+            Role::Join {
+                end: RobotId(4),
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn nearest_free_robot_claims_each_end_and_others_wait() {
+        // Anchor 0 seen from robot 5 at (1.5, 0.6) from it; robot 3 is nearer the slot above.
+        let anchor = neighbour(0, Vector2::new(-1.5, -0.6), 0.0);
+        let rival = neighbour(3, Vector2::new(-1.0, 0.3), 0.0);
+        let sensors = Sensors {
+            neighbours: vec![anchor, rival],
+            ..Sensors::default()
+        };
+        match survey_as(5, &sensors).role {
+            Role::Join { end, slot, .. } => {
+                assert_eq!((end, slot), (RobotId(0), -1), "takes the slot below")
+            }
+            other => panic!("expected a claim, got {other:?}"),
+        }
+        // With a third free robot nearer the lower slot too, robot 5 waits.
+        let lower = neighbour(6, Vector2::new(-1.2, -1.7), 0.0);
+        let sensors = Sensors {
+            neighbours: vec![anchor, rival, lower],
+            ..Sensors::default()
+        };
+        assert!(matches!(survey_as(5, &sensors).role, Role::Wait { .. }));
+    }
+
+    #[test]
+    fn slots_are_found_by_walking_out_from_the_anchor() {
+        let spacing = 0.61;
+        // Robot 2 sees anchor 0 below it and robot 1 above it; it is docked: member; complete.
+        let sensors = Sensors {
+            neighbours: vec![
+                neighbour(0, Vector2::new(0.0, -spacing), 0.0),
+                neighbour(1, Vector2::new(0.02, spacing), 0.0),
+            ],
+            docked_to: vec![RobotId(0)],
+            ..Sensors::default()
+        };
+        let mut formation = Formation::default();
+        let survey = formation.survey(RobotId(2), &sensors, &DockingParams::default(), 0.3, |_| {
+            LINE
+        });
+        assert_eq!(survey.role, Role::Member);
+        assert!(survey.complete);
+        assert_eq!(misfit_partner(&formation, &sensors), None);
+    }
+
+    #[test]
+    fn a_robot_at_its_slot_turns_to_the_slot_heading_then_grips() {
+        let steering = Steering {
+            limits: Default::default(),
+            heading_gain_per_s: 2.0,
+        };
+        let params = DockingParams::default();
+        // Robot 3 sits just above anchor 0, facing up.
+        let mut sensors = Sensors {
+            pose: crate::controller::Pose::new(0.0, 0.61, FRAC_PI_2),
+            neighbours: vec![neighbour(0, Vector2::new(0.0, -0.615), 0.0)],
+            ..Sensors::default()
+        };
+        let survey = survey_as(3, &sensors);
+        let (turn, grip) = join_command(&params, &steering, &sensors, 0.3, &survey.role, 0.0);
+        assert_eq!(grip, GripperCommand::Hold);
+        assert!(turn.angular_radps < 0.0 && turn.linear_mps == 0.0);
+        sensors.pose.heading = 0.05;
+        let (stop, grip) = join_command(&params, &steering, &sensors, 0.3, &survey.role, 0.0);
+        assert_eq!(
+            (stop, grip),
+            (Twist::STOP, GripperCommand::Dock(RobotId(0)))
+        );
+    }
+}

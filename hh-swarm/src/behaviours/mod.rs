@@ -1,0 +1,235 @@
+//! The heuristic repository of Sect. 4.3: sweeping, bridging, exploring, circling and flocking.
+//!
+//! Each behaviour is an [`hh_core::Heuristic`] over one robot's [`BehaviourIo`]: it reads only
+//! that robot's own [`Sensors`] (no radio, no global state) and writes one [`Motion`] per control
+//! tick. `begin` is called when the behaviour is chosen for a new interval and resets its phase;
+//! `apply` is called every tick. Every behaviour passes its command through the shared avoidance
+//! of [`crate::avoidance`] and the speed limits of Fig. 4.
+//!
+//! Docking takes real simulated time (a robot must drive to its slot, align and grip), so
+//! switching to a docking behaviour has a real cost; the free behaviours (exploring, circling,
+//! flocking) release every gripper link they find, which costs little.
+
+mod bridging;
+mod circling;
+mod exploring;
+mod flocking;
+mod formation;
+mod shuttle;
+mod steering;
+mod sweeping;
+#[cfg(test)]
+mod test_support;
+
+pub use bridging::{Bridging, BridgingParams};
+pub use circling::{Circling, CirclingParams};
+pub use exploring::{Exploring, ExploringParams};
+pub use flocking::{Flocking, FlockingParams};
+pub use formation::DockingParams;
+pub use shuttle::ShuttleParams;
+pub use steering::{Cruise, Driver, Steering};
+pub use sweeping::{Sweeping, SweepingParams};
+
+use serde::{Deserialize, Serialize};
+
+use crate::avoidance::{AvoidanceParams, SpeedLimits};
+use crate::controller::{GripperCommand, RobotId, Sensors};
+use hh_core::Heuristic;
+
+/// What a behaviour commands in one tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Motion {
+    /// Linear velocity, m/s, within the robot's limit.
+    pub linear_mps: f64,
+    /// Angular velocity, rad/s (positive to the left), within the robot's limit.
+    pub angular_radps: f64,
+    pub gripper: GripperCommand,
+}
+
+/// The context a behaviour acts on: one robot's identity and sensors, and its motion command.
+#[derive(Debug)]
+pub struct BehaviourIo<'a> {
+    /// The robot's own id (its radio address), which the docking rules use to break ties.
+    pub id: RobotId,
+    pub sensors: &'a Sensors,
+    pub motion: &'a mut Motion,
+}
+
+/// A behaviour of the repository: a heuristic over [`BehaviourIo`] of any lifetime.
+pub trait Behaviour: for<'a> Heuristic<BehaviourIo<'a>> + Send + std::fmt::Debug {}
+
+impl<T: for<'a> Heuristic<BehaviourIo<'a>> + Send + std::fmt::Debug> Behaviour for T {}
+
+/// The five behaviours, in the repository's fixed order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BehaviourKind {
+    Sweeping,
+    Bridging,
+    Exploring,
+    Circling,
+    Flocking,
+}
+
+impl BehaviourKind {
+    /// All kinds, in repository order.
+    pub const ALL: [BehaviourKind; 5] = [
+        Self::Sweeping,
+        Self::Bridging,
+        Self::Exploring,
+        Self::Circling,
+        Self::Flocking,
+    ];
+
+    /// The stable name used in reports, traces and votes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Sweeping => "sweeping",
+            Self::Bridging => "bridging",
+            Self::Exploring => "exploring",
+            Self::Circling => "circling",
+            Self::Flocking => "flocking",
+        }
+    }
+
+    /// Position in the repository (and in [`BehaviourKind::ALL`]).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// A fresh behaviour of this kind.
+    pub fn build(self, params: &BehaviourParams) -> Box<dyn Behaviour> {
+        match self {
+            Self::Sweeping => Box::new(Sweeping::new(params)),
+            Self::Bridging => Box::new(Bridging::new(params)),
+            Self::Exploring => Box::new(Exploring::new(params)),
+            Self::Circling => Box::new(Circling::new(params)),
+            Self::Flocking => Box::new(Flocking::new(params)),
+        }
+    }
+}
+
+impl std::fmt::Display for BehaviourKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A behaviour name that is not one of the five.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown behaviour `{0}` (expected sweeping, bridging, exploring, circling or flocking)")]
+pub struct UnknownBehaviour(pub String);
+
+impl std::str::FromStr for BehaviourKind {
+    type Err = UnknownBehaviour;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| UnknownBehaviour(s.to_owned()))
+    }
+}
+
+/// The repository: one fresh behaviour of each kind, in [`BehaviourKind::ALL`] order.
+pub fn repository(params: &BehaviourParams) -> Vec<Box<dyn Behaviour>> {
+    BehaviourKind::ALL.iter().map(|k| k.build(params)).collect()
+}
+
+/// Every behaviour's parameters. `Default` is Table 1 where the paper gives a value (S_x, S_z,
+/// K_rise, K_ω, R_avoid) and Fig. 4 for the robot's limits; the rest are our choices, documented
+/// on each field.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct BehaviourParams {
+    /// Fig. 4: 0.5 m/s, 0.66 rad/s.
+    pub limits: SpeedLimits,
+    /// Sect. 4.3, Table 1.
+    pub avoidance: AvoidanceParams,
+    pub steering: SteeringParams,
+    pub docking: DockingParams,
+    pub sweeping: SweepingParams,
+    pub bridging: BridgingParams,
+    pub exploring: ExploringParams,
+    pub circling: CirclingParams,
+    pub flocking: FlockingParams,
+}
+
+/// The heading controller every behaviour steers with.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SteeringParams {
+    /// Turn rate per radian of heading error, 1/s (default 2.0: the 0.66 rad/s limit is reached
+    /// beyond 0.33 rad of error).
+    pub heading_gain_per_s: f64,
+}
+
+impl Default for SteeringParams {
+    fn default() -> Self {
+        Self {
+            heading_gain_per_s: 2.0,
+        }
+    }
+}
+
+impl BehaviourParams {
+    /// The shared last stage for a behaviour built from these parameters.
+    fn driver(&self) -> Driver {
+        Driver::new(
+            Steering {
+                limits: self.limits,
+                heading_gain_per_s: self.steering.heading_gain_per_s,
+            },
+            self.avoidance,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn repository_has_the_five_in_fixed_order_with_stable_names() {
+        let names: Vec<String> = repository(&BehaviourParams::default())
+            .iter()
+            .map(|b| b.name().to_owned())
+            .collect();
+        assert_eq!(
+            names,
+            ["sweeping", "bridging", "exploring", "circling", "flocking"]
+        );
+        for kind in BehaviourKind::ALL {
+            assert_eq!(kind.to_string().parse::<BehaviourKind>(), Ok(kind));
+            assert_eq!(BehaviourKind::ALL[kind.index()], kind);
+        }
+        assert!("mopping".parse::<BehaviourKind>().is_err());
+    }
+
+    #[test]
+    fn defaults_are_table_1() {
+        let p = BehaviourParams::default();
+        assert_eq!((p.flocking.s_x, p.flocking.s_z), (0.5, 0.5));
+        assert_eq!(
+            (
+                p.avoidance.k_rise,
+                p.avoidance.k_omega,
+                p.avoidance.r_avoid_m
+            ),
+            (1.0, 10.0, 0.46)
+        );
+        assert_eq!((p.limits.linear_mps, p.limits.angular_radps), (0.5, 0.66));
+    }
+
+    #[test]
+    fn params_round_trip_through_toml_and_accept_partial_tables() {
+        let p: BehaviourParams = toml::from_str("[flocking]\ns_x = 0.8\n").unwrap();
+        assert_eq!(p.flocking.s_x, 0.8);
+        assert_eq!(p.flocking.s_z, 0.5);
+        let text = toml::to_string(&BehaviourParams::default()).unwrap();
+        assert_eq!(
+            toml::from_str::<BehaviourParams>(&text).unwrap(),
+            BehaviourParams::default()
+        );
+    }
+}
