@@ -8,4 +8,8 @@ pub mod radio;
 pub mod robot;
 mod sensing;
 pub mod sim;
+pub mod vote;
 pub mod wander;
+pub mod swarm;
+pub mod avoidance;
+pub mod behaviours;
