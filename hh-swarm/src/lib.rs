@@ -8,6 +8,7 @@ pub mod radio;
 pub mod robot;
 mod sensing;
 pub mod sim;
+pub mod trace;
 pub mod vote;
 pub mod wander;
 pub mod swarm;

@@ -1,0 +1,159 @@
+//! Self-assembly: the gripper docks within range, holds structures together, and undocks.
+
+mod common;
+
+use common::{Scripted, flat_facade, sim, ticks};
+use hh_swarm::controller::{Pose, RobotId};
+
+fn pair_side_by_side(
+    dock: bool,
+    linear_mps: f64,
+    angular_radps: f64,
+) -> hh_swarm::sim::Simulation<Scripted> {
+    let starts = [Pose::new(3.0, 3.0, 0.0), Pose::new(3.0, 3.62, 0.0)];
+    let controllers = vec![
+        Scripted {
+            linear_mps,
+            angular_radps,
+            start_tick: 1,
+            ..Scripted::default()
+        },
+        Scripted {
+            linear_mps,
+            angular_radps,
+            start_tick: 1,
+            dock: if dock { vec![RobotId(0)] } else { vec![] },
+            ..Scripted::default()
+        },
+    ];
+    sim(flat_facade(8.0, 8.0, vec![]), &starts, controllers)
+}
+
+/// Robot 1's position in robot 0's frame.
+fn offset_in_frame_of_0(s: &hh_swarm::sim::Simulation<Scripted>) -> nalgebra::Vector2<f64> {
+    let a = s.robot(RobotId(0)).unwrap().pose;
+    let d = s.robot(RobotId(1)).unwrap().pose.position - a.position;
+    let (sin, cos) = a.heading.sin_cos();
+    nalgebra::Vector2::new(cos * d.x + sin * d.y, -sin * d.x + cos * d.y)
+}
+
+#[test]
+fn docked_pair_driven_the_same_way_stays_together() {
+    let mut s = pair_side_by_side(true, 0.3, 0.4);
+    let start = s.robot(RobotId(0)).unwrap().pose.position;
+    s.step();
+    assert_eq!(s.docked_to(RobotId(0)), &[RobotId(1)]);
+    for _ in 0..ticks(10.0) {
+        s.step();
+        let offset = offset_in_frame_of_0(&s);
+        assert!(
+            (offset - nalgebra::Vector2::new(0.0, 0.62)).norm() < 0.01,
+            "offset {offset}"
+        );
+    }
+    let moved = (s.robot(RobotId(0)).unwrap().pose.position - start).norm();
+    assert!(moved > 0.5, "the pair moved {moved} m");
+    let heading = s.robot(RobotId(0)).unwrap().pose.heading;
+    assert!(
+        heading.abs() > 0.5,
+        "the pair turned as one: heading {heading}"
+    );
+}
+
+#[test]
+fn undocked_pair_driven_the_same_way_does_not_turn_as_one() {
+    // The control case of the test above: without the link, each robot turns about its own
+    // centre, so the partner does not keep its place in the other's frame.
+    let mut s = pair_side_by_side(false, 0.3, 0.4);
+    s.run(ticks(10.0), &mut ());
+    let offset = offset_in_frame_of_0(&s);
+    assert!(
+        (offset - nalgebra::Vector2::new(0.0, 0.62)).norm() > 0.1,
+        "offset {offset}"
+    );
+}
+
+#[test]
+fn docking_fails_beyond_dock_range() {
+    let starts = [Pose::new(3.0, 3.0, 0.0), Pose::new(3.0, 3.7, 0.0)];
+    let controllers = vec![
+        Scripted::default(),
+        Scripted {
+            dock: vec![RobotId(0)],
+            ..Scripted::default()
+        },
+    ];
+    let mut s = sim(flat_facade(8.0, 8.0, vec![]), &starts, controllers);
+    s.step();
+    assert_eq!(
+        s.links().count(),
+        0,
+        "10 cm edge to edge is beyond the 5 cm range"
+    );
+}
+
+#[test]
+fn a_robot_holds_at_most_two_links() {
+    // Robot 0 in the middle of three touching neighbours: the third dock is refused.
+    let starts = [
+        Pose::new(3.0, 3.0, 0.0),
+        Pose::new(3.62, 3.0, 0.0),
+        Pose::new(2.38, 3.0, 0.0),
+        Pose::new(3.0, 3.62, 0.0),
+    ];
+    let controllers = (0..4)
+        .map(|k| Scripted {
+            dock: if k == 0 { vec![] } else { vec![RobotId(0)] },
+            ..Scripted::default()
+        })
+        .collect();
+    let mut s = sim(flat_facade(8.0, 8.0, vec![]), &starts, controllers);
+    s.step();
+    assert_eq!(s.docked_to(RobotId(0)), &[RobotId(1), RobotId(2)]);
+    assert!(s.docked_to(RobotId(3)).is_empty());
+}
+
+#[test]
+fn undock_all_releases_every_link() {
+    let starts = [
+        Pose::new(3.0, 3.0, 0.0),
+        Pose::new(3.62, 3.0, 0.0),
+        Pose::new(2.38, 3.0, 0.0),
+    ];
+    let controllers = vec![
+        Scripted {
+            undock_all_at: Some(5),
+            ..Scripted::default()
+        },
+        Scripted {
+            dock: vec![RobotId(0)],
+            ..Scripted::default()
+        },
+        Scripted {
+            dock: vec![RobotId(0)],
+            ..Scripted::default()
+        },
+    ];
+    let mut s = sim(flat_facade(8.0, 8.0, vec![]), &starts, controllers);
+    s.run(3, &mut ());
+    assert_eq!(
+        s.links().collect::<Vec<_>>(),
+        vec![(RobotId(0), RobotId(1)), (RobotId(0), RobotId(2))]
+    );
+    s.run(5, &mut ());
+    assert_eq!(s.links().count(), 0);
+    assert!(s.docked_to(RobotId(1)).is_empty());
+}
+
+#[test]
+fn sensors_report_docking_links() {
+    let mut s = pair_side_by_side(true, 0.0, 0.0);
+    s.run(2, &mut ());
+    let sensed = s.sensors(RobotId(0)).unwrap();
+    assert_eq!(sensed.docked_to, vec![RobotId(1)]);
+    assert!(sensed.neighbours[0].docked);
+    assert!(
+        sensed.nearest_obstacle.is_none(),
+        "a docked partner is masked from the IR ring"
+    );
+}

@@ -1,0 +1,80 @@
+//! Support and falls (Sect. 4–5): a lone robot falls into a gap; a docked chain crosses it.
+
+mod common;
+
+use common::{Scripted, gap_facade, sim, ticks};
+use hh_swarm::controller::{Pose, RobotId};
+
+#[test]
+fn lone_robot_falls_into_gap() {
+    let mut s = sim(
+        gap_facade(0.6, vec![]),
+        &[Pose::new(2.0, 1.0, 0.0)],
+        vec![Scripted::driving(0.5, 0.0)],
+    );
+    // 1.5 m to the gap's edge at 0.5 m/s: still there after 2.5 s, gone by 4 s.
+    s.run(ticks(2.5), &mut ());
+    assert!(s.is_alive(RobotId(0)));
+    s.run(ticks(1.5), &mut ());
+    assert!(!s.is_alive(RobotId(0)));
+    assert_eq!(s.lost_count(), 1);
+    assert_eq!(s.live_robots().count(), 0);
+}
+
+#[test]
+fn robot_stopping_with_half_its_body_over_the_edge_does_not_fall() {
+    // The centre stops 0.1 m short of the edge: support > 0.5.
+    let mut s = sim(
+        gap_facade(0.6, vec![]),
+        &[Pose::new(2.0, 1.0, 0.0)],
+        vec![Scripted::driving(0.5, 0.0)],
+    );
+    s.run(ticks(2.8), &mut ());
+    assert!(s.is_alive(RobotId(0)));
+    let support = s.robot(RobotId(0)).unwrap().support;
+    assert!(support < 1.0 && support > 0.5, "{support}");
+}
+
+/// Five robots in a line along +x, 0.62 m apart (2 cm edge to edge), each docking to the one
+/// ahead at tick 0, then all driving at 0.5 m/s from tick 1.
+fn chain_of_five(gap_m: f64) -> hh_swarm::sim::Simulation<Scripted> {
+    let starts: Vec<Pose> = (0..5)
+        .map(|k| Pose::new(2.88 - 0.62 * k as f64, 1.0, 0.0))
+        .collect();
+    let controllers = (0..5)
+        .map(|k| Scripted {
+            linear_mps: 0.5,
+            start_tick: 1,
+            dock: if k == 0 { vec![] } else { vec![RobotId(k - 1)] },
+            ..Scripted::default()
+        })
+        .collect();
+    sim(gap_facade(gap_m, vec![]), &starts, controllers)
+}
+
+#[test]
+fn docked_chain_of_five_crosses_gap_without_loss() {
+    let mut s = chain_of_five(0.6);
+    s.step();
+    assert_eq!(s.links().count(), 4, "the chain docked");
+    // The last robot starts at x = 0.4 and must pass 4.1 + 0.3 = 4.4: 4 m at 0.5 m/s.
+    s.run(ticks(9.0), &mut ());
+    assert_eq!(s.lost_count(), 0);
+    assert_eq!(s.live_robots().count(), 5);
+    for r in s.live_robots() {
+        assert!(r.pose.position.x > 4.4, "{r:?} is not on the far surface");
+        assert_eq!(r.support, 1.0);
+    }
+    assert_eq!(s.links().count(), 4, "the chain held together");
+}
+
+#[test]
+fn undocked_line_of_five_loses_robots_in_the_same_gap() {
+    let starts: Vec<Pose> = (0..5)
+        .map(|k| Pose::new(2.88 - 0.62 * k as f64, 1.0, 0.0))
+        .collect();
+    let controllers = (0..5).map(|_| Scripted::driving(0.5, 0.0)).collect();
+    let mut s = sim(gap_facade(0.6, vec![]), &starts, controllers);
+    s.run(ticks(9.0), &mut ());
+    assert_eq!(s.lost_count(), 5);
+}

@@ -1,0 +1,75 @@
+//! Contacts: robots are pushed back by obstacles, barriers and each other.
+
+mod common;
+
+use common::{Scripted, flat_facade, sim, ticks};
+use hh_swarm::controller::{Pose, RobotId};
+use hh_swarm::facade::Obstacle;
+
+#[test]
+fn robot_driving_into_an_obstacle_stops_at_it() {
+    let obstacle = Obstacle::Disk {
+        x: 5.0,
+        y: 3.0,
+        radius_m: 0.2,
+    };
+    let mut s = sim(
+        flat_facade(8.0, 6.0, vec![obstacle]),
+        &[Pose::new(3.0, 3.0, 0.0)],
+        vec![Scripted::driving(0.5, 0.0)],
+    );
+    s.run(ticks(8.0), &mut ());
+    let p = s.robot(RobotId(0)).unwrap().pose.position;
+    assert!(
+        p.x < 5.0 - 0.5 + 0.02,
+        "robot at {p} went into the obstacle"
+    );
+    assert!(p.x > 4.0, "robot at {p} did not reach the obstacle");
+}
+
+#[test]
+fn robot_driving_into_a_barrier_stays_on_the_facade() {
+    let mut s = sim(
+        flat_facade(8.0, 6.0, vec![]),
+        &[Pose::new(3.0, 3.0, 0.0)],
+        vec![Scripted::driving(0.5, 0.0)],
+    );
+    s.run(ticks(15.0), &mut ());
+    let p = s.robot(RobotId(0)).unwrap().pose.position;
+    assert!(p.x <= 8.0 - 0.3 + 0.02 && p.x > 7.5, "robot at {p}");
+}
+
+#[test]
+fn robots_driving_head_on_do_not_pass_through_each_other() {
+    let starts = [
+        Pose::new(2.0, 3.0, 0.0),
+        Pose::new(6.0, 3.0, std::f64::consts::PI),
+    ];
+    let controllers = vec![Scripted::driving(0.5, 0.0), Scripted::driving(0.5, 0.0)];
+    let mut s = sim(flat_facade(8.0, 6.0, vec![]), &starts, controllers);
+    for _ in 0..ticks(8.0) {
+        s.step();
+        let a = s.robot(RobotId(0)).unwrap().pose.position;
+        let b = s.robot(RobotId(1)).unwrap().pose.position;
+        assert!((a - b).norm() > 0.58, "robots overlap: {a} {b}");
+        assert!(a.x < b.x);
+    }
+}
+
+#[test]
+fn commands_are_clamped_to_the_robot_limits() {
+    let mut s = sim(
+        flat_facade(8.0, 6.0, vec![]),
+        &[Pose::new(1.0, 3.0, 0.0)],
+        vec![Scripted::driving(5.0, 0.0)],
+    );
+    s.run(ticks(2.0), &mut ());
+    let r = s.robot(RobotId(0)).unwrap();
+    assert!((r.speed_mps - 0.5).abs() < 1e-3, "speed {}", r.speed_mps);
+    assert!(
+        (r.pose.position.x - 2.0).abs() < 0.02,
+        "x {}",
+        r.pose.position.x
+    );
+    assert!((r.odometry_m - 0.5 * 0.032).abs() < 1e-4);
+}
