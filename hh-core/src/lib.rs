@@ -41,3 +41,7 @@ pub use scoring::{LearningParams, ScoreTable};
 pub use select::{
     AnySelector, EpsilonGreedy, Greedy, RouletteWheel, Selector, SimpleRandom, Softmax,
 };
+
+#[doc = include_str!("../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
