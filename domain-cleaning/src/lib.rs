@@ -2,10 +2,12 @@
 //! cleaning objective, and the statistics, plots and report of the paper's experiments.
 
 pub mod dirt;
+pub mod experiment;
 mod error;
 mod objective;
 mod params;
 pub mod plots;
+pub mod report;
 pub mod stats;
 
 pub use dirt::{CellKind, CleaningTally, DirtGrid};

@@ -1,0 +1,14 @@
+//! One facade-cleaning run (Sect. 5): the dirt layer as the simulation's loop function, the
+//! cleaning objective on every robot, and the run's summary (`summary.json`).
+
+mod error;
+mod loop_functions;
+mod run;
+mod scenario;
+mod swarm_objective;
+
+pub use error::RunError;
+pub use loop_functions::CleaningLoop;
+pub use run::{CleaningIteration, CleaningOutcome, CleaningSummary, run_cleaning};
+pub use scenario::Scenario;
+pub use swarm_objective::CleaningObjective;

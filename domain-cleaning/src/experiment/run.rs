@@ -1,0 +1,186 @@
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use hh_swarm::facade::{Facade, Placement, place_robots};
+use hh_swarm::sim::{Simulation, derive_seed};
+use hh_swarm::swarm::{HyperHeuristicRobot, IterationRecord, SwarmRun};
+use serde::{Deserialize, Serialize};
+
+use super::{CleaningLoop, CleaningObjective, RunError, Scenario};
+use crate::dirt::DirtGrid;
+
+/// The seed stream for the start placement (robots use 1..=N, the radio 0).
+const PLACEMENT_STREAM: u64 = u64::MAX - 1;
+/// Free space kept between robots placed at the start, edge to edge, metres.
+const START_CLEARANCE_M: f64 = 0.1;
+
+/// The simulation a cleaning run drives.
+pub type CleaningSim = Simulation<HyperHeuristicRobot<CleaningObjective>>;
+
+/// `summary.json`: what one run did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CleaningSummary {
+    pub layout: String,
+    pub robots: usize,
+    pub seed: u64,
+    /// The selector the robots ran (`random` without learning).
+    pub selector: String,
+    pub learning: bool,
+    pub iterations: u32,
+    /// Area cleaned in each iteration, unit areas (2.98 m²).
+    pub area_cleaned_per_iteration: Vec<f64>,
+    pub total_area_cleaned: f64,
+    /// Robots fallen into gaps.
+    pub robots_lost: usize,
+    /// Surfaces on which some robot cleaned, and how many the facade has.
+    pub surfaces_reached: usize,
+    pub surfaces: usize,
+    /// For each behaviour, in how many iterations it was the swarm's choice.
+    pub heuristic_usage: BTreeMap<String, u32>,
+    /// Mean share of live robots that committed the swarm's choice.
+    pub mean_agreement: f64,
+    pub messages_sent: u64,
+    pub messages_lost: u64,
+    pub wall_seconds: f64,
+}
+
+/// What the per-iteration callback sees.
+pub struct CleaningIteration<'a> {
+    pub record: &'a IterationRecord,
+    /// Unit areas cleaned in this iteration.
+    pub area_cleaned: f64,
+    pub grid: &'a DirtGrid,
+}
+
+/// A finished run: its summary, the swarm's per-iteration records and the maps it kept.
+pub struct CleaningOutcome {
+    pub summary: CleaningSummary,
+    pub iterations: Vec<IterationRecord>,
+    /// `(iteration, grid)` after each iteration of `Scenario::map_iterations`.
+    pub maps: Vec<(u32, DirtGrid)>,
+    pub facade: Facade,
+}
+
+/// Runs one cleaning run of `scenario`. `on_tick` sees the simulation after every tick (a
+/// trace), `on_iteration` every finished interval (a progress bar).
+pub fn run_cleaning(
+    scenario: &Scenario,
+    mut on_tick: impl FnMut(&CleaningSim),
+    mut on_iteration: impl FnMut(&CleaningIteration<'_>),
+) -> Result<CleaningOutcome, RunError> {
+    let started = Instant::now();
+    let facade = scenario.build_facade()?;
+    let config = scenario.swarm_config();
+    let placement = scenario
+        .placement
+        .unwrap_or(Placement::OnSurface(facade.largest_surface()));
+    let starts = place_robots(
+        &facade,
+        scenario.robots,
+        config.robot.radius_m,
+        START_CLEARANCE_M,
+        placement,
+        derive_seed(scenario.seed, PLACEMENT_STREAM),
+    )?;
+    let mut dirt = CleaningLoop::new(scenario.cleaning, &facade, &starts)?;
+    let selector = config.effective_agent().selector.name().to_owned();
+    let mut run = SwarmRun::new(
+        facade.clone(),
+        &starts,
+        config,
+        CleaningObjective::default(),
+    )?;
+    let mut area_per_iteration = Vec::new();
+    let mut maps = Vec::new();
+    let mut area_before = 0.0;
+    while let Some(record) = run.run_iteration(&mut dirt, &mut on_tick) {
+        if let Some(e) = dirt.take_error() {
+            return Err(e.into());
+        }
+        let total = dirt.grid().tally().total_area_m2;
+        let area = scenario.cleaning.unit_areas(total - area_before);
+        area_before = total;
+        area_per_iteration.push(area);
+        if scenario.map_iterations.contains(&(record.iteration + 1)) {
+            maps.push((record.iteration + 1, dirt.grid().clone()));
+        }
+        on_iteration(&CleaningIteration {
+            record: &record,
+            area_cleaned: area,
+            grid: dirt.grid(),
+        });
+    }
+    let report = run.report();
+    let tally = dirt.grid().tally();
+    let summary = CleaningSummary {
+        layout: scenario.layout_name(),
+        robots: scenario.robots,
+        seed: scenario.seed,
+        selector,
+        learning: scenario.swarm.learning,
+        iterations: scenario.swarm.iterations,
+        total_area_cleaned: scenario.cleaning.unit_areas(tally.total_area_m2),
+        area_cleaned_per_iteration: area_per_iteration,
+        robots_lost: report.robots_lost,
+        surfaces_reached: tally.surfaces_reached(),
+        surfaces: facade.surfaces().len(),
+        heuristic_usage: report.heuristic_usage.clone(),
+        mean_agreement: report.mean_agreement(),
+        messages_sent: report.messages_sent,
+        messages_lost: report.messages_lost,
+        wall_seconds: started.elapsed().as_secs_f64(),
+    };
+    Ok(CleaningOutcome {
+        summary,
+        iterations: report.iterations.clone(),
+        maps,
+        facade,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use hh_swarm::facade::Layout;
+
+    use super::*;
+
+    fn short(layout: Layout, seed: u64) -> Scenario {
+        let mut s = Scenario::paper(layout, 4, seed);
+        s.swarm.iterations = 3;
+        s.swarm.interval_s = 10.0;
+        s.map_iterations = vec![2];
+        s
+    }
+
+    #[test]
+    fn a_short_run_cleans_and_reports_every_iteration() {
+        let mut seen = 0;
+        let outcome = run_cleaning(&short(Layout::Flat, 1), |_| {}, |_| seen += 1).unwrap();
+        let s = &outcome.summary;
+        assert_eq!((seen, s.area_cleaned_per_iteration.len()), (3, 3));
+        assert!(s.total_area_cleaned > 0.0);
+        let sum: f64 = s.area_cleaned_per_iteration.iter().sum();
+        assert!((sum - s.total_area_cleaned).abs() < 1e-9);
+        // Four robots for 30 s can clean at most 4 × 30/40 unit areas.
+        assert!(
+            s.total_area_cleaned <= 4.0 * 30.0 / 40.0 + 1e-9,
+            "{}",
+            s.total_area_cleaned
+        );
+        assert_eq!(s.surfaces_reached, 1);
+        assert_eq!(outcome.maps.len(), 1);
+        assert_eq!(s.heuristic_usage.values().sum::<u32>(), 3);
+    }
+
+    #[test]
+    fn the_same_scenario_gives_the_same_run() {
+        let a = run_cleaning(&short(Layout::Gaps, 4), |_| {}, |_| {})
+            .unwrap()
+            .summary;
+        let b = run_cleaning(&short(Layout::Gaps, 4), |_| {}, |_| {})
+            .unwrap()
+            .summary;
+        assert_eq!(a.area_cleaned_per_iteration, b.area_cleaned_per_iteration);
+        assert_eq!(a.heuristic_usage, b.heuristic_usage);
+    }
+}

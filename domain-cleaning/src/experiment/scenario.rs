@@ -1,0 +1,158 @@
+use hh_swarm::facade::{Facade, FacadeSpec, Layout, Placement};
+use hh_swarm::swarm::SwarmConfig;
+use serde::{Deserialize, Serialize};
+
+use super::RunError;
+use crate::CleaningParams;
+
+/// Everything one cleaning run is made of, as plain data: the facade (one of the paper's
+/// layouts, generated from the seed, or a custom one), the robots, the swarm's and the dirt's
+/// parameters. A TOML scenario file is this struct; every field is optional.
+///
+/// ```toml
+/// layout = "gaps"        # flat | obstacles | gaps | gaps-obstacles; or a [facade] table instead
+/// robots = 10
+/// seed = 1               # also the simulation's seed (swarm.sim.seed is set from it)
+/// map_iterations = [5, 25, 50]
+///
+/// [swarm]
+/// iterations = 50
+/// interval_s = 40.0
+/// learning = true
+/// agent.selector = { kind = "roulette" }
+/// agent.learning = { theta = 0.29, gamma = 0.9 }
+/// vote = { delta = 0.5 }
+///
+/// [cleaning]
+/// swath_width_m = 0.149
+/// removal_fraction = 0.149
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// A generated layout of the paper (Fig. 5). With neither this nor `facade`: `flat`.
+    pub layout: Option<Layout>,
+    /// A custom facade (surfaces, obstacles), instead of `layout`.
+    pub facade: Option<FacadeSpec>,
+    /// Number of robots (≥ 1; the paper does not give its count, ours defaults to 10).
+    pub robots: usize,
+    /// Seed of the run: facade generation, start placement, robots, radio.
+    pub seed: u64,
+    /// Where robots start (default: all on the largest surface, as in Sect. 5).
+    pub placement: Option<Placement>,
+    pub swarm: SwarmConfig,
+    pub cleaning: CleaningParams,
+    /// Iterations after which the cleaning map is kept (Fig. 5: 5, 25 and 50).
+    pub map_iterations: Vec<u32>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            layout: None,
+            facade: None,
+            robots: 10,
+            seed: 0,
+            placement: None,
+            swarm: SwarmConfig::default(),
+            cleaning: CleaningParams::default(),
+            map_iterations: vec![5, 25, 50],
+        }
+    }
+}
+
+impl Scenario {
+    /// The paper's setting on `layout` with `robots` robots and `seed`.
+    pub fn paper(layout: Layout, robots: usize, seed: u64) -> Self {
+        Self {
+            layout: Some(layout),
+            robots,
+            seed,
+            ..Self::default()
+        }
+    }
+
+    /// Parses a TOML scenario; unknown keys and bad values are errors naming the key.
+    pub fn from_toml_str(text: &str) -> Result<Self, RunError> {
+        Ok(toml::from_str(text)?)
+    }
+
+    /// The layout's name for reports (`custom` for a custom facade).
+    pub fn layout_name(&self) -> String {
+        match (&self.facade, self.layout) {
+            (Some(_), _) => "custom".to_owned(),
+            (None, layout) => layout.unwrap_or(Layout::Flat).to_string(),
+        }
+    }
+
+    /// Checks everything that can be checked before the run is built.
+    pub fn validate(&self) -> Result<(), RunError> {
+        if self.robots == 0 {
+            return Err(RunError::NoRobots);
+        }
+        if self.layout.is_some() && self.facade.is_some() {
+            return Err(RunError::FacadeChoice("both"));
+        }
+        self.cleaning.validate()?;
+        self.swarm.validate()?;
+        Ok(())
+    }
+
+    /// The facade: the custom one, validated, or the layout generated from the seed.
+    pub fn build_facade(&self) -> Result<Facade, RunError> {
+        self.validate()?;
+        Ok(match &self.facade {
+            Some(spec) => Facade::from_spec(spec.clone())?,
+            None => self.layout.unwrap_or(Layout::Flat).generate(self.seed)?,
+        })
+    }
+
+    /// The swarm configuration with the scenario's seed.
+    pub fn swarm_config(&self) -> SwarmConfig {
+        let mut config = self.swarm.clone();
+        config.sim.seed = self.seed;
+        config
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_scenario_file_sets_what_it_names_and_defaults_the_rest() {
+        let s = Scenario::from_toml_str("layout = \"gaps\"\nrobots = 4\n[swarm]\niterations = 3\n")
+            .unwrap();
+        assert_eq!(
+            (s.layout, s.robots, s.swarm.iterations),
+            (Some(Layout::Gaps), 4, 3)
+        );
+        assert_eq!(s.swarm.interval_s, 40.0);
+        assert_eq!(s.layout_name(), "gaps");
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_values_are_named() {
+        let err = Scenario::from_toml_str("robts = 4")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("robts"), "{err}");
+        let err = Scenario::from_toml_str("layout = \"moon\"")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("moon"), "{err}");
+        let s = Scenario {
+            robots: 0,
+            ..Scenario::default()
+        };
+        assert!(s.validate().unwrap_err().to_string().contains("robots"));
+        let mut s = Scenario::default();
+        s.cleaning.removal_fraction = f64::NAN;
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("removal_fraction")
+        );
+    }
+}
