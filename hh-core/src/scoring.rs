@@ -76,6 +76,7 @@ impl Default for LearningParams {
 pub const SCORE_LIMIT: f64 = f64::MAX / 2.0;
 
 /// Clamps a result that may have overflowed (to ±∞) into `[−SCORE_LIMIT, SCORE_LIMIT]`.
+#[inline]
 pub(crate) fn saturate(x: f64) -> f64 {
     x.clamp(-SCORE_LIMIT, SCORE_LIMIT)
 }
@@ -83,7 +84,13 @@ pub(crate) fn saturate(x: f64) -> f64 {
 /// Eq. 2: the bandit term for a heuristic used `n_i ≥ 1` times out of `total` decisions.
 pub fn bandit_term(total: u64, n_i: u64) -> f64 {
     debug_assert!(n_i >= 1 && total >= n_i);
-    (2.0 * (total as f64).ln() / n_i as f64).sqrt()
+    bandit_term_from(2.0 * (total as f64).ln(), n_i)
+}
+
+/// Eq. 2 given `2 ln Σ_j n_j`, which one update computes once for all k heuristics.
+#[inline]
+fn bandit_term_from(two_ln_total: f64, n_i: u64) -> f64 {
+    (two_ln_total / n_i as f64).sqrt()
 }
 
 /// One agent's score table: use counts `n_i`, learned scores ĥ and the scores a selector sees.
@@ -137,6 +144,7 @@ impl ScoreTable {
     /// interval has just ended (the `j` of the pair term).
     pub fn update(&mut self, credit: &impl CreditAssignment, just_ran: usize) {
         let LearningParams { theta, gamma, .. } = self.params;
+        let two_ln_total = 2.0 * (self.total as f64).ln();
         for i in 0..self.counts.len() {
             if self.counts[i] == 0 {
                 continue;
@@ -144,7 +152,7 @@ impl ScoreTable {
             let Some(performance) = credit.credit(i, Some(just_ran)) else {
                 continue;
             };
-            let exploration = saturate(gamma * bandit_term(self.total, self.counts[i]));
+            let exploration = saturate(gamma * bandit_term_from(two_ln_total, self.counts[i]));
             let h = saturate(saturate(performance) + exploration);
             self.learned[i] = saturate(theta * h + (1.0 - theta) * self.learned[i]);
         }

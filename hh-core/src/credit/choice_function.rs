@@ -18,7 +18,8 @@ pub struct ChoiceFunction {
     alpha: f64,
     beta: f64,
     last: Vec<Option<f64>>,
-    /// `pair[i * k + j]`: last value of i run right after j.
+    /// `pair[j * k + i]`: last value of i run right after j (one update reads a row: all i
+    /// after the same j).
     pair: Vec<Option<f64>>,
 }
 
@@ -41,7 +42,7 @@ impl ChoiceFunction {
 
     /// The last value observed when `heuristic` ran right after `previous` (`f^{ij}`).
     pub fn pair_value(&self, heuristic: usize, previous: usize) -> Option<f64> {
-        self.pair[heuristic * self.last.len() + previous]
+        self.pair[previous * self.last.len() + heuristic]
     }
 }
 
@@ -54,10 +55,11 @@ impl CreditAssignment for ChoiceFunction {
         self.last[heuristic] = Some(value);
         if let Some(j) = previous {
             let k = self.last.len();
-            self.pair[heuristic * k + j] = Some(value);
+            self.pair[j * k + heuristic] = Some(value);
         }
     }
 
+    #[inline]
     fn credit(&self, heuristic: usize, previous: Option<usize>) -> Option<f64> {
         let f = self.last[heuristic]?;
         let f_pair = previous

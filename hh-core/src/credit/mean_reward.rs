@@ -31,6 +31,7 @@ impl CreditAssignment for MeanReward {
         self.counts[heuristic] += 1;
     }
 
+    #[inline]
     fn credit(&self, heuristic: usize, _previous: Option<usize>) -> Option<f64> {
         let n = self.counts[heuristic];
         (n > 0).then(|| self.sums[heuristic] / n as f64)

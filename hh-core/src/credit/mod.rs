@@ -97,8 +97,14 @@ impl CreditAssignment for AnyCredit {
         self.inner_mut().record(heuristic, previous, value);
     }
 
+    /// Matched directly rather than through `inner`: this is the hot path of every score update,
+    /// and a direct call can be inlined.
+    #[inline]
     fn credit(&self, heuristic: usize, previous: Option<usize>) -> Option<f64> {
-        self.inner().credit(heuristic, previous)
+        match self {
+            Self::ChoiceFunction(c) => c.credit(heuristic, previous),
+            Self::MeanReward(c) => c.credit(heuristic, previous),
+        }
     }
 
     fn reset(&mut self) {
