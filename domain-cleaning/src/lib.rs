@@ -2,8 +2,8 @@
 //! cleaning objective, and the statistics, plots and report of the paper's experiments.
 
 pub mod dirt;
-pub mod experiment;
 mod error;
+pub mod experiment;
 mod objective;
 mod params;
 pub mod plots;

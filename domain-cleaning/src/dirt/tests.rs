@@ -54,7 +54,7 @@ fn drive(grid: &mut DirtGrid, start: Pose, speed_mps: f64, seconds: f64) -> (Pos
 #[test]
 fn forty_seconds_at_full_speed_on_fresh_dirt_clean_one_unit_area() {
     let params = CleaningParams::default();
-    for (start, heading) in [((1.0, 1.0), 0.0), ((1.0, 1.0), 0.5236), ((1.03, 1.77), 0.0)] {
+    for (start, heading) in [((1.0, 1.0), 0.0), ((1.0, 1.0), std::f64::consts::FRAC_PI_6), ((1.03, 1.77), 0.0)] {
         let mut g = grid((24.0, 14.0), facade(&[(0.0, 0.0, 24.0, 14.0)], &[]));
         drive(
             &mut g,
@@ -169,6 +169,24 @@ fn standing_still_cleans_nothing_and_senses_along_the_heading() {
     let reading = g.step_robot(0, &pose, &pose).unwrap();
     assert_eq!(g.tally().total_area_m2, 0.0);
     assert_eq!(reading, 1.0);
+}
+
+#[test]
+fn area_is_tallied_per_robot_and_per_surface() {
+    let mut g = grid(
+        (4.5, 2.0),
+        facade(&[(0.0, 0.0, 2.0, 2.0), (2.5, 0.0, 4.5, 2.0)], &[]),
+    );
+    let first = g
+        .sweep(1, Point2::new(0.5, 0.5), Point2::new(1.5, 0.5))
+        .unwrap();
+    let second = g
+        .sweep(0, Point2::new(3.0, 1.5), Point2::new(4.0, 1.5))
+        .unwrap();
+    let t = g.tally();
+    assert_eq!(t.robot_area_m2, vec![second, first]);
+    assert_eq!(t.surface_area_m2, vec![first, second]);
+    assert_eq!(t.total_area_m2, first + second);
 }
 
 #[test]

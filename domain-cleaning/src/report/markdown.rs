@@ -1,0 +1,337 @@
+//! REPORT.md: our results of Sect. 5 beside the paper's, with the figures, saying plainly where
+//! they differ.
+
+use std::fmt::Write;
+
+use hh_swarm::facade::Layout;
+use serde::{Deserialize, Serialize};
+
+use super::paper;
+use super::summary::ReproduceSummary;
+
+/// Our improvement counts as close to the paper's within this many percentage points.
+pub const IMPROVEMENT_TOLERANCE_POINTS: f64 = 5.0;
+/// Our share of e(t) above 0 counts as close to the paper's within this fraction.
+pub const SHARE_TOLERANCE: f64 = 0.05;
+/// Significance level for the Mann–Whitney U tests.
+pub const ALPHA: f64 = 0.05;
+
+/// Where the figures are, as links relative to REPORT.md.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Figures {
+    /// Fig. 6.
+    pub area_per_iteration: String,
+    /// Fig. 7.
+    pub efficiency_gain: String,
+    /// Fig. 8.
+    pub selectors: String,
+    /// Fig. 5, in the order to show them (by layout, then iteration).
+    pub maps: Vec<MapFigure>,
+}
+
+/// One cleaning map (Fig. 5).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MapFigure {
+    pub layout: Layout,
+    pub iteration: usize,
+    pub path: String,
+}
+
+/// The text of REPORT.md.
+pub fn render_report(summary: &ReproduceSummary, figures: &Figures) -> String {
+    let mut differences = Vec::new();
+    let mut body = String::new();
+    learning_section(&mut body, &mut differences, summary, figures);
+    selector_section(&mut body, &mut differences, summary, figures);
+    maps_section(&mut body, figures);
+
+    let mut out = String::new();
+    out.push_str("# Reproducing Sect. 5 of \"Hyper-heuristic Online Learning for Self-assembling Swarm Robots\"\n\n");
+    out.push_str(
+        "Our simulator is not the paper's Webots set-up, so our numbers are not the paper's. \
+         Every figure below stands beside the paper's, and where they disagree the text says so.\n\n",
+    );
+    out.push_str("## Where our results differ from the paper\n\n");
+    if differences.is_empty() {
+        out.push_str("Nowhere beyond the tolerances stated below.\n\n");
+    }
+    for d in &differences {
+        let _ = writeln!(out, "- {d}");
+    }
+    if !differences.is_empty() {
+        out.push('\n');
+    }
+    out.push_str(&body);
+    out
+}
+
+fn learning_section(
+    out: &mut String,
+    differences: &mut Vec<String>,
+    summary: &ReproduceSummary,
+    figures: &Figures,
+) {
+    out.push_str("## Learning against no learning (Sect. 5.2, Fig. 6 and Fig. 7)\n\n");
+    out.push_str("Learning is the roulette wheel; no learning picks a random heuristic at each decision. Runs per layout: ");
+    let runs: Vec<String> = summary
+        .learning
+        .iter()
+        .map(|l| {
+            format!(
+                "{} {} with, {} without",
+                l.layout, l.learning_runs, l.no_learning_runs
+            )
+        })
+        .collect();
+    let _ = writeln!(out, "{}.\n", runs.join("; "));
+    let _ = writeln!(
+        out,
+        "![Mean area cleaned per iteration, learning vs no learning (cf. Fig. 6)]({})\n",
+        figures.area_per_iteration
+    );
+    out.push_str("Improvement of learning over no learning, (Σ learning − Σ no learning) / Σ no learning, on the total area cleaned (overall: pooled over the layouts):\n\n");
+    out.push_str("| Layout | Ours | Paper | Ours − paper |\n|---|---:|---:|---:|\n");
+    let rows = summary
+        .learning
+        .iter()
+        .map(|l| (l.layout.to_string(), paper::improvement_percent(l.layout)))
+        .chain([("overall".to_string(), paper::OVERALL_IMPROVEMENT_PERCENT)]);
+    for (name, theirs) in rows {
+        let Some(&ours) = summary.improvement_percent.get(&name) else {
+            continue;
+        };
+        let _ = writeln!(
+            out,
+            "| {name} | {ours:.2} % | {theirs:.2} % | {:+.2} points |",
+            ours - theirs
+        );
+        let (close, sentence) = improvement_verdict(&name, ours, theirs);
+        if !close {
+            differences.push(sentence);
+        }
+    }
+    out.push('\n');
+
+    let points: usize = summary.learning.iter().map(|l| l.gain.len()).sum();
+    let _ = writeln!(
+        out,
+        "![e(t) per iteration with its least-squares trend (cf. Fig. 7)]({})\n",
+        figures.efficiency_gain
+    );
+    let _ = writeln!(
+        out,
+        "Points of e(t) above 0: **ours {} of {points} ({:.1} %)**, the paper 95 %.\n",
+        (summary.e_positive_share * points as f64).round(),
+        summary.e_positive_share * 100.0
+    );
+    if (summary.e_positive_share - paper::E_POSITIVE_SHARE).abs() > SHARE_TOLERANCE + 1e-9 {
+        differences.push(format!(
+            "e(t) is above 0 at {:.1} % of our points, against 95 % in the paper.",
+            summary.e_positive_share * 100.0
+        ));
+    }
+    out.push_str("| Layout | e(t) > 0 | e at the last iteration | Trend slope per iteration |\n|---|---:|---:|---:|\n");
+    for l in &summary.learning {
+        let last = l.gain.last().copied().unwrap_or(f64::NAN);
+        let _ = writeln!(
+            out,
+            "| {} | {:.1} % | {last:+.4} | {:+.5} |",
+            l.layout,
+            l.e_positive_share * 100.0,
+            l.trend.slope
+        );
+        if l.trend.slope <= 0.0 {
+            differences.push(format!(
+                "In {}, the trend of e(t) does not rise (slope {:+.5} per iteration); the paper's rises.",
+                l.layout, l.trend.slope
+            ));
+        }
+    }
+    out.push('\n');
+}
+
+/// Whether our improvement is close to the paper's, and a plain sentence saying how it compares.
+fn improvement_verdict(name: &str, ours: f64, theirs: f64) -> (bool, String) {
+    let diff = ours - theirs;
+    if ours <= 0.0 {
+        let sentence = format!(
+            "In {name}, learning did not improve on no learning ({ours:.2} %); the paper reports {theirs:.2} %."
+        );
+        (false, sentence)
+    } else if diff.abs() <= IMPROVEMENT_TOLERANCE_POINTS {
+        (
+            true,
+            format!(
+                "In {name}, the improvement is close to the paper's ({ours:.2} % against {theirs:.2} %)."
+            ),
+        )
+    } else {
+        let side = if diff > 0.0 { "above" } else { "below" };
+        let sentence = format!(
+            "In {name}, our improvement of {ours:.2} % is {:.2} points {side} the paper's {theirs:.2} %.",
+            diff.abs()
+        );
+        (false, sentence)
+    }
+}
+
+fn selector_section(
+    out: &mut String,
+    differences: &mut Vec<String>,
+    summary: &ReproduceSummary,
+    figures: &Figures,
+) {
+    out.push_str("## Roulette wheel, greedy and simple random selection (Sect. 5.3, Fig. 8)\n\n");
+    let runs: Vec<String> = summary
+        .selector_runs
+        .iter()
+        .map(|(layout, by)| {
+            let each: Vec<String> = by.iter().map(|(s, n)| format!("{s} {n}")).collect();
+            format!("{layout}: {}", each.join(", "))
+        })
+        .collect();
+    let _ = writeln!(out, "Runs: {}.\n", runs.join("; "));
+    let _ = writeln!(
+        out,
+        "![Total area cleaned per run by selector (cf. Fig. 8)]({})\n",
+        figures.selectors
+    );
+    let layouts = || {
+        Layout::ALL
+            .into_iter()
+            .filter(|l| summary.mean_total_area.contains_key(&l.to_string()))
+    };
+    out.push_str("Mean total area cleaned per run (unit areas) and the best selector:\n\n");
+    out.push_str("| Layout | roulette | greedy | random | Best (ours) | Best (paper) |\n|---|---:|---:|---:|---|---|\n");
+    for layout in layouts() {
+        let name = layout.to_string();
+        let means = &summary.mean_total_area[&name];
+        let cell = |s: &str| means.get(s).map_or("–".into(), |m| format!("{m:.2}"));
+        let ours = summary.best_selector.get(&name).map_or("–", String::as_str);
+        let theirs = paper::best_selector(layout);
+        let _ = writeln!(
+            out,
+            "| {name} | {} | {} | {} | {ours} | {theirs} |",
+            cell(paper::ROULETTE),
+            cell(paper::GREEDY),
+            cell(paper::RANDOM)
+        );
+        if ours != theirs {
+            differences.push(format!(
+                "In {name}, our best selector is {ours}; the paper's is {theirs}."
+            ));
+        }
+    }
+    out.push('\n');
+
+    out.push_str("Two-sided Mann–Whitney U tests with tie correction (U of the first selector; significant at p < 0.05):\n\n");
+    out.push_str("| Layout | Test | U | p | Ours | Paper |\n|---|---|---:|---:|---|---|\n");
+    for row in &summary.mann_whitney {
+        let layout = row.layout.to_string();
+        let mean = |s: &str| {
+            summary.mean_total_area[&layout]
+                .get(s)
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        let (better, worse) = if mean(&row.a) >= mean(&row.b) {
+            (&row.a, &row.b)
+        } else {
+            (&row.b, &row.a)
+        };
+        let significant = row.p < ALPHA;
+        let ours = if significant {
+            format!("{better} better, significant")
+        } else {
+            format!("no significant difference ({better} higher)")
+        };
+        let versus_random = row.b == paper::RANDOM;
+        let theirs = if versus_random {
+            format!("{} significantly better", row.a)
+        } else {
+            format!("{} better", paper::best_selector(row.layout))
+        };
+        let _ = writeln!(
+            out,
+            "| {layout} | {} vs {} | {:.1} | {} | {ours} | {theirs} |",
+            row.a,
+            row.b,
+            row.u,
+            format_p(row.p)
+        );
+        if versus_random && !(significant && *better == row.a) {
+            differences.push(format!(
+                "In {layout}, {} is not significantly better than {} (p = {}; {better} has the higher mean, {worse} the lower); the paper finds it significantly better.",
+                row.a,
+                row.b,
+                format_p(row.p)
+            ));
+        }
+    }
+    out.push('\n');
+
+    out.push_str("Sample variance of the total area per run (unit areas²):\n\n");
+    out.push_str("| Layout | roulette | greedy | random |\n|---|---:|---:|---:|\n");
+    for layout in layouts() {
+        let name = layout.to_string();
+        let v = summary.variance.get(&name);
+        let cell = |s: &str| {
+            v.and_then(|v| v.get(s))
+                .map_or("–".into(), |x| format!("{x:.3}"))
+        };
+        let _ = writeln!(
+            out,
+            "| {name} | {} | {} | {} |",
+            cell(paper::ROULETTE),
+            cell(paper::GREEDY),
+            cell(paper::RANDOM)
+        );
+    }
+    out.push('\n');
+    match summary.roulette_variance_reduction_percent {
+        Some(ours) => {
+            let _ = writeln!(
+                out,
+                "Over the layouts, the roulette wheel has **{ours:.2} % less variance** than greedy (1 − Σ var roulette / Σ var greedy); the paper reports {:.2} % less.\n",
+                paper::ROULETTE_VARIANCE_REDUCTION_PERCENT
+            );
+            if ours <= 0.0 {
+                differences.push(format!(
+                    "The roulette wheel does not have less variance than greedy ({:.2} % more); the paper finds {:.2} % less.",
+                    -ours,
+                    paper::ROULETTE_VARIANCE_REDUCTION_PERCENT
+                ));
+            }
+        }
+        None => out.push_str(
+            "The variance comparison needs at least 2 runs of both roulette and greedy; there were fewer.\n\n",
+        ),
+    }
+}
+
+fn maps_section(out: &mut String, figures: &Figures) {
+    if figures.maps.is_empty() {
+        return;
+    }
+    out.push_str("## Cleaning maps (Fig. 5)\n\n");
+    out.push_str("Lighter is cleaner; gaps are black, obstacles red.\n\n");
+    for layout in Layout::ALL {
+        let maps: Vec<&MapFigure> = figures.maps.iter().filter(|m| m.layout == layout).collect();
+        if maps.is_empty() {
+            continue;
+        }
+        let _ = writeln!(out, "### {layout}\n");
+        for m in maps {
+            let _ = writeln!(out, "![{layout}, iteration {}]({})", m.iteration, m.path);
+        }
+        out.push('\n');
+    }
+}
+
+fn format_p(p: f64) -> String {
+    if p < 1e-3 {
+        format!("{p:.2e}")
+    } else {
+        format!("{p:.4}")
+    }
+}

@@ -1,0 +1,306 @@
+//! From the runs of Sect. 5 to the numbers of `reproduce.json`.
+
+use std::collections::BTreeMap;
+
+use hh_swarm::facade::Layout;
+use serde::{Deserialize, Serialize};
+
+use super::paper::{COMPARISONS, GREEDY, RANDOM, ROULETTE};
+use crate::CleaningError;
+use crate::plots::{AreaCurves, BoxGroup, BoxPanel, GainCurve};
+use crate::stats::{self, LinearTrend};
+
+/// Sect. 5.2 in one layout: area cleaned per iteration (unit areas), one vector per run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LearningRuns {
+    pub layout: Layout,
+    /// With learning (roulette wheel).
+    pub learning: Vec<Vec<f64>>,
+    /// Without learning (a random heuristic at each decision).
+    pub no_learning: Vec<Vec<f64>>,
+}
+
+/// Sect. 5.3 in one layout: total area cleaned per run (unit areas), by selector name.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SelectorRuns {
+    pub layout: Layout,
+    pub totals: BTreeMap<String, Vec<f64>>,
+}
+
+/// Everything the protocol of Sect. 5 measured, layouts in the order to report them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ReproduceRuns {
+    pub learning: Vec<LearningRuns>,
+    pub selectors: Vec<SelectorRuns>,
+}
+
+impl ReproduceRuns {
+    /// The panels of Fig. 8: one per layout, boxes in the order roulette, greedy, random, then
+    /// any other selector by name.
+    pub fn box_panels(&self) -> Vec<BoxPanel> {
+        self.selectors
+            .iter()
+            .map(|s| BoxPanel {
+                title: s.layout.to_string(),
+                groups: ordered(&s.totals)
+                    .map(|(name, values)| BoxGroup {
+                        label: name.clone(),
+                        values: values.clone(),
+                    })
+                    .collect(),
+            })
+            .collect()
+    }
+}
+
+/// The selectors of one layout, the paper's three first.
+fn ordered<V>(by_name: &BTreeMap<String, V>) -> impl Iterator<Item = (&String, &V)> {
+    let rank = |name: &str| [ROULETTE, GREEDY, RANDOM].iter().position(|&n| n == name);
+    let mut entries: Vec<_> = by_name.iter().collect();
+    entries.sort_by_key(|(name, _)| (rank(name).unwrap_or(usize::MAX), name.as_str()));
+    entries.into_iter()
+}
+
+/// Sect. 5.2 in one layout, summarised.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LearningSummary {
+    pub layout: Layout,
+    pub learning_runs: usize,
+    pub no_learning_runs: usize,
+    /// Mean area cleaned in each iteration over the runs (unit areas): Fig. 6.
+    pub learning_mean: Vec<f64>,
+    pub no_learning_mean: Vec<f64>,
+    pub improvement_percent: f64,
+    /// e(t), t = 1..n: Fig. 7.
+    pub gain: Vec<f64>,
+    pub trend: LinearTrend,
+    pub e_positive_share: f64,
+}
+
+/// One Mann–Whitney U test of Sect. 5.3 (`u` is U of sample `a`; `p` two-sided).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MannWhitneyRow {
+    pub layout: Layout,
+    pub a: String,
+    pub b: String,
+    pub u: f64,
+    pub p: f64,
+}
+
+/// The content of `reproduce.json`. The first five fields are the ones the issue fixes; maps are
+/// keyed by layout name (`flat`, `obstacles`, `gaps`, `gaps-obstacles`) and selector name.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ReproduceSummary {
+    /// Per layout and `overall` (pooled: Σ over layouts of the mean totals).
+    pub improvement_percent: BTreeMap<String, f64>,
+    /// Share of the points of e(t) above 0, over all layouts' curves together.
+    pub e_positive_share: f64,
+    /// The selector with the highest mean total area, per layout.
+    pub best_selector: BTreeMap<String, String>,
+    pub mann_whitney: Vec<MannWhitneyRow>,
+    /// Sample variance of the total area per run, layout → selector (omitted below 2 runs).
+    pub variance: BTreeMap<String, BTreeMap<String, f64>>,
+    /// Mean total area per run (unit areas), layout → selector.
+    pub mean_total_area: BTreeMap<String, BTreeMap<String, f64>>,
+    /// Runs per layout and selector.
+    pub selector_runs: BTreeMap<String, BTreeMap<String, usize>>,
+    /// `(1 − Σ_layouts var(roulette) / Σ_layouts var(greedy)) × 100`: our reading of the paper's
+    /// "48.19 % less variance over the four environments"; `None` without both variances.
+    pub roulette_variance_reduction_percent: Option<f64>,
+    /// Sect. 5.2 per layout, in report order.
+    pub learning: Vec<LearningSummary>,
+}
+
+impl ReproduceSummary {
+    /// Computes every statistic of Sect. 5 from the runs. Needs at least one layout of each
+    /// part, at least one run per arm, runs of equal length within a layout, and finite values.
+    pub fn from_runs(runs: &ReproduceRuns) -> Result<Self, CleaningError> {
+        if runs.learning.is_empty() {
+            return Err(CleaningError::TooFewValues {
+                what: "learning runs (layouts of Sect. 5.2)",
+                needed: 1,
+                got: 0,
+            });
+        }
+        let learning = runs
+            .learning
+            .iter()
+            .map(summarise_learning)
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut improvement_percent: BTreeMap<String, f64> = learning
+            .iter()
+            .map(|l| (l.layout.to_string(), l.improvement_percent))
+            .collect();
+        let totals = |curve: &Vec<f64>| curve.iter().sum::<f64>();
+        let (pooled_l, pooled_nl): (Vec<f64>, Vec<f64>) = learning
+            .iter()
+            .map(|l| (totals(&l.learning_mean), totals(&l.no_learning_mean)))
+            .unzip();
+        improvement_percent.insert(
+            "overall".into(),
+            stats::improvement_percent(&pooled_l, &pooled_nl)?,
+        );
+        let all_gain: Vec<f64> = learning
+            .iter()
+            .flat_map(|l| l.gain.iter().copied())
+            .collect();
+        let e_positive_share = stats::share_above_zero(&all_gain)?;
+
+        if runs.selectors.is_empty() {
+            return Err(CleaningError::TooFewValues {
+                what: "selector runs (layouts of Sect. 5.3)",
+                needed: 1,
+                got: 0,
+            });
+        }
+        let (mut best_selector, mut variance, mut mean_total_area, mut selector_runs) =
+            <(ByLayout<_>, ByLayout<_>, ByLayout<_>, ByLayout<_>)>::default();
+        let mut mann_whitney = Vec::new();
+        for s in &runs.selectors {
+            let layout = s.layout.to_string();
+            let one = summarise_selectors(s)?;
+            if let Some(best) = one.best {
+                best_selector.insert(layout.clone(), best);
+            }
+            variance.insert(layout.clone(), one.variance);
+            mean_total_area.insert(layout.clone(), one.means);
+            selector_runs.insert(layout, one.runs);
+            mann_whitney.extend(one.tests);
+        }
+        let roulette_variance_reduction_percent = variance_reduction(&variance);
+        Ok(Self {
+            improvement_percent,
+            e_positive_share,
+            best_selector,
+            mann_whitney,
+            variance,
+            mean_total_area,
+            selector_runs,
+            roulette_variance_reduction_percent,
+            learning,
+        })
+    }
+
+    /// The panels of Fig. 6.
+    pub fn area_curves(&self) -> Vec<AreaCurves> {
+        self.learning
+            .iter()
+            .map(|l| AreaCurves {
+                title: l.layout.to_string(),
+                learning: l.learning_mean.clone(),
+                no_learning: l.no_learning_mean.clone(),
+            })
+            .collect()
+    }
+
+    /// The panels of Fig. 7.
+    pub fn gain_curves(&self) -> Vec<GainCurve> {
+        self.learning
+            .iter()
+            .map(|l| GainCurve {
+                title: l.layout.to_string(),
+                gain: l.gain.clone(),
+                trend: l.trend,
+            })
+            .collect()
+    }
+}
+
+fn summarise_learning(runs: &LearningRuns) -> Result<LearningSummary, CleaningError> {
+    let learning_mean = mean_curve(&runs.learning, "learning runs")?;
+    let no_learning_mean = mean_curve(&runs.no_learning, "no_learning runs")?;
+    let run_totals = |arm: &[Vec<f64>]| arm.iter().map(|r| r.iter().sum()).collect::<Vec<f64>>();
+    let improvement_percent =
+        stats::improvement_percent(&run_totals(&runs.learning), &run_totals(&runs.no_learning))?;
+    let gain = stats::efficiency_gain(&learning_mean, &no_learning_mean)?;
+    Ok(LearningSummary {
+        layout: runs.layout,
+        learning_runs: runs.learning.len(),
+        no_learning_runs: runs.no_learning.len(),
+        improvement_percent,
+        trend: stats::linear_trend(&gain)?,
+        e_positive_share: stats::share_above_zero(&gain)?,
+        gain,
+        learning_mean,
+        no_learning_mean,
+    })
+}
+
+/// Mean over runs of each iteration's value; every run must have the same length.
+fn mean_curve(runs: &[Vec<f64>], what: &'static str) -> Result<Vec<f64>, CleaningError> {
+    let first = runs.first().ok_or(CleaningError::TooFewValues {
+        what,
+        needed: 1,
+        got: 0,
+    })?;
+    let mut sum = vec![0.0; first.len()];
+    for run in runs {
+        if run.len() != first.len() {
+            return Err(CleaningError::LengthMismatch {
+                what,
+                left: first.len(),
+                right: run.len(),
+            });
+        }
+        stats::mean(run, what)?;
+        sum.iter_mut().zip(run).for_each(|(s, v)| *s += v);
+    }
+    Ok(sum.into_iter().map(|s| s / runs.len() as f64).collect())
+}
+
+type ByLayout<V> = BTreeMap<String, V>;
+
+/// Sect. 5.3 in one layout; maps keyed by selector name.
+struct SelectorSummary {
+    best: Option<String>,
+    variance: BTreeMap<String, f64>,
+    means: BTreeMap<String, f64>,
+    runs: BTreeMap<String, usize>,
+    tests: Vec<MannWhitneyRow>,
+}
+
+fn summarise_selectors(runs: &SelectorRuns) -> Result<SelectorSummary, CleaningError> {
+    let mut summary = SelectorSummary {
+        best: None,
+        variance: BTreeMap::new(),
+        means: BTreeMap::new(),
+        runs: BTreeMap::new(),
+        tests: Vec::new(),
+    };
+    let mut best_mean = f64::NEG_INFINITY;
+    for (name, totals) in ordered(&runs.totals) {
+        let mean = stats::mean(totals, "selector totals")?;
+        if mean > best_mean {
+            (summary.best, best_mean) = (Some(name.clone()), mean);
+        }
+        summary.means.insert(name.clone(), mean);
+        if totals.len() >= 2 {
+            let v = stats::sample_variance(totals, "selector totals")?;
+            summary.variance.insert(name.clone(), v);
+        }
+        summary.runs.insert(name.clone(), totals.len());
+    }
+    for (a, b) in COMPARISONS {
+        if let (Some(xa), Some(xb)) = (runs.totals.get(a), runs.totals.get(b)) {
+            let what = format!("{a} vs {b} in {}", runs.layout);
+            let r = stats::mann_whitney(xa, xb, &what)?;
+            summary.tests.push(MannWhitneyRow {
+                layout: runs.layout,
+                a: a.into(),
+                b: b.into(),
+                u: r.u,
+                p: r.p,
+            });
+        }
+    }
+    Ok(summary)
+}
+
+/// `(1 − Σ var(roulette) / Σ var(greedy)) × 100` over the layouts that have both.
+fn variance_reduction(variance: &ByLayout<BTreeMap<String, f64>>) -> Option<f64> {
+    let (rw, greedy) = variance
+        .values()
+        .filter_map(|v| Some((*v.get(ROULETTE)?, *v.get(GREEDY)?)))
+        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
+    (greedy > 0.0).then(|| (1.0 - rw / greedy) * 100.0)
+}
