@@ -7,7 +7,7 @@ use hh_swarm::facade::Layout;
 use serde::{Deserialize, Serialize};
 
 use super::paper;
-use super::summary::ReproduceSummary;
+use super::summary::{ReproduceSummary, ordered};
 
 /// Our improvement counts as close to the paper's within this many percentage points.
 pub const IMPROVEMENT_TOLERANCE_POINTS: f64 = 5.0;
@@ -182,12 +182,16 @@ fn selector_section(
     figures: &Figures,
 ) {
     out.push_str("## Roulette wheel, greedy and simple random selection (Sect. 5.3, Fig. 8)\n\n");
-    let runs: Vec<String> = summary
-        .selector_runs
-        .iter()
-        .map(|(layout, by)| {
-            let each: Vec<String> = by.iter().map(|(s, n)| format!("{s} {n}")).collect();
-            format!("{layout}: {}", each.join(", "))
+    let layouts = || {
+        Layout::ALL
+            .into_iter()
+            .filter(|l| summary.mean_total_area.contains_key(&l.to_string()))
+    };
+    let runs: Vec<String> = layouts()
+        .filter_map(|layout| {
+            let by = summary.selector_runs.get(&layout.to_string())?;
+            let each: Vec<String> = ordered(by).map(|(s, n)| format!("{s} {n}")).collect();
+            Some(format!("{layout}: {}", each.join(", ")))
         })
         .collect();
     let _ = writeln!(out, "Runs: {}.\n", runs.join("; "));
@@ -196,11 +200,6 @@ fn selector_section(
         "![Total area cleaned per run by selector (cf. Fig. 8)]({})\n",
         figures.selectors
     );
-    let layouts = || {
-        Layout::ALL
-            .into_iter()
-            .filter(|l| summary.mean_total_area.contains_key(&l.to_string()))
-    };
     out.push_str("Mean total area cleaned per run (unit areas) and the best selector:\n\n");
     out.push_str("| Layout | roulette | greedy | random | Best (ours) | Best (paper) |\n|---|---:|---:|---:|---|---|\n");
     for layout in layouts() {

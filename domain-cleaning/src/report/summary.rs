@@ -54,7 +54,7 @@ impl ReproduceRuns {
 }
 
 /// The selectors of one layout, the paper's three first.
-fn ordered<V>(by_name: &BTreeMap<String, V>) -> impl Iterator<Item = (&String, &V)> {
+pub(super) fn ordered<V>(by_name: &BTreeMap<String, V>) -> impl Iterator<Item = (&String, &V)> {
     let rank = |name: &str| [ROULETTE, GREEDY, RANDOM].iter().position(|&n| n == name);
     let mut entries: Vec<_> = by_name.iter().collect();
     entries.sort_by_key(|(name, _)| (rank(name).unwrap_or(usize::MAX), name.as_str()));
