@@ -7,6 +7,7 @@ pub mod experiment;
 mod objective;
 mod params;
 pub mod plots;
+pub mod protocol;
 pub mod report;
 pub mod stats;
 

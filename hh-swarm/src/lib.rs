@@ -1,6 +1,9 @@
 //! hh-swarm: a physics simulation of self-assembling swarm robots on a building facade.
 
 mod assembly;
+pub mod avoidance;
+pub mod batch;
+pub mod behaviours;
 pub mod controller;
 pub mod facade;
 mod physics;
@@ -8,9 +11,7 @@ pub mod radio;
 pub mod robot;
 mod sensing;
 pub mod sim;
+pub mod swarm;
 pub mod trace;
 pub mod vote;
 pub mod wander;
-pub mod swarm;
-pub mod avoidance;
-pub mod behaviours;

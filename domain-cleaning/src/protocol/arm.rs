@@ -1,0 +1,100 @@
+use hh_core::AnySelector;
+use hh_swarm::facade::Layout;
+use hh_swarm::sim::derive_seed;
+use serde::{Deserialize, Serialize};
+
+use crate::experiment::Scenario;
+
+/// One arm of the selector comparison.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Arm {
+    Roulette,
+    Greedy,
+    /// Simple random selection: also the no-learning baseline.
+    Random,
+}
+
+impl Arm {
+    pub const ALL: [Arm; 3] = [Arm::Roulette, Arm::Greedy, Arm::Random];
+
+    pub fn selector(self) -> AnySelector {
+        match self {
+            Arm::Roulette => AnySelector::Roulette,
+            Arm::Greedy => AnySelector::Greedy,
+            Arm::Random => AnySelector::Random,
+        }
+    }
+
+    /// The selector's name, as in reports (`roulette`, `greedy`, `random`).
+    pub fn name(self) -> &'static str {
+        self.selector().name()
+    }
+}
+
+/// One run of the protocol.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct RunKey {
+    pub layout: Layout,
+    pub arm: Arm,
+    pub index: u32,
+}
+
+impl RunKey {
+    /// Where its result is stored: `flat/roulette/007`.
+    pub fn path(&self) -> String {
+        format!("{}/{}/{:03}", self.layout, self.arm.name(), self.index)
+    }
+
+    /// Its seed: a function of the batch seed, the layout and the index only, so every arm of a
+    /// layout meets the same facade and start with run `index` (a paired design), and the
+    /// seed never depends on how many runs or threads the batch has.
+    pub fn seed(&self, batch_seed: u64) -> u64 {
+        let layout = Layout::ALL
+            .iter()
+            .position(|&l| l == self.layout)
+            .unwrap_or(0) as u64;
+        derive_seed(derive_seed(batch_seed, layout), u64::from(self.index))
+    }
+
+    /// The scenario of this run: the paper's setting with `robots` robots and `iterations`
+    /// intervals, this arm's selector (learning off for random: the paper's baseline).
+    pub fn scenario(&self, batch_seed: u64, robots: usize, iterations: u32) -> Scenario {
+        let mut scenario = Scenario::paper(self.layout, robots, self.seed(batch_seed));
+        scenario.swarm.iterations = iterations;
+        scenario.swarm.agent.selector = self.arm.selector();
+        scenario.swarm.learning = self.arm != Arm::Random;
+        scenario.map_iterations.clear();
+        scenario
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn arms_of_one_layout_share_seeds_and_layouts_do_not() {
+        let key = |layout, arm, index| RunKey { layout, arm, index };
+        let a = key(Layout::Gaps, Arm::Roulette, 3).seed(9);
+        assert_eq!(a, key(Layout::Gaps, Arm::Random, 3).seed(9));
+        assert_ne!(a, key(Layout::Flat, Arm::Roulette, 3).seed(9));
+        assert_ne!(a, key(Layout::Gaps, Arm::Roulette, 4).seed(9));
+        assert_eq!(
+            key(Layout::GapsObstacles, Arm::Greedy, 7).path(),
+            "gaps-obstacles/greedy/007"
+        );
+    }
+
+    #[test]
+    fn the_random_arm_is_the_no_learning_baseline() {
+        let s = RunKey {
+            layout: Layout::Flat,
+            arm: Arm::Random,
+            index: 0,
+        }
+        .scenario(1, 10, 50);
+        assert!(!s.swarm.learning);
+        assert_eq!(s.swarm.effective_agent().selector, AnySelector::Random);
+    }
+}

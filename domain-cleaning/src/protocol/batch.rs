@@ -1,0 +1,385 @@
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use hh_swarm::batch::{RunStore, run_parallel, write_atomic};
+use hh_swarm::facade::Layout;
+use serde::{Deserialize, Serialize};
+
+use super::{Arm, ProtocolError, RunKey};
+use crate::experiment::{CleaningSummary, run_cleaning};
+use crate::plots;
+use crate::report::{
+    Figures, LearningRuns, MapFigure, ReproduceRuns, ReproduceSummary, SelectorRuns, render_report,
+};
+
+/// Sect. 5.2: runs per layout with and without learning.
+pub const LEARNING_RUNS: u32 = 50;
+/// Sect. 5.3: runs per layout and selector.
+pub const SELECTOR_RUNS: u32 = 200;
+/// Fig. 5: the iterations after which the maps are drawn.
+pub const MAP_ITERATIONS: [u32; 3] = [5, 25, 50];
+
+/// How to run the protocol. `Default`: the paper's full protocol, 10 robots, seed 0.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ProtocolConfig {
+    /// Scales the run counts (0.1 for a quick look: 5 and 20 runs instead of 50 and 200).
+    pub runs_scale: f64,
+    pub robots: usize,
+    pub iterations: u32,
+    /// The batch seed every run's seed derives from.
+    pub seed: u64,
+    /// Worker threads (0: one per core). Results do not depend on it.
+    pub jobs: usize,
+    pub layouts: Vec<Layout>,
+    pub out_dir: PathBuf,
+}
+
+impl Default for ProtocolConfig {
+    fn default() -> Self {
+        Self {
+            runs_scale: 1.0,
+            robots: 10,
+            iterations: 50,
+            seed: 0,
+            jobs: 0,
+            layouts: Layout::ALL.to_vec(),
+            out_dir: PathBuf::from("out/reproduce"),
+        }
+    }
+}
+
+impl ProtocolConfig {
+    /// Runs per layout of the learning comparison (at least 2, for the statistics).
+    pub fn learning_runs(&self) -> u32 {
+        scaled(LEARNING_RUNS, self.runs_scale)
+    }
+
+    /// Runs per layout and selector (at least the learning runs, which are their first ones).
+    pub fn selector_runs(&self) -> u32 {
+        scaled(SELECTOR_RUNS, self.runs_scale).max(self.learning_runs())
+    }
+
+    /// Every run of the protocol.
+    pub fn keys(&self) -> Vec<RunKey> {
+        let n = self.selector_runs();
+        self.layouts
+            .iter()
+            .flat_map(|&layout| {
+                Arm::ALL
+                    .into_iter()
+                    .flat_map(move |arm| (0..n).map(move |index| RunKey { layout, arm, index }))
+            })
+            .collect()
+    }
+
+    /// Checks the fields; the error names the first bad one. Nothing is written before.
+    pub fn validate(&self) -> Result<(), ProtocolError> {
+        let field = |field, value: f64, expected| {
+            Err(ProtocolError::Field {
+                field,
+                value,
+                expected,
+            })
+        };
+        if !(self.runs_scale.is_finite() && self.runs_scale > 0.0 && self.runs_scale <= 100.0) {
+            return field("runs_scale", self.runs_scale, "a number in (0, 100]");
+        }
+        if self.robots == 0 {
+            return field("robots", 0.0, "at least 1");
+        }
+        if self.iterations == 0 {
+            return field("iterations", 0.0, "at least 1");
+        }
+        if self.layouts.is_empty() {
+            return field("layouts", 0.0, "at least one layout");
+        }
+        let probe = RunKey {
+            layout: self.layouts[0],
+            arm: Arm::Roulette,
+            index: 0,
+        };
+        probe
+            .scenario(self.seed, self.robots, self.iterations)
+            .validate()
+            .map_err(|source| ProtocolError::Run {
+                key: probe.path(),
+                source,
+            })
+    }
+
+    fn map_iterations(&self) -> Vec<u32> {
+        let kept: Vec<u32> = MAP_ITERATIONS
+            .into_iter()
+            .filter(|&i| i <= self.iterations)
+            .collect();
+        if kept.is_empty() {
+            vec![self.iterations]
+        } else {
+            kept
+        }
+    }
+}
+
+fn scaled(runs: u32, scale: f64) -> u32 {
+    ((f64::from(runs) * scale).round() as u32).max(2)
+}
+
+/// Progress of the batch, for a progress bar.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ProtocolProgress {
+    pub done: usize,
+    pub total: usize,
+    /// Runs found already done in the output folder (resumed, not recomputed).
+    pub reused: usize,
+}
+
+/// What `reproduce` produced.
+#[derive(Clone, Debug)]
+pub struct ProtocolOutcome {
+    pub summary: ReproduceSummary,
+    pub runs: usize,
+    pub reused: usize,
+    pub wall_seconds: f64,
+    pub report: PathBuf,
+}
+
+/// Runs (or resumes) the whole protocol into `config.out_dir`: `runs/` (one JSON file per run,
+/// written as it finishes), `runs.csv`, `reproduce.json`, `REPORT.md`, `figures/` (PNG).
+pub fn reproduce(
+    config: &ProtocolConfig,
+    on_progress: impl Fn(ProtocolProgress) + Sync,
+) -> Result<ProtocolOutcome, ProtocolError> {
+    config.validate()?;
+    let started = Instant::now();
+    let out = &config.out_dir;
+    let store = RunStore::open(out.join("runs")).map_err(ProtocolError::io(out.join("runs")))?;
+    write_json(&out.join("config.json"), config)?;
+
+    let keys = config.keys();
+    let stored: Vec<Option<CleaningSummary>> = keys.iter().map(|k| store.load(&k.path())).collect();
+    let todo: Vec<RunKey> = keys
+        .iter()
+        .zip(&stored)
+        .filter(|(_, s)| s.is_none())
+        .map(|(k, _)| *k)
+        .collect();
+    let reused = keys.len() - todo.len();
+    let done = AtomicUsize::new(reused);
+    on_progress(ProtocolProgress {
+        done: reused,
+        total: keys.len(),
+        reused,
+    });
+    let computed = run_parallel(
+        &todo,
+        config.jobs,
+        |key| {
+            let scenario = key.scenario(config.seed, config.robots, config.iterations);
+            let summary = run_cleaning(&scenario, |_| {}, |_| {})
+                .map_err(|source| ProtocolError::Run {
+                    key: key.path(),
+                    source,
+                })?
+                .summary;
+            store
+                .save(&key.path(), &summary)
+                .map_err(ProtocolError::io(store.path(&key.path())))?;
+            Ok(summary)
+        },
+        |_, _: &Result<CleaningSummary, ProtocolError>| {
+            let done = done.fetch_add(1, Ordering::Relaxed) + 1;
+            on_progress(ProtocolProgress {
+                done,
+                total: keys.len(),
+                reused,
+            });
+        },
+    )?;
+    let mut computed = computed.into_iter();
+    let mut results = Results::with_capacity(keys.len());
+    for (key, stored) in keys.iter().zip(stored) {
+        let summary = match stored {
+            Some(s) => s,
+            None => computed
+                .next()
+                .expect("one computed result per missing run")?,
+        };
+        results.push(*key, summary);
+    }
+
+    write_runs_csv(&out.join("runs.csv"), &results)?;
+    let runs = collect_runs(config, &results);
+    let summary = ReproduceSummary::from_runs(&runs)?;
+    write_json(&out.join("reproduce.json"), &summary)?;
+    let figures = draw_figures(config, &runs, &summary)?;
+    let mut report = render_report(&summary, &figures);
+    report.push_str(&provenance(
+        config,
+        results.keys.len(),
+        reused,
+        started.elapsed().as_secs_f64(),
+    ));
+    let report_path = out.join("REPORT.md");
+    write_atomic(&report_path, report.as_bytes()).map_err(ProtocolError::io(&report_path))?;
+    Ok(ProtocolOutcome {
+        summary,
+        runs: results.keys.len(),
+        reused,
+        wall_seconds: started.elapsed().as_secs_f64(),
+        report: report_path,
+    })
+}
+
+fn collect_runs(config: &ProtocolConfig, results: &Results) -> ReproduceRuns {
+    let arm_runs = |layout, arm, n: u32| (0..n).map(move |index| RunKey { layout, arm, index });
+    let mut runs = ReproduceRuns::default();
+    for &layout in &config.layouts {
+        let curves = |arm| {
+            arm_runs(layout, arm, config.learning_runs())
+                .map(|k| results.get(&k).area_cleaned_per_iteration.clone())
+                .collect()
+        };
+        runs.learning.push(LearningRuns {
+            layout,
+            learning: curves(Arm::Roulette),
+            no_learning: curves(Arm::Random),
+        });
+        let totals = Arm::ALL
+            .into_iter()
+            .map(|arm| {
+                (
+                    arm.name().to_owned(),
+                    arm_runs(layout, arm, config.selector_runs())
+                        .map(|k| results.get(&k).total_area_cleaned)
+                        .collect(),
+                )
+            })
+            .collect();
+        runs.selectors.push(SelectorRuns { layout, totals });
+    }
+    runs
+}
+
+fn draw_figures(
+    config: &ProtocolConfig,
+    runs: &ReproduceRuns,
+    summary: &ReproduceSummary,
+) -> Result<Figures, ProtocolError> {
+    let dir = config.out_dir.join("figures");
+    let figures = Figures {
+        area_per_iteration: "figures/area-per-iteration.png".into(),
+        efficiency_gain: "figures/efficiency-gain.png".into(),
+        selectors: "figures/selectors.png".into(),
+        maps: Vec::new(),
+    };
+    plots::area_per_iteration(&dir.join("area-per-iteration.png"), &summary.area_curves())?;
+    plots::efficiency_gain(&dir.join("efficiency-gain.png"), &summary.gain_curves())?;
+    plots::selector_boxplots(&dir.join("selectors.png"), &runs.box_panels())?;
+    let mut maps = Vec::new();
+    for &layout in &config.layouts {
+        // Run 0 of the roulette arm again, keeping its maps: the same run as the stored one.
+        let key = RunKey {
+            layout,
+            arm: Arm::Roulette,
+            index: 0,
+        };
+        let mut scenario = key.scenario(config.seed, config.robots, config.iterations);
+        scenario.map_iterations = config.map_iterations();
+        let outcome =
+            run_cleaning(&scenario, |_| {}, |_| {}).map_err(|source| ProtocolError::Run {
+                key: key.path(),
+                source,
+            })?;
+        for (iteration, grid) in &outcome.maps {
+            let name = format!("map-{layout}-{iteration:02}.png");
+            plots::cleaning_map(
+                &dir.join(&name),
+                &format!("{layout}, iteration {iteration}"),
+                grid,
+            )?;
+            maps.push(MapFigure {
+                layout,
+                iteration: *iteration as usize,
+                path: format!("figures/{name}"),
+            });
+        }
+    }
+    Ok(Figures { maps, ..figures })
+}
+
+fn write_runs_csv(path: &Path, results: &Results) -> Result<(), ProtocolError> {
+    let mut text = String::from(
+        "layout,selector,learning,run,seed,total_area_cleaned,robots_lost,surfaces_reached,mean_agreement,wall_seconds\n",
+    );
+    for (key, s) in results.keys.iter().zip(&results.summaries) {
+        text.push_str(&format!(
+            "{},{},{},{},{},{:.6},{},{},{:.4},{:.3}\n",
+            key.layout,
+            s.selector,
+            s.learning,
+            key.index,
+            s.seed,
+            s.total_area_cleaned,
+            s.robots_lost,
+            s.surfaces_reached,
+            s.mean_agreement,
+            s.wall_seconds
+        ));
+    }
+    write_atomic(path, text.as_bytes()).map_err(ProtocolError::io(path))
+}
+
+fn write_json(path: &Path, value: &impl Serialize) -> Result<(), ProtocolError> {
+    let text = serde_json::to_string_pretty(value)
+        .map_err(|e| ProtocolError::io(path)(std::io::Error::other(e)))?;
+    write_atomic(path, text.as_bytes()).map_err(ProtocolError::io(path))
+}
+
+fn provenance(config: &ProtocolConfig, runs: usize, reused: usize, wall_seconds: f64) -> String {
+    format!(
+        "\n## How this report was made\n\n\
+         {runs} distinct runs ({} per layout and selector; the learning comparison uses the first {} of the \
+         roulette and random arms), {} robots, {} iterations of 40 s, batch seed {}; {reused} runs were \
+         resumed from an earlier batch. Wall time of this invocation: {wall_seconds:.1} s with {} worker threads.\n",
+        config.selector_runs(),
+        config.learning_runs(),
+        config.robots,
+        config.iterations,
+        config.seed,
+        if config.jobs == 0 {
+            rayon::current_num_threads()
+        } else {
+            config.jobs
+        },
+    )
+}
+
+/// Every run's summary, in protocol order, found by key.
+struct Results {
+    keys: Vec<RunKey>,
+    summaries: Vec<CleaningSummary>,
+    index: HashMap<RunKey, usize>,
+}
+
+impl Results {
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            keys: Vec::with_capacity(n),
+            summaries: Vec::with_capacity(n),
+            index: HashMap::with_capacity(n),
+        }
+    }
+
+    fn push(&mut self, key: RunKey, summary: CleaningSummary) {
+        self.index.insert(key, self.keys.len());
+        self.keys.push(key);
+        self.summaries.push(summary);
+    }
+
+    /// The summary of a run of the protocol (every key of `ProtocolConfig::keys` is present).
+    fn get(&self, key: &RunKey) -> &CleaningSummary {
+        &self.summaries[self.index[key]]
+    }
+}

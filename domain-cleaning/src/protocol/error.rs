@@ -1,0 +1,33 @@
+use std::path::PathBuf;
+
+use crate::CleaningError;
+use crate::experiment::RunError;
+
+/// Why the protocol could not run or report.
+#[derive(Debug, thiserror::Error)]
+pub enum ProtocolError {
+    #[error("{field} = {value} is invalid: expected {expected}")]
+    Field {
+        field: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+    #[error("run {key}: {source}")]
+    Run { key: String, source: RunError },
+    #[error(transparent)]
+    Report(#[from] CleaningError),
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("could not start the worker threads: {0}")]
+    Threads(#[from] rayon::ThreadPoolBuildError),
+}
+
+impl ProtocolError {
+    pub(crate) fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
+        let path = path.into();
+        move |source| Self::Io { path, source }
+    }
+}

@@ -1,0 +1,20 @@
+//! The experiment protocol of Sect. 5, as one resumable batch:
+//!
+//! - **learning against no learning** (Sect. 5.2, Fig. 6–7): roulette wheel with learning
+//!   against a random heuristic at each decision, 50 runs per layout;
+//! - **roulette wheel vs greedy vs simple random** (Sect. 5.3, Fig. 8): 200 runs per layout;
+//! - **cleaning maps** at iterations 5, 25 and 50 per layout (Fig. 5).
+//!
+//! Without learning our robots run the simple-random selector, so "no learning" *is* the
+//! "random" arm: the learning comparison uses the first 50 runs of the roulette and random arms
+//! of the selector comparison, and the protocol's 2,800 runs are 2,400 distinct ones.
+//! Run `i` of every arm in a layout shares one seed (the same facade, the same start, the same
+//! radio luck): a paired design, so the arms differ only by their selector.
+
+mod arm;
+mod batch;
+mod error;
+
+pub use arm::{Arm, RunKey};
+pub use batch::{ProtocolConfig, ProtocolOutcome, ProtocolProgress, reproduce};
+pub use error::ProtocolError;
