@@ -1,0 +1,38 @@
+//! The command line: one subcommand per job, each a thin layer over a domain crate.
+
+mod error;
+mod output;
+mod progress;
+mod reproduce;
+mod run;
+
+use clap::{Parser, Subcommand};
+
+pub use error::CliError;
+
+/// Hyper-heuristic online learning for self-assembling swarm robots (Yu et al.): a physics
+/// simulation of robots that clean a building facade, dock into bridges to cross gaps, and
+/// agree on their next behaviour by a decentralised vote.
+#[derive(Debug, Parser)]
+#[command(name = "swarm-hh", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// One facade-cleaning run: summary.json, iterations.csv and cleaning maps (PNG).
+    Run(run::RunArgs),
+    /// The experiments of Sect. 5: learning vs none, roulette vs greedy vs random, the maps,
+    /// into REPORT.md with plots beside the paper's figures. Resumable.
+    Reproduce(reproduce::ReproduceArgs),
+}
+
+/// Runs the parsed command.
+pub fn execute(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Run(args) => run::execute(args),
+        Command::Reproduce(args) => reproduce::execute(args),
+    }
+}

@@ -1,0 +1,67 @@
+//! `swarm-hh reproduce`: the protocol of Sect. 5 into a report folder.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use domain_cleaning::protocol::{ProtocolConfig, reproduce};
+
+use super::{CliError, progress};
+
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Scales the run counts: 1 is the paper's 50 (learning vs none) and 200 (per selector) runs
+    /// per layout; 0.1 gives 5 and 20 for a quick look.
+    #[arg(long, value_name = "X", default_value_t = 1.0)]
+    runs_scale: f64,
+    /// Worker threads (0: one per core). Results do not depend on it.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    jobs: usize,
+    /// Report folder; run again on the same folder to resume a stopped batch.
+    #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
+    out: PathBuf,
+    /// Batch seed; every run's seed derives from it.
+    #[arg(long, value_name = "SEED", default_value_t = 0)]
+    seed: u64,
+    /// Robots per run (the paper does not give its count).
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    robots: usize,
+    /// Decision intervals of 40 s per run.
+    #[arg(long, value_name = "N", default_value_t = 50)]
+    iterations: u32,
+}
+
+pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
+    let config = ProtocolConfig {
+        runs_scale: args.runs_scale,
+        robots: args.robots,
+        iterations: args.iterations,
+        seed: args.seed,
+        jobs: args.jobs,
+        out_dir: args.out,
+        ..ProtocolConfig::default()
+    };
+    config.validate().map_err(CliError::input)?;
+    let bar = progress::bar(config.keys().len() as u64, "reproducing Sect. 5", "runs");
+    let outcome = reproduce(&config, |p| {
+        bar.set_position(p.done as u64);
+        if p.reused > 0 {
+            bar.set_message(format!("{} resumed", p.reused));
+        }
+    })
+    .map_err(|e| CliError::Failed(e.to_string()))?;
+    bar.finish_and_clear();
+    let improvement = outcome
+        .summary
+        .improvement_percent
+        .get("overall")
+        .copied()
+        .unwrap_or(f64::NAN);
+    println!(
+        "{} runs ({} resumed) in {:.1} s; overall improvement by learning {improvement:.2} % (paper: 27.52 %) → {}",
+        outcome.runs,
+        outcome.reused,
+        outcome.wall_seconds,
+        outcome.report.display()
+    );
+    Ok(())
+}

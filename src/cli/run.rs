@@ -1,0 +1,195 @@
+//! `swarm-hh run`: one facade-cleaning run.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use domain_cleaning::experiment::{CleaningOutcome, Scenario, run_cleaning};
+use domain_cleaning::plots;
+use hh_core::AnySelector;
+use hh_swarm::facade::Layout;
+use hh_swarm::trace::TraceRecorder;
+use serde::Serialize;
+
+use super::output::{write_csv, write_json};
+use super::{CliError, progress};
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Facade layout of the paper (Fig. 5): flat, obstacles, gaps or gaps-obstacles
+    /// [default: flat]. Overrides the scenario file's.
+    #[arg(long, value_name = "LAYOUT")]
+    layout: Option<Layout>,
+    /// A TOML scenario: a custom facade, robots and hyper-parameters (see
+    /// examples/scenarios/gaps-custom.toml). Flags given beside it override its values.
+    #[arg(long, value_name = "FILE.toml")]
+    scenario: Option<PathBuf>,
+    /// Number of robots [default: 10].
+    #[arg(long, value_name = "N")]
+    robots: Option<usize>,
+    /// Decision intervals of 40 s [default: 50].
+    #[arg(long, value_name = "N")]
+    iterations: Option<u32>,
+    /// Heuristic selection: roulette, greedy or random [default: roulette].
+    #[arg(long, value_name = "SELECTOR")]
+    selector: Option<AnySelector>,
+    /// No learning: a random heuristic at each decision (the paper's baseline).
+    #[arg(long)]
+    no_learning: bool,
+    /// Seed of the run (facade, start, robots, radio) [default: 0].
+    #[arg(long, value_name = "SEED")]
+    seed: Option<u64>,
+    /// Output folder.
+    #[arg(long, value_name = "DIR", default_value = "out/run")]
+    out: PathBuf,
+    /// Also write trace.jsonl: poses, docking links and behaviours, one line per frame.
+    #[arg(long)]
+    trace: bool,
+    /// Ticks (32 ms) between trace frames.
+    #[arg(long, value_name = "TICKS", default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
+    trace_every: u64,
+}
+
+impl RunArgs {
+    /// The scenario: the file's (or the defaults), with the flags applied.
+    fn scenario(&self) -> Result<Scenario, CliError> {
+        let mut scenario = match &self.scenario {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+                Scenario::from_toml_str(&text)
+                    .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?
+            }
+            None => Scenario::default(),
+        };
+        if let Some(layout) = self.layout {
+            scenario.layout = Some(layout);
+            scenario.facade = None;
+        }
+        if let Some(robots) = self.robots {
+            scenario.robots = robots;
+        }
+        if let Some(iterations) = self.iterations {
+            scenario.swarm.iterations = iterations;
+        }
+        if let Some(selector) = self.selector {
+            scenario.swarm.agent.selector = selector;
+        }
+        if self.no_learning {
+            scenario.swarm.learning = false;
+        }
+        if let Some(seed) = self.seed {
+            scenario.seed = seed;
+        }
+        scenario.validate().map_err(CliError::input)?;
+        scenario.build_facade().map_err(CliError::input)?;
+        Ok(scenario)
+    }
+}
+
+/// One row of iterations.csv.
+#[derive(Serialize)]
+struct IterationRow<'a> {
+    iteration: u32,
+    chosen: &'a str,
+    agreement: f64,
+    area_cleaned: f64,
+    mean_objective: f64,
+    vote_rounds: u32,
+    fallbacks: u32,
+    vote_ticks: u64,
+    robots_alive: usize,
+    robots_lost: usize,
+    messages_sent: u64,
+    messages_lost: u64,
+}
+
+pub fn execute(args: RunArgs) -> Result<(), CliError> {
+    let scenario = args.scenario()?;
+    let bar = progress::bar(
+        u64::from(scenario.swarm.iterations),
+        &format!("cleaning {}", scenario.layout_name()),
+        "iterations",
+    );
+    let mut trace = args
+        .trace
+        .then(|| TraceRecorder::new(Vec::new(), args.trace_every));
+    let mut trace_error = None;
+    let outcome = run_cleaning(
+        &scenario,
+        |sim| {
+            if let Some(t) = trace.as_mut()
+                && let Err(e) = t.record(sim)
+            {
+                trace_error.get_or_insert(e);
+            }
+        },
+        |it| {
+            bar.inc(1);
+            bar.set_message(format!(
+                "{} · {:.2} unit areas",
+                it.record.chosen.as_deref().unwrap_or("-"),
+                it.area_cleaned
+            ));
+        },
+    )
+    .map_err(CliError::input)?;
+    bar.finish_and_clear();
+    write_outputs(&args.out, &outcome)?;
+    if let Some(t) = trace {
+        let path = args.out.join("trace.jsonl");
+        if let Some(e) = trace_error {
+            return Err(CliError::Io { path, source: e });
+        }
+        let bytes = t.finish().map_err(CliError::io(&path))?;
+        hh_swarm::batch::write_atomic(&path, &bytes).map_err(CliError::io(&path))?;
+    }
+    let s = &outcome.summary;
+    println!(
+        "{} robots on {} ({} selector, learning {}): {:.2} unit areas in {} iterations, {} robots lost, {}/{} surfaces reached, {:.1} s → {}",
+        s.robots,
+        s.layout,
+        s.selector,
+        if s.learning { "on" } else { "off" },
+        s.total_area_cleaned,
+        s.iterations,
+        s.robots_lost,
+        s.surfaces_reached,
+        s.surfaces,
+        s.wall_seconds,
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn write_outputs(out: &Path, outcome: &CleaningOutcome) -> Result<(), CliError> {
+    write_json(&out.join("summary.json"), &outcome.summary)?;
+    let rows = outcome
+        .iterations
+        .iter()
+        .zip(&outcome.summary.area_cleaned_per_iteration)
+        .map(|(r, &area)| IterationRow {
+            iteration: r.iteration + 1,
+            chosen: r.chosen.as_deref().unwrap_or(""),
+            agreement: r.agreement,
+            area_cleaned: area,
+            mean_objective: r.mean_value,
+            vote_rounds: r.vote_rounds,
+            fallbacks: r.fallbacks,
+            vote_ticks: r.vote_ticks,
+            robots_alive: r.robots_alive,
+            robots_lost: r.robots_lost,
+            messages_sent: r.messages_sent,
+            messages_lost: r.messages_lost,
+        });
+    write_csv(&out.join("iterations.csv"), rows)?;
+    for (iteration, grid) in &outcome.maps {
+        let path = out.join(format!("map-{iteration:02}.png"));
+        plots::cleaning_map(
+            &path,
+            &format!("{}, iteration {iteration}", outcome.summary.layout),
+            grid,
+        )
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    }
+    Ok(())
+}
