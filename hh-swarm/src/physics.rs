@@ -35,13 +35,15 @@ fn vec(v: Vector2<f64>) -> Vector {
 }
 
 impl Physics {
-    /// A world with the facade's barriers and obstacles, stepping `tick_s` seconds at a time.
-    pub(crate) fn new(facade: &Facade, tick_s: f64) -> Self {
+    /// A world with the facade's barriers and obstacles, stepping `tick_s` seconds at a time
+    /// with `solver_iterations` solver substeps.
+    pub(crate) fn new(facade: &Facade, tick_s: f64, solver_iterations: usize) -> Self {
         let mut world = PhysicsWorld {
             gravity: Vector::ZERO,
             ..PhysicsWorld::default()
         };
         world.integration_parameters.dt = tick_s as f32;
+        world.integration_parameters.num_solver_iterations = solver_iterations;
         for b in facade.barriers() {
             let c = b.centre();
             let collider =
@@ -102,15 +104,18 @@ impl Physics {
         }
     }
 
-    /// A robot's pose; `None` once it is removed.
-    pub(crate) fn pose(&self, index: usize) -> Option<Pose> {
+    /// A robot's pose and the unit vector along its heading; `None` once it is removed.
+    pub(crate) fn pose(&self, index: usize) -> Option<(Pose, Vector2<f64>)> {
         let handle = self.robots[index]?;
         let body = &self.world.bodies[handle];
         let t = body.translation();
-        Some(Pose {
+        let rotation = body.rotation();
+        let forward = Vector2::new(rotation.re as f64, rotation.im as f64);
+        let pose = Pose {
             position: Point2::new(t.x as f64, t.y as f64),
-            heading: body.rotation().angle() as f64,
-        })
+            heading: (rotation.im as f64).atan2(rotation.re as f64),
+        };
+        Some((pose, forward))
     }
 
     /// Joins two robots by a fixed joint at their current relative pose, with contacts between

@@ -1,30 +1,26 @@
-//! A reference controller: wander and avoid. The robot drives at full speed, picks a new random
-//! turn rate at random intervals, slows and turns away from the nearest IR reading with the
-//! potential field of Sect. 4.3 (K_rise 1.0, K_ω 10, R_avoid 0.46 m, Table 1), and on a cliff
-//! reading turns in a random direction until its probes are clear. It reads every sensor the
-//! simulation offers and so serves as the workload of the throughput example and benches.
+//! A reference controller: wander and avoid. The robot drives at full speed with a random turn
+//! rate redrawn at random intervals, and every command goes through the shared obstacle and gap
+//! avoidance of Sect. 4.3 ([`crate::avoidance::Avoidance`]: the potential field with K_rise 1.0,
+//! K_ω 10, R_avoid 0.46 m of Table 1, and the random turn away from a gap). It reads every sensor
+//! the simulation fills, so it is the workload of the throughput example and the benches.
 
 use rand::RngExt;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::avoidance::{Avoidance, Exemptions, Reaction, SpeedLimits, Twist};
 use crate::controller::{Actuators, Controller, Envelope, RobotId, Sensors};
-
-const K_RISE: f64 = 1.0;
-const K_OMEGA: f64 = 10.0;
-const R_AVOID_M: f64 = 0.46;
-const MAX_LINEAR_MPS: f64 = 0.5;
-const MAX_ANGULAR_RADPS: f64 = 0.66;
 
 /// Wander-and-avoid; its radio carries nothing.
 #[derive(Clone, Debug)]
 pub struct WanderAvoid {
     seed: u64,
     rng: ChaCha8Rng,
+    avoidance: Avoidance,
+    limits: SpeedLimits,
     wander_radps: f64,
     next_change_tick: u64,
-    /// Turn direction (±1) while escaping a cliff, 0 when not escaping.
-    escaping: f64,
+    reaction: Reaction,
 }
 
 impl Default for WanderAvoid {
@@ -32,9 +28,11 @@ impl Default for WanderAvoid {
         Self {
             seed: 0,
             rng: ChaCha8Rng::seed_from_u64(0),
+            avoidance: Avoidance::default(),
+            limits: SpeedLimits::default(),
             wander_radps: 0.0,
             next_change_tick: 0,
-            escaping: 0.0,
+            reaction: Reaction::Clear,
         }
     }
 }
@@ -57,28 +55,13 @@ impl Controller for WanderAvoid {
             self.wander_radps = self.rng.random_range(-0.3..=0.3);
             self.next_change_tick = sensors.tick + self.rng.random_range(30..150);
         }
-        if sensors.cliff.any() {
-            if self.escaping == 0.0 {
-                self.escaping = if self.rng.random_bool(0.5) { 1.0 } else { -1.0 };
-            }
-            actuators.set_velocity(0.0, self.escaping * MAX_ANGULAR_RADPS);
-            return;
-        }
-        self.escaping = 0.0;
-        let (mut v, mut w) = (MAX_LINEAR_MPS, self.wander_radps);
-        if let Some(obs) = sensors.nearest_obstacle
-            && obs.distance_m < R_AVOID_M
-            && obs.bearing.abs() < std::f64::consts::FRAC_PI_2
-        {
-            v *= 1.0 - (-K_RISE * obs.distance_m / R_AVOID_M).exp();
-            let target = if obs.bearing > 0.0 {
-                obs.bearing - std::f64::consts::FRAC_PI_2
-            } else {
-                obs.bearing + std::f64::consts::FRAC_PI_2
-            };
-            w += K_OMEGA * target;
-        }
-        actuators.set_velocity(v, w.clamp(-MAX_ANGULAR_RADPS, MAX_ANGULAR_RADPS));
+        let desired = Twist::new(self.limits.linear_mps, self.wander_radps);
+        let (twist, reaction) =
+            self.avoidance
+                .steer(sensors, desired, Exemptions::default(), &mut self.rng);
+        self.reaction = reaction;
+        let twist = self.limits.clamp(twist);
+        actuators.set_velocity(twist.linear_mps, twist.angular_radps);
     }
 
     fn reset(&mut self) {
@@ -90,10 +73,10 @@ impl Controller for WanderAvoid {
     }
 
     fn tag(&self) -> &str {
-        if self.escaping != 0.0 {
-            "escape"
-        } else {
-            "wander"
+        match self.reaction {
+            Reaction::Clear => "wander",
+            Reaction::Obstacle(_) => "avoid",
+            Reaction::Gap => "gap",
         }
     }
 }

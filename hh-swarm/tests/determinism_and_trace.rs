@@ -75,5 +75,9 @@ fn trace_writes_one_json_line_per_recorded_tick() {
         (r.x - live.pose.position.x).abs() < 1e-12 && (r.y - live.pose.position.y).abs() < 1e-12
     );
     assert!((r.heading - live.pose.heading).abs() < 1e-12);
-    assert!(r.tag == "wander" || r.tag == "escape");
+    assert!(
+        ["wander", "avoid", "gap"].contains(&r.tag.as_str()),
+        "{}",
+        r.tag
+    );
 }

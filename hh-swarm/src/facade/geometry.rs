@@ -78,9 +78,14 @@ impl Rect {
 
     /// Distance from the point to the rectangle, metres (0 inside).
     pub fn distance_to(&self, p: Point2<f64>) -> f64 {
+        self.distance2_to(p).sqrt()
+    }
+
+    /// Squared distance from the point to the rectangle, m² (0 inside).
+    pub fn distance2_to(&self, p: Point2<f64>) -> f64 {
         let dx = (self.x_min - p.x).max(p.x - self.x_max).max(0.0);
         let dy = (self.y_min - p.y).max(p.y - self.y_max).max(0.0);
-        dx.hypot(dy)
+        dx * dx + dy * dy
     }
 
     /// Exact area of the disk's part inside this rectangle, m².
@@ -136,7 +141,9 @@ impl Obstacle {
     /// Distance from the point to the obstacle's boundary, metres (0 inside).
     pub fn distance_to(&self, p: Point2<f64>) -> f64 {
         match *self {
-            Obstacle::Disk { x, y, radius_m } => ((p.x - x).hypot(p.y - y) - radius_m).max(0.0),
+            Obstacle::Disk { x, y, radius_m } => {
+                (((p.x - x).powi(2) + (p.y - y).powi(2)).sqrt() - radius_m).max(0.0)
+            }
             Obstacle::Box { .. } => self.bounds().distance_to(p),
         }
     }

@@ -7,7 +7,7 @@ use crate::facade::Rect;
 
 pub(crate) struct RobotGrid {
     origin: Point2<f64>,
-    cell_m: f64,
+    inv_cell_m: f64,
     columns: usize,
     rows: usize,
     /// `starts[c]..starts[c + 1]` are the items of cell `c`.
@@ -24,7 +24,7 @@ impl RobotGrid {
         let rows = (bounds.height_m() / cell_m).ceil() as usize + 2;
         Self {
             origin: Point2::new(bounds.x_min - cell_m, bounds.y_min - cell_m),
-            cell_m,
+            inv_cell_m: 1.0 / cell_m,
             columns,
             rows,
             starts: vec![0; columns * rows + 1],
@@ -34,15 +34,10 @@ impl RobotGrid {
     }
 
     fn cell(&self, p: Point2<f64>) -> (usize, usize) {
-        let col = ((p.x - self.origin.x) / self.cell_m).floor();
-        let row = ((p.y - self.origin.y) / self.cell_m).floor();
-        let clamp = |v: f64, n: usize| {
-            if v.is_finite() {
-                (v.max(0.0) as usize).min(n - 1)
-            } else {
-                0
-            }
-        };
+        // `as usize` truncates (= floor for v ≥ 0) and saturates negatives and NaN to 0.
+        let col = (p.x - self.origin.x) * self.inv_cell_m;
+        let row = (p.y - self.origin.y) * self.inv_cell_m;
+        let clamp = |v: f64, n: usize| (v as usize).min(n - 1);
         (clamp(col, self.columns), clamp(row, self.rows))
     }
 
@@ -82,6 +77,12 @@ impl RobotGrid {
             self.starts[c] = self.starts[c + 1];
         }
         self.starts[cells] = count as u32;
+    }
+
+    /// The robots in the grid in cell order (row by row): neighbours in space are close in
+    /// this order, so visiting robots in it keeps the queries' memory warm.
+    pub(crate) fn in_cell_order(&self) -> &[u32] {
+        &self.items
     }
 
     /// Calls `f(index)` for every robot in a cell within `radius_m` (metres) of `p` along each axis.

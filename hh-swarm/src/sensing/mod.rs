@@ -25,7 +25,7 @@ use crate::facade::Facade;
 use crate::robot::RobotParams;
 use crate::sim::RobotState;
 use grid::RobotGrid;
-use statics::StaticGrid;
+use statics::{Candidates, StaticGrid};
 
 /// Wraps an angle to (−π, π].
 pub(crate) fn wrap_angle(a: f64) -> f64 {
@@ -47,16 +47,28 @@ pub(crate) struct Sensing {
     rays: Vec<(f64, f64, f64)>,
     /// Cliff probe offsets in the robot frame (left, centre, right), metres.
     probes: [Vector2<f64>; 3],
-    near_statics: Vec<u32>,
-    near_robots: Vec<u32>,
+    near: Candidates,
+    /// Per robot: the static shapes within reach + [`CACHE_MARGIN_M`] of `anchor`.
+    caches: Vec<StaticCache>,
+    /// Compact copy of each robot's position and heading for the neighbour queries.
+    bodies: Vec<[f64; 3]>,
     params: RobotParams,
+}
+
+/// How far a robot may move before its list of nearby static shapes is gathered again, metres.
+/// Any shape within reach of the robot is within reach + margin of where the list was made.
+const CACHE_MARGIN_M: f64 = 0.25;
+
+struct StaticCache {
+    anchor: Point2<f64>,
+    shapes: Vec<u32>,
 }
 
 impl Sensing {
     pub(crate) fn new(facade: &Facade, params: &RobotParams) -> Self {
-        let robot_cell_m = params
-            .neighbour_range_m
-            .max(2.0 * params.radius_m + params.ir_range_m);
+        // Cells as wide as the IR ring's reach for robots: a neighbour query visits a few rows
+        // of contiguous cells, so narrow cells cost little and keep the candidates few.
+        let robot_cell_m = 2.0 * params.radius_m + params.ir_range_m;
         let rays = (0..params.ir_ray_count)
             .map(|k| {
                 let b = wrap_angle(std::f64::consts::TAU * k as f64 / params.ir_ray_count as f64);
@@ -74,8 +86,9 @@ impl Sensing {
                 Vector2::new(d, 0.0),
                 Vector2::new(d * b.cos(), -d * b.sin()),
             ],
-            near_statics: Vec::new(),
-            near_robots: Vec::new(),
+            near: Candidates::default(),
+            caches: Vec::new(),
+            bodies: Vec::new(),
             params: params.clone(),
         }
     }
@@ -98,12 +111,27 @@ impl Sensing {
         let neighbour_range2 = params.neighbour_range_m * params.neighbour_range_m;
         let robot_ir_range2 = (ir_reach + r) * (ir_reach + r);
         let query_m = params.neighbour_range_m.max(ir_reach + r);
-        for (i, (state, s)) in robots.iter().zip(sensors.iter_mut()).enumerate() {
-            if !state.alive {
-                continue;
-            }
+        let query2 = query_m * query_m;
+        self.bodies.clear();
+        self.bodies.extend(
+            robots
+                .iter()
+                .map(|r| [r.pose.position.x, r.pose.position.y, r.pose.heading]),
+        );
+        if self.caches.len() != robots.len() {
+            let stale = Point2::new(f64::INFINITY, f64::INFINITY);
+            self.caches.resize_with(robots.len(), || StaticCache {
+                anchor: stale,
+                shapes: Vec::new(),
+            });
+        }
+        let bodies = &self.bodies;
+        // Robots are visited in grid order (only live robots are in the grid).
+        for &i in self.robots.in_cell_order() {
+            let i = i as usize;
+            let (state, s) = (&robots[i], &mut sensors[i]);
             let p = state.pose.position;
-            let (sin_h, cos_h) = state.pose.heading.sin_cos();
+            let (cos_h, sin_h) = (state.forward.x, state.forward.y);
             s.tick = tick;
             s.time_s = time_s;
             s.pose = state.pose;
@@ -116,26 +144,37 @@ impl Sensing {
 
             // Range and bearing, and the robots the IR ring may see.
             s.neighbours.clear();
-            self.near_robots.clear();
-            let near_robots = &mut self.near_robots;
+            self.near.clear();
+            let near = &mut self.near;
             self.robots.for_each_near(p, query_m, |j| {
                 if j == i {
                     return;
                 }
-                let other = &robots[j];
-                let offset = other.pose.position - p;
+                let [x, y, heading] = bodies[j];
+                let offset = Vector2::new(x - p.x, y - p.y);
                 let d2 = offset.norm_squared();
+                if d2 > query2 {
+                    return;
+                }
                 let docked = links.linked(i, j);
                 if d2 <= robot_ir_range2 && !docked {
-                    near_robots.push(j as u32);
+                    near.disks.push([-offset.x, -offset.y, d2 - r * r]);
                 }
                 if d2 <= neighbour_range2 {
+                    // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
+                    let ahead = cos_h * offset.x + sin_h * offset.y;
+                    let left = cos_h * offset.y - sin_h * offset.x;
+                    let bearing = left.atan2(ahead);
                     s.neighbours.push(Neighbour {
                         id: RobotId(j as u32),
                         offset,
                         distance_m: d2.sqrt(),
-                        bearing: wrap_angle(offset.y.atan2(offset.x) - state.pose.heading),
-                        heading: other.pose.heading,
+                        bearing: if bearing == -std::f64::consts::PI {
+                            std::f64::consts::PI
+                        } else {
+                            bearing
+                        },
+                        heading,
                         docked,
                     });
                 }
@@ -145,7 +184,14 @@ impl Sensing {
             });
 
             // IR ring.
-            self.statics.near(p, ir_reach, &mut self.near_statics);
+            let cache = &mut self.caches[i];
+            if (p - cache.anchor).norm_squared() > CACHE_MARGIN_M * CACHE_MARGIN_M {
+                cache.anchor = p;
+                self.statics
+                    .gather(p, ir_reach + CACHE_MARGIN_M, &mut cache.shapes);
+            }
+            self.statics
+                .candidates(p, ir_reach, &cache.shapes, &mut self.near);
             s.ir.resize(
                 self.rays.len(),
                 IrRay {
@@ -157,13 +203,13 @@ impl Sensing {
             for (ray, &(cb, sb, bearing)) in s.ir.iter_mut().zip(&self.rays) {
                 let dir = Vector2::new(cos_h * cb - sin_h * sb, sin_h * cb + cos_h * sb);
                 let mut t = ir_reach;
-                for &k in &self.near_statics {
-                    if let Some(hit) = self.statics.shape(k).cast(p, dir) {
+                for &mc in &self.near.disks {
+                    if let Some(hit) = ray::ray_disk_from(mc, dir) {
                         t = t.min(hit);
                     }
                 }
-                for &j in &self.near_robots {
-                    if let Some(hit) = ray::ray_disk(p, dir, robots[j as usize].pose.position, r) {
+                for b in &self.near.boxes {
+                    if let Some(hit) = ray::ray_box(p, dir, b) {
                         t = t.min(hit);
                     }
                 }

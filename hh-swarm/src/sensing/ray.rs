@@ -8,6 +8,7 @@ use nalgebra::{Point2, Vector2};
 use crate::facade::Rect;
 
 /// Where the ray first meets the disk, if it does.
+#[cfg(test)]
 pub(crate) fn ray_disk(
     origin: Point2<f64>,
     dir: Vector2<f64>,
@@ -15,11 +16,17 @@ pub(crate) fn ray_disk(
     radius_m: f64,
 ) -> Option<f64> {
     let m = origin - centre;
-    let c = m.norm_squared() - radius_m * radius_m;
+    ray_disk_from([m.x, m.y, m.norm_squared() - radius_m * radius_m], dir)
+}
+
+/// [`ray_disk`] from precomputed `[m_x, m_y, c]`: `m` = origin − centre, `c` = |m|² − r².
+#[inline]
+pub(crate) fn ray_disk_from(mc: [f64; 3], dir: Vector2<f64>) -> Option<f64> {
+    let [mx, my, c] = mc;
     if c <= 0.0 {
         return Some(0.0);
     }
-    let b = m.dot(&dir);
+    let b = mx * dir.x + my * dir.y;
     if b >= 0.0 {
         return None;
     }

@@ -1,13 +1,12 @@
 //! The static IR reflectors (obstacles and barriers) bucketed once into a uniform grid, so a
 //! robot's IR ring tests only the shapes near it.
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::Point2;
 
-use super::ray::{ray_box, ray_disk};
 use crate::facade::{Facade, Obstacle, Rect};
 
 #[derive(Clone, Copy, Debug)]
-pub(crate) enum StaticShape {
+enum StaticShape {
     Disk { centre: Point2<f64>, radius_m: f64 },
     Box(Rect),
 }
@@ -21,20 +20,35 @@ impl StaticShape {
             StaticShape::Box(r) => r,
         }
     }
+}
 
-    /// Distance from `p` to the shape, metres (0 inside).
-    pub(crate) fn distance_to(&self, p: Point2<f64>) -> f64 {
-        match *self {
-            StaticShape::Disk { centre, radius_m } => ((p - centre).norm() - radius_m).max(0.0),
-            StaticShape::Box(r) => r.distance_to(p),
-        }
+/// Shapes near one robot, in the forms the ray casts use.
+#[derive(Default)]
+pub(crate) struct Candidates {
+    /// Disks as `(m_x, m_y, c)`: `m` = ray origin − centre, `c` = |m|² − r² (see `ray`).
+    pub(crate) disks: Vec<[f64; 3]>,
+    pub(crate) boxes: Vec<Rect>,
+}
+
+impl Candidates {
+    pub(crate) fn clear(&mut self) {
+        self.disks.clear();
+        self.boxes.clear();
     }
 
-    /// Ray cast (see [`super::ray`]).
-    pub(crate) fn cast(&self, origin: Point2<f64>, dir: Vector2<f64>) -> Option<f64> {
-        match *self {
-            StaticShape::Disk { centre, radius_m } => ray_disk(origin, dir, centre, radius_m),
-            StaticShape::Box(r) => ray_box(origin, dir, &r),
+    /// Adds a disk if any part of it is within `reach_m` of `p`.
+    pub(crate) fn push_disk(
+        &mut self,
+        p: Point2<f64>,
+        centre: Point2<f64>,
+        radius_m: f64,
+        reach_m: f64,
+    ) {
+        let m = p - centre;
+        let d2 = m.norm_squared();
+        let within = reach_m + radius_m;
+        if d2 <= within * within {
+            self.disks.push([m.x, m.y, d2 - radius_m * radius_m]);
         }
     }
 }
@@ -47,6 +61,9 @@ pub(crate) struct StaticGrid {
     rows: usize,
     starts: Vec<u32>,
     items: Vec<u32>,
+    /// Query stamp of the last query that met each shape (dedupes shapes spanning cells).
+    seen: Vec<u32>,
+    stamp: u32,
 }
 
 impl StaticGrid {
@@ -75,6 +92,7 @@ impl StaticGrid {
         let columns = (outer.width_m() / cell_m).ceil() as usize + 1;
         let rows = (outer.height_m() / cell_m).ceil() as usize + 1;
         let mut grid = Self {
+            seen: vec![0; shapes.len()],
             shapes,
             origin: Point2::new(outer.x_min, outer.y_min),
             cell_m,
@@ -82,6 +100,7 @@ impl StaticGrid {
             rows,
             starts: vec![0; columns * rows + 1],
             items: Vec::new(),
+            stamp: 0,
         };
         let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); columns * rows];
         for (i, s) in grid.shapes.iter().enumerate() {
@@ -100,24 +119,21 @@ impl StaticGrid {
     }
 
     fn span(&self, r: &Rect) -> (usize, usize, usize, usize) {
-        let col = |x: f64| {
-            (((x - self.origin.x) / self.cell_m).floor().max(0.0) as usize).min(self.columns - 1)
-        };
-        let row = |y: f64| {
-            (((y - self.origin.y) / self.cell_m).floor().max(0.0) as usize).min(self.rows - 1)
-        };
+        // `as usize` truncates (= floor for v ≥ 0) and saturates negatives and NaN to 0.
+        let col = |x: f64| (((x - self.origin.x) / self.cell_m) as usize).min(self.columns - 1);
+        let row = |y: f64| (((y - self.origin.y) / self.cell_m) as usize).min(self.rows - 1);
         (col(r.x_min), row(r.y_min), col(r.x_max), row(r.y_max))
     }
 
-    /// The shape of index `i` (as pushed by [`StaticGrid::near`]).
-    pub(crate) fn shape(&self, i: u32) -> &StaticShape {
-        &self.shapes[i as usize]
-    }
-
-    /// Pushes into `out` (cleared first) the index of every shape within `reach_m` metres of `p`,
-    /// once each.
-    pub(crate) fn near(&self, p: Point2<f64>, reach_m: f64, out: &mut Vec<u32>) {
+    /// Pushes into `out` (cleared first) the index of every shape with a part within `reach_m`
+    /// metres of `p`, once each.
+    pub(crate) fn gather(&mut self, p: Point2<f64>, reach_m: f64, out: &mut Vec<u32>) {
         out.clear();
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.seen.fill(0);
+            self.stamp = 1;
+        }
         let (c0, r0, c1, r1) = self.span(&Rect::new(p.x, p.y, p.x, p.y).inflated(reach_m));
         for row in r0..=r1 {
             let base = row * self.columns;
@@ -126,8 +142,41 @@ impl StaticGrid {
                 self.starts[base + c1 + 1] as usize,
             );
             for &i in &self.items[lo..hi] {
-                if !out.contains(&i) && self.shapes[i as usize].distance_to(p) <= reach_m {
+                let k = i as usize;
+                if self.seen[k] == self.stamp {
+                    continue;
+                }
+                self.seen[k] = self.stamp;
+                let within = match self.shapes[k] {
+                    StaticShape::Disk { centre, radius_m } => {
+                        (p - centre).norm_squared() <= (reach_m + radius_m).powi(2)
+                    }
+                    StaticShape::Box(r) => r.distance2_to(p) <= reach_m * reach_m,
+                };
+                if within {
                     out.push(i);
+                }
+            }
+        }
+    }
+
+    /// Adds to `out` each shape of `indices` with a part within `reach_m` metres of `p`.
+    pub(crate) fn candidates(
+        &self,
+        p: Point2<f64>,
+        reach_m: f64,
+        indices: &[u32],
+        out: &mut Candidates,
+    ) {
+        for &i in indices {
+            match self.shapes[i as usize] {
+                StaticShape::Disk { centre, radius_m } => {
+                    out.push_disk(p, centre, radius_m, reach_m)
+                }
+                StaticShape::Box(r) => {
+                    if r.distance2_to(p) <= reach_m * reach_m {
+                        out.boxes.push(r);
+                    }
                 }
             }
         }

@@ -12,6 +12,9 @@ pub struct SimConfig {
     /// Length of one tick, seconds (Webots' basic time step: 32 ms).
     pub tick_s: f64,
     pub radio: RadioConfig,
+    /// Constraint-solver substeps per tick (rapier's `num_solver_iterations`): contacts and
+    /// gripper joints are resolved this many times per tick.
+    pub solver_iterations: usize,
     /// Seed of the run; each controller and the radio get seeds derived from it.
     pub seed: u64,
 }
@@ -21,16 +24,22 @@ impl Default for SimConfig {
         Self {
             tick_s: 0.032,
             radio: RadioConfig::default(),
+            solver_iterations: SOLVER_ITERATIONS,
             seed: 0,
         }
     }
 }
+
+/// Default solver substeps per tick.
+pub const SOLVER_ITERATIONS: usize = 4;
 
 /// Why a simulation could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
     #[error("tick_s must be positive and finite, got {0}")]
     InvalidTick(f64),
+    #[error("solver_iterations must be at least 1, got {0}")]
+    InvalidSolverIterations(usize),
     #[error(transparent)]
     Robot(#[from] RobotParamsError),
     #[error(transparent)]

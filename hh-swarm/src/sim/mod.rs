@@ -22,7 +22,7 @@ mod config;
 mod kill;
 mod view;
 
-pub use config::{SimConfig, SimError, derive_seed};
+pub use config::{SOLVER_ITERATIONS, SimConfig, SimError, derive_seed};
 pub use view::{LoopFunctions, RobotView, WorldView};
 
 use nalgebra::Vector2;
@@ -39,6 +39,8 @@ use crate::sensing::Sensing;
 #[derive(Clone, Debug)]
 pub(crate) struct RobotState {
     pub(crate) pose: Pose,
+    /// Unit vector along the heading (cos, sin), kept beside the pose to spare trigonometry.
+    pub(crate) forward: Vector2<f64>,
     pub(crate) alive: bool,
     pub(crate) odometry_m: f64,
     pub(crate) speed_mps: f64,
@@ -85,6 +87,9 @@ impl<C: Controller> Simulation<C> {
         if !(config.tick_s.is_finite() && config.tick_s > 0.0) {
             return Err(SimError::InvalidTick(config.tick_s));
         }
+        if config.solver_iterations == 0 {
+            return Err(SimError::InvalidSolverIterations(0));
+        }
         if starts.len() != controllers.len() {
             return Err(SimError::CountMismatch {
                 starts: starts.len(),
@@ -94,12 +99,13 @@ impl<C: Controller> Simulation<C> {
         check_starts(&facade, &params, starts)?;
         let n = starts.len();
         let radio = Radio::new(config.radio.clone(), n, derive_seed(config.seed, 0))?;
-        let mut physics = Physics::new(&facade, config.tick_s);
+        let mut physics = Physics::new(&facade, config.tick_s, config.solver_iterations);
         let mut robots = Vec::with_capacity(n);
         for start in starts {
             physics.add_robot(start, &params);
             robots.push(RobotState {
                 pose: *start,
+                forward: start.forward(),
                 alive: true,
                 odometry_m: 0.0,
                 speed_mps: 0.0,
@@ -266,7 +272,7 @@ impl<C: Controller> Simulation<C> {
                 (0.0, 0.0)
             };
             c.position = r.pose.position;
-            c.linear = r.pose.forward() * v;
+            c.linear = r.forward * v;
             c.angular_radps = w;
         }
         if self.links.any() {
@@ -288,13 +294,14 @@ impl<C: Controller> Simulation<C> {
 
     fn odometry(&mut self) {
         for (i, r) in self.robots.iter_mut().enumerate() {
-            let Some(new) = self.physics.pose(i) else {
+            let Some((new, forward)) = self.physics.pose(i) else {
                 continue;
             };
             let delta = new.position - r.pose.position;
             r.odometry_m = delta.norm();
-            r.speed_mps = delta.dot(&r.pose.forward()) / self.config.tick_s;
+            r.speed_mps = delta.dot(&r.forward) / self.config.tick_s;
             r.pose = new;
+            r.forward = forward;
         }
     }
 
