@@ -255,4 +255,101 @@ mod tests {
         assert!((wrap_angle(0.5) - 0.5).abs() < 1e-12);
         assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-12);
     }
+
+    /// Brute force: the IR distance of one ray against every obstacle, barrier and robot.
+    fn brute_ray(facade: &Facade, robots: &[RobotState], i: usize, bearing: f64) -> Option<f64> {
+        use crate::facade::Obstacle;
+        let (r, reach): (f64, f64) = (0.3, 0.3 + 0.53);
+        let p = robots[i].pose.position;
+        let h = robots[i].pose.heading + bearing;
+        let dir = Vector2::new(h.cos(), h.sin());
+        let mut t = reach;
+        for o in facade.obstacles() {
+            let hit = match *o {
+                Obstacle::Disk { x, y, radius_m } => {
+                    ray::ray_disk(p, dir, Point2::new(x, y), radius_m)
+                }
+                Obstacle::Box { .. } => ray::ray_box(p, dir, &o.bounds()),
+            };
+            t = hit.map_or(t, |h| t.min(h));
+        }
+        for b in facade.barriers() {
+            t = ray::ray_box(p, dir, &b).map_or(t, |h| t.min(h));
+        }
+        for (j, other) in robots.iter().enumerate() {
+            if j != i && other.alive {
+                t = ray::ray_disk(p, dir, other.pose.position, r).map_or(t, |h| t.min(h));
+            }
+        }
+        (t < reach).then(|| (t - r).max(0.0))
+    }
+
+    #[test]
+    fn grid_and_cache_give_the_brute_force_ir_and_neighbours_as_robots_move() {
+        let facade = crate::facade::Layout::GapsObstacles.generate(5).unwrap();
+        let params = RobotParams::default();
+        let starts = crate::facade::place_robots(
+            &facade,
+            40,
+            0.3,
+            0.0,
+            crate::facade::Placement::Scattered,
+            5,
+        )
+        .unwrap();
+        let mut robots: Vec<RobotState> = starts
+            .iter()
+            .map(|p| RobotState {
+                pose: *p,
+                forward: p.forward(),
+                alive: true,
+                odometry_m: 0.0,
+                speed_mps: 0.0,
+                support: 1.0,
+                domain_reading: 0.0,
+            })
+            .collect();
+        robots[7].alive = false;
+        let links = Links::new(robots.len());
+        let mut sensing = Sensing::new(&facade, &params);
+        let mut sensors = vec![Sensors::default(); robots.len()];
+        for tick in 0..60u64 {
+            // Drift every robot 4 cm a tick along its heading (robots may overlap: geometry only).
+            for r in robots.iter_mut() {
+                r.pose.position += r.forward * 0.04;
+                r.pose.heading += 0.01;
+                r.forward = r.pose.forward();
+            }
+            sensing.sense(&facade, &robots, &links, tick, 0.0, &mut sensors);
+            for (i, s) in sensors.iter().enumerate().filter(|(i, _)| robots[*i].alive) {
+                for ray in &s.ir {
+                    let expected = brute_ray(&facade, &robots, i, ray.bearing);
+                    match (ray.distance_m, expected) {
+                        (None, None) => {}
+                        (Some(a), Some(b)) => {
+                            assert!((a - b).abs() < 1e-9, "tick {tick} robot {i}")
+                        }
+                        other => panic!("tick {tick} robot {i} ray {}: {other:?}", ray.bearing),
+                    }
+                }
+                let mut expected: Vec<u32> = (0..robots.len())
+                    .filter(|&j| {
+                        j != i
+                            && robots[j].alive
+                            && (robots[j].pose.position - robots[i].pose.position).norm() <= 3.0
+                    })
+                    .map(|j| j as u32)
+                    .collect();
+                let mut got: Vec<u32> = s.neighbours.iter().map(|n| n.id.0).collect();
+                assert!(
+                    s.neighbours
+                        .windows(2)
+                        .all(|w| w[0].distance_m <= w[1].distance_m)
+                );
+                got.sort();
+                expected.sort();
+                assert_eq!(got, expected, "tick {tick} robot {i}");
+            }
+        }
+    }
 }
