@@ -160,14 +160,16 @@ impl DirtGrid {
         let cell_area_m2 = self.lattice.cell_m * self.lattice.cell_m;
         let keep = 1.0 - self.params.removal_fraction;
         let mut swept_m2 = 0.0;
-        for index in self.lattice.cells_in(strip) {
-            if let CellKind::Surface(surface) = self.kind[index] {
-                let area_m2 = cell_area_m2 * self.dirt[index];
-                self.dirt[index] *= keep;
-                self.tally.surface_area_m2[surface as usize] += area_m2;
+        let (kind, dirt, per_surface) =
+            (&self.kind, &mut self.dirt, &mut self.tally.surface_area_m2);
+        self.lattice.for_each_cell_in(&strip, |index| {
+            if let CellKind::Surface(surface) = kind[index] {
+                let area_m2 = cell_area_m2 * dirt[index];
+                dirt[index] *= keep;
+                per_surface[surface as usize] += area_m2;
                 swept_m2 += area_m2;
             }
-        }
+        });
         self.tally.robot_area_m2[robot] += swept_m2;
         self.tally.total_area_m2 += swept_m2;
         Ok(swept_m2)
@@ -190,10 +192,11 @@ impl DirtGrid {
         ) else {
             return 0.0;
         };
-        let (count, sum) = self
-            .lattice
-            .cells_in(strip)
-            .fold((0usize, 0.0), |(n, s), i| (n + 1, s + self.dirt[i]));
+        let (mut count, mut sum) = (0usize, 0.0);
+        self.lattice.for_each_cell_in(&strip, |i| {
+            count += 1;
+            sum += self.dirt[i];
+        });
         if count == 0 { 0.0 } else { sum / count as f64 }
     }
 

@@ -86,14 +86,17 @@ impl CellLattice {
         self.origin + Vector2::new(i as f64 + 0.5, j as f64 + 0.5) * self.cell_m
     }
 
-    /// Indices of the cells whose centres lie in `strip`, without allocating.
-    pub(crate) fn cells_in(self, strip: Strip) -> impl Iterator<Item = usize> {
+    /// Calls `visit` with the index of every cell whose centre lies in `strip` (row by row).
+    pub(crate) fn for_each_cell_in(&self, strip: &Strip, mut visit: impl FnMut(usize)) {
         let (min, max) = strip.aabb();
         let (i_range, j_range) = (self.span(min.x, max.x, 0), self.span(min.y, max.y, 1));
-        j_range
-            .flat_map(move |j| i_range.clone().map(move |i| (i, j)))
-            .filter(move |&(i, j)| strip.contains(self.centre(i, j)))
-            .map(move |(i, j)| j * self.nx + i)
+        for j in j_range {
+            for i in i_range.clone() {
+                if strip.contains(self.centre(i, j)) {
+                    visit(j * self.nx + i);
+                }
+            }
+        }
     }
 
     /// The cell indices along `axis` whose centres lie in `[lo, hi]`.
@@ -138,7 +141,8 @@ mod tests {
             ny: 20,
         };
         let strip = Strip::between(Point2::new(-0.33, 0.21), Point2::new(0.47, -0.4), 0.3).unwrap();
-        let found: Vec<usize> = lattice.cells_in(strip).collect();
+        let mut found = Vec::new();
+        lattice.for_each_cell_in(&strip, |i| found.push(i));
         let brute: Vec<usize> = (0..lattice.ny)
             .flat_map(|j| (0..lattice.nx).map(move |i| (i, j)))
             .filter(|&(i, j)| strip.contains(lattice.centre(i, j)))

@@ -54,7 +54,11 @@ fn drive(grid: &mut DirtGrid, start: Pose, speed_mps: f64, seconds: f64) -> (Pos
 #[test]
 fn forty_seconds_at_full_speed_on_fresh_dirt_clean_one_unit_area() {
     let params = CleaningParams::default();
-    for (start, heading) in [((1.0, 1.0), 0.0), ((1.0, 1.0), std::f64::consts::FRAC_PI_6), ((1.03, 1.77), 0.0)] {
+    for (start, heading) in [
+        ((1.0, 1.0), 0.0),
+        ((1.0, 1.0), std::f64::consts::FRAC_PI_6),
+        ((1.03, 1.77), 0.0),
+    ] {
         let mut g = grid((24.0, 14.0), facade(&[(0.0, 0.0, 24.0, 14.0)], &[]));
         drive(
             &mut g,
