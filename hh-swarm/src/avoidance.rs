@@ -23,12 +23,16 @@
 //!
 //! *How we apply it* (the paper leaves this open):
 //! - the law acts only on an obstacle within `R_avoid` of the body's edge and in the front half
-//!   (|θ_obs| < π/2): an obstacle behind a robot driving forwards is not in its way, and in the
-//!   front half the law always turns away from the obstacle;
-//! - `v = v_desired · v_multi` (a true multiplier), and `ω = ω_desired + ω_multi` (ω_multi is a
-//!   turn rate in rad/s, since a multiplier of a desired ω of zero could never turn a robot that
-//!   drives straight at a wall). With K_ω = 10 the correction saturates the 0.66 rad/s limit
-//!   except within a few degrees of abeam, where the desired ω takes over again;
+//!   (|θ_obs| < π/2), and only while the robot drives forwards: an obstacle behind is not in its
+//!   way, nor is anything in the way of a robot turning on the spot, and in the front half the
+//!   law always turns away from the obstacle;
+//! - `v = v_desired · v_multi` (a true multiplier), and `ω = ω_desired + s · ω_multi` with
+//!   `s = min(1, v_desired / cruise_speed_mps)`: ω_multi is a turn rate in rad/s (a multiplier
+//!   of a desired ω of zero could never turn a robot that drives straight at a wall), applied in
+//!   full at cruising speed and in proportion below it, so a robot that barely creeps forward
+//!   (while lining up to dock, say) is not thrown about, and nothing jumps as v falls to zero.
+//!   With K_ω = 10 the correction saturates the 0.66 rad/s limit except within a few degrees of
+//!   abeam, where the desired ω takes over again;
 //! - beyond `R_avoid` nothing is changed, so `v_multi` jumps from 1 − e^{−K_rise} (0.63 with
 //!   Table 1) to 1 there: the law as written has no smooth hand-over;
 //! - rays that hit the robot's own docked partners, or a neighbour it is deliberately docking
@@ -117,6 +121,9 @@ pub struct AvoidanceParams {
     pub gap_clearance_rad: f64,
     /// Body radius, metres (Fig. 4: 0.3 m): used to tell which IR rays hit an exempt neighbour.
     pub body_radius_m: f64,
+    /// Speed at and above which ω_multi acts in full, m/s (default 0.5, the robot's top speed);
+    /// below it the turn correction scales with the desired speed.
+    pub cruise_speed_mps: f64,
 }
 
 impl Default for AvoidanceParams {
@@ -128,6 +135,7 @@ impl Default for AvoidanceParams {
             gap_turn_radps: 0.66,
             gap_clearance_rad: 0.5,
             body_radius_m: 0.3,
+            cruise_speed_mps: 0.5,
         }
     }
 }
@@ -148,21 +156,27 @@ impl AvoidanceParams {
         }
     }
 
-    /// Applies the obstacle law to a desired command, if `obstacle` is within R_avoid and ahead.
+    /// Applies the obstacle law to a desired command when it [acts on](Self::acts_on) `obstacle`.
     pub fn avoid(&self, obstacle: Option<ObstacleReading>, desired: Twist) -> Twist {
         match obstacle {
-            Some(o) if self.is_in_the_way(o) => Twist::new(
+            Some(o) if self.acts_on(o, desired) => Twist::new(
                 desired.linear_mps * self.v_multi(o.distance_m),
-                desired.angular_radps + self.omega_multi(o.bearing),
+                desired.angular_radps
+                    + (desired.linear_mps / self.cruise_speed_mps).min(1.0)
+                        * self.omega_multi(o.bearing),
             ),
             _ => desired,
         }
     }
 
-    /// Whether the law acts on this reading: within R_avoid of the body's edge and in the front
-    /// half (|θ_obs| < π/2).
-    pub fn is_in_the_way(&self, obstacle: ObstacleReading) -> bool {
-        obstacle.distance_m <= self.r_avoid_m && obstacle.bearing.abs() < FRAC_PI_2
+    /// Whether the law acts on this reading for a robot commanded `desired`: the obstacle is
+    /// within R_avoid of the body's edge and in the front half (|θ_obs| < π/2), and the robot
+    /// drives forwards (one turning on the spot, to dock say, runs into nothing and must not be
+    /// turned away).
+    pub fn acts_on(&self, obstacle: ObstacleReading, desired: Twist) -> bool {
+        desired.linear_mps > 0.0
+            && obstacle.distance_m <= self.r_avoid_m
+            && obstacle.bearing.abs() < FRAC_PI_2
     }
 }
 
@@ -342,7 +356,7 @@ impl Avoidance {
             self.params.body_radius_m,
             exemptions.docking_target,
         ) {
-            Some(o) if self.params.is_in_the_way(o) => {
+            Some(o) if self.params.acts_on(o, desired) => {
                 (self.params.avoid(Some(o), desired), Reaction::Obstacle(o))
             }
             _ => (desired, Reaction::Clear),

@@ -22,11 +22,10 @@ use nalgebra::{Point2, Vector2};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
-use super::formation::{DockingParams, Formation, Role, Shape, join_command, misfit_partner};
+use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, misfit_partner};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
-use crate::avoidance::Exemptions;
 use crate::controller::{GripperCommand, Sensors};
 use hh_core::Heuristic;
 
@@ -35,6 +34,11 @@ use hh_core::Heuristic;
 pub struct BridgingParams {
     /// Speed of the chain, m/s (default 0.3).
     pub speed_mps: f64,
+    /// Fewest robots a chain sets off with (default 4). With the simulation's default of holding
+    /// robots up to 2 links from a fully supported one, a chain of n robots 0.61 m apart crosses
+    /// gaps up to about 0.61 (n − 2) − 0.6 m + … : 3 robots manage 0.6 m, 4 the widest default
+    /// gaps (0.9 m). A shorter chain disbands at the time-out rather than risk its members.
+    pub min_chain_length: usize,
     pub shuttle: ShuttleParams,
     /// Shortest and longest time a free robot holds a heading after crossing, seconds
     /// (default 5–15 s).
@@ -45,6 +49,7 @@ impl Default for BridgingParams {
     fn default() -> Self {
         Self {
             speed_mps: 0.3,
+            min_chain_length: 4,
             shuttle: ShuttleParams::default(),
             free_heading_interval_s: (5.0, 15.0),
         }
@@ -99,7 +104,10 @@ impl Crossing {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Phase {
     Forming,
-    Moving,
+    /// The chain drives along `axis_heading` (the leader's heading when it set off, radians).
+    Moving {
+        axis_heading: f64,
+    },
     /// Crossed and let go (or never joined): a free robot until the next `begin`.
     Free,
 }
@@ -156,7 +164,7 @@ impl Bridging {
 
     /// A chain member on the move: drive the chain, track the crossing, release partners that
     /// are across.
-    fn cross(&mut self, io: &mut BehaviourIo<'_>) {
+    fn cross(&mut self, io: &mut BehaviourIo<'_>, axis_heading: f64) {
         let sensors = io.sensors;
         self.crossing.update(sensors);
         let released = sensors
@@ -165,9 +173,10 @@ impl Bridging {
             .find(|n| n.docked && self.crossing.is_across(sensors, n.offset))
             .map(|n| n.id);
         let leg = Leg {
-            axis_heading: sensors.pose.heading,
+            axis_heading,
             speed_mps: self.params.speed_mps,
             gaps_block: false,
+            heading_gain_per_s: self.driver.steering.heading_gain_per_s,
         };
         let twist =
             self.shuttle
@@ -196,10 +205,8 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
         let sensors = io.sensors;
         let docked = !sensors.docked_to.is_empty();
-        if self.phase == Phase::Moving
-            && !docked
-            && matches!(self.crossing, Crossing::Across { .. })
-        {
+        let across = matches!(self.crossing, Crossing::Across { .. });
+        if matches!(self.phase, Phase::Moving { .. }) && !docked && across {
             self.set_free(sensors, rng);
         }
         if self.phase == Phase::Free {
@@ -209,62 +216,41 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         let behind_anchor = |heading: f64| Shape {
             axis: -Vector2::new(heading.cos(), heading.sin()),
             two_sided: false,
+            heading,
+            alternate: false,
         };
         let survey = self
             .formation
             .survey(io.id, sensors, &self.docking, r, behind_anchor);
         let timed_out = sensors.time_s - self.begun_s >= self.docking.assembly_timeout_s;
-        if docked && (survey.complete || timed_out || sensors.speed_mps.abs() > 0.05) {
-            self.phase = Phase::Moving;
+        let long_enough = survey.size >= self.params.min_chain_length;
+        let chain_moves = sensors.speed_mps.abs() > 0.05;
+        if docked
+            && self.phase == Phase::Forming
+            && (long_enough && (survey.complete || timed_out) || chain_moves)
+        {
+            self.phase = Phase::Moving {
+                axis_heading: survey.shape.heading,
+            };
         }
-        let steering = self.driver.steering;
-        match survey.role {
-            _ if docked && self.phase == Phase::Moving => self.cross(io),
-            Role::Anchor | Role::Member if docked => {
+        match (self.phase, survey.role) {
+            (Phase::Moving { axis_heading }, _) if docked => self.cross(io, axis_heading),
+            // Too short to bridge safely: let go and drive on alone.
+            (_, Role::Anchor | Role::Member) if timed_out => {
+                self.set_free(sensors, rng);
+                self.drive_on(io, rng);
+            }
+            (_, Role::Anchor | Role::Member) if docked => {
                 let gripper = misfit_partner(&self.formation, sensors)
                     .map_or(GripperCommand::Hold, GripperCommand::Undock);
                 self.driver.command(io, Default::default(), gripper);
             }
-            Role::Anchor if timed_out || sensors.neighbours.is_empty() => {
+            (_, Role::Anchor) if sensors.neighbours.is_empty() => {
                 self.set_free(sensors, rng);
                 self.drive_on(io, rng);
             }
-            Role::Anchor => {
-                self.driver.drive(
-                    io,
-                    Default::default(),
-                    GripperCommand::Hold,
-                    Exemptions::default(),
-                    rng,
-                );
-            }
-            Role::Join { end, .. } => {
-                let (twist, gripper) = join_command(
-                    &self.docking,
-                    &steering,
-                    sensors,
-                    r,
-                    &survey.role,
-                    survey.anchor_heading,
-                );
-                let exemptions = Exemptions {
-                    docking_target: Some(end),
-                    ignore_gaps: false,
-                };
-                self.driver.drive(io, twist, gripper, exemptions, rng);
-            }
-            Role::Wait { .. } | Role::Member => {
-                let (twist, gripper) = join_command(
-                    &self.docking,
-                    &steering,
-                    sensors,
-                    r,
-                    &survey.role,
-                    survey.anchor_heading,
-                );
-                self.driver
-                    .drive(io, twist, gripper, Exemptions::default(), rng);
-            }
+            // The leader waits; the others join or queue.
+            (_, role) => drive_to_slot(&mut self.driver, io, &self.docking, r, &role, rng),
         }
     }
 }

@@ -20,9 +20,13 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
-use super::steering::Steering;
-use crate::avoidance::Twist;
+use rand::Rng;
+
+use super::BehaviourIo;
+use super::steering::{Driver, Steering};
+use crate::avoidance::{Exemptions, Twist, wrap_angle};
 use crate::controller::{GripperCommand, RobotId, Sensors};
+use std::f64::consts::PI;
 
 /// How structures are formed (shared by sweeping and bridging).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -32,12 +36,13 @@ pub struct DockingParams {
     pub slot_gap_m: f64,
     /// A neighbour this close to a slot's centre occupies it, metres (default 0.25 m).
     pub slot_tolerance_m: f64,
-    /// A robot grips when its edge is this close to the end member's, metres (default 0.04 m,
+    /// A robot grips when its edge is this close to the end member's, metres (default 0.045 m,
     /// inside the gripper's 0.05 m range).
     pub grip_range_m: f64,
     /// Largest sideways offset from the axis at which a robot grips, metres (default 0.12 m).
     pub grip_lateral_m: f64,
-    /// Heading error within which a robot grips, radians (default 0.1 rad).
+    /// Heading error within which a robot grips, radians (default 0.03 rad: links keep relative
+    /// headings, and members pushing along different headings would turn a rigid structure).
     pub grip_heading_rad: f64,
     /// Distance from the nearest free slot at which an unclaimed robot waits, metres
     /// (default 1.2 m).
@@ -52,9 +57,9 @@ impl Default for DockingParams {
         Self {
             slot_gap_m: 0.01,
             slot_tolerance_m: 0.25,
-            grip_range_m: 0.04,
+            grip_range_m: 0.045,
             grip_lateral_m: 0.12,
-            grip_heading_rad: 0.1,
+            grip_heading_rad: 0.03,
             queue_distance_m: 1.2,
             assembly_timeout_s: 20.0,
         }
@@ -68,6 +73,21 @@ pub struct Shape {
     pub axis: Vector2<f64>,
     /// Whether slots −1, −2, … exist too (the line grows both ways, the chain only backwards).
     pub two_sided: bool,
+    /// Heading of the anchor's slot, radians (facade frame).
+    pub heading: f64,
+    /// Whether odd slots face the opposite way to even ones.
+    pub alternate: bool,
+}
+
+impl Shape {
+    /// The heading a member in `slot` faces, radians.
+    pub fn slot_heading(&self, slot: i32) -> f64 {
+        if self.alternate && slot % 2 != 0 {
+            self.heading + PI
+        } else {
+            self.heading
+        }
+    }
 }
 
 /// What this robot is in the forming structure.
@@ -85,6 +105,7 @@ pub enum Role {
         slot_offset: Vector2<f64>,
         end_offset: Vector2<f64>,
         outward: Vector2<f64>,
+        heading: f64,
     },
     /// Another robot claims the free slots; the nearest is at `slot_offset`.
     Wait { slot_offset: Vector2<f64> },
@@ -94,10 +115,13 @@ pub enum Role {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Survey {
     pub role: Role,
-    /// The anchor's heading, radians.
-    pub anchor_heading: f64,
-    /// Whether every robot in sight occupies a slot (nobody left to wait for).
+    /// The structure's shape, as the anchor's heading sets it.
+    pub shape: Shape,
+    /// Whether every robot in sight is settled in a slot — at its centre and facing its way,
+    /// which is when it grips — so there is nobody left to wait for.
     pub complete: bool,
+    /// Robots in the structure's slots, the anchor included.
+    pub size: usize,
 }
 
 /// A robot as the survey sees it: its id and its offset from the surveying robot.
@@ -111,6 +135,7 @@ struct Body {
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct End {
     slot: i32,
+    heading: f64,
     /// Slot centre relative to the surveying robot.
     centre: Vector2<f64>,
     outward: Vector2<f64>,
@@ -126,6 +151,7 @@ impl End {
             slot_offset: self.centre,
             end_offset: self.member.offset,
             outward: self.outward,
+            heading: self.heading,
         }
     }
 }
@@ -182,6 +208,10 @@ impl Formation {
 
         self.occupants.clear();
         self.occupants.push(anchor.id);
+        let facing = |heading: f64, slot: i32| {
+            wrap_angle(heading - shape.slot_heading(slot)).abs() <= params.grip_heading_rad
+        };
+        let mut settled = anchor.id == id || facing(anchor_heading, 0);
         let mut ends: [Option<End>; 2] = [None, None];
         // Set when this robot sits in a slot without having gripped the member before it yet.
         let mut arrived = None;
@@ -193,6 +223,7 @@ impl Formation {
                 let centre = last.offset + outward * spacing_m;
                 let free = End {
                     slot: slot + side,
+                    heading: shape.slot_heading(slot + side),
                     centre,
                     outward,
                     member: last,
@@ -207,13 +238,22 @@ impl Formation {
                 if occupant.id == id && !docked {
                     arrived = Some(free);
                 }
+                if let Some(n) = sensors.neighbours.iter().find(|n| n.id == occupant.id) {
+                    let slot_spot = Spot {
+                        centre,
+                        outward,
+                        member: last.offset,
+                    };
+                    settled &= params.in_grip(&slot_spot, n.offset, body_radius_m)
+                        && facing(n.heading, slot + side);
+                }
                 self.occupants.push(occupant.id);
                 (slot, last) = (slot + side, occupant);
             }
         }
         let occupants = &self.occupants;
         let is_free = |b: &Body| !occupants.contains(&b.id);
-        let complete = sensors.neighbours.iter().all(|n| occupants.contains(&n.id));
+        let complete = settled && sensors.neighbours.iter().all(|n| occupants.contains(&n.id));
 
         let role = if anchor.id == id {
             Role::Anchor
@@ -260,8 +300,9 @@ impl Formation {
         };
         Survey {
             role,
-            anchor_heading,
+            shape,
             complete,
+            size: self.occupants.len(),
         }
     }
 }
@@ -269,16 +310,37 @@ impl Formation {
 /// Longest structure a survey follows, slots.
 const MAX_SLOTS: usize = 64;
 
+/// A slot's place relative to the surveying robot: its centre, the outward axis there and the
+/// member its occupant docks to.
+struct Spot {
+    centre: Vector2<f64>,
+    outward: Vector2<f64>,
+    member: Vector2<f64>,
+}
+
+impl DockingParams {
+    /// Whether a robot at `position` (relative, like the spot) is where it grips: within the
+    /// gripper's range of the member and close enough to the axis. Every robot applies the same
+    /// test, to itself when it joins and to the others when it judges the structure complete.
+    fn in_grip(&self, spot: &Spot, position: Vector2<f64>, body_radius_m: f64) -> bool {
+        let from_slot = position - spot.centre;
+        let along = from_slot.dot(&spot.outward);
+        let lateral = (from_slot - spot.outward * along).norm();
+        let edge_gap = (position - spot.member).norm() - 2.0 * body_radius_m;
+        edge_gap <= self.grip_range_m && lateral <= self.grip_lateral_m
+    }
+}
+
 /// The command that takes a claimant into its slot and grips: drive to a lead-in point on the
 /// axis outside the slot (nearer the slot the better aligned the robot already is), enter along
-/// the axis, turn on the spot to `slot_heading`, then dock to the end member.
+/// the axis, turn on the spot to the slot's heading, then dock to the end member. An unclaimed
+/// robot closes in to the queueing distance; anchors and members hold still.
 pub fn join_command(
     params: &DockingParams,
     steering: &Steering,
     sensors: &Sensors,
     body_radius_m: f64,
     role: &Role,
-    slot_heading: f64,
 ) -> (Twist, GripperCommand) {
     let pose = &sensors.pose;
     match *role {
@@ -287,19 +349,30 @@ pub fn join_command(
             slot_offset,
             end_offset,
             outward,
+            heading,
             ..
         } => {
-            let from_slot = -slot_offset;
-            let along = from_slot.dot(&outward);
-            let lateral = (from_slot - outward * along).norm();
-            let edge_gap = end_offset.norm() - 2.0 * body_radius_m;
-            if edge_gap <= params.grip_range_m && lateral <= params.grip_lateral_m {
-                return match steering.turn_to(pose, slot_heading, params.grip_heading_rad) {
+            let spot = Spot {
+                centre: slot_offset,
+                outward,
+                member: end_offset,
+            };
+            if params.in_grip(&spot, Vector2::zeros(), body_radius_m) {
+                return match steering.turn_to(pose, heading, params.grip_heading_rad) {
                     Some(turn) => (turn, GripperCommand::Hold),
                     None => (Twist::STOP, GripperCommand::Dock(end)),
                 };
             }
-            let lead_in_m = (1.5 * lateral + 2.0 * (-along).max(0.0)).min(0.8);
+            // Close to the slot, creep straight in; further out, aim at a point on the axis
+            // outside it, the further out the further off the axis (or behind the slot) it is.
+            let from_slot = -slot_offset;
+            let along = from_slot.dot(&outward);
+            let lateral = (from_slot - outward * along).norm();
+            let lead_in_m = if slot_offset.norm() < 0.2 {
+                0.0
+            } else {
+                (1.5 * lateral + 2.0 * (-along).max(0.0)).min(0.8)
+            };
             (
                 steering.steer_towards(pose, slot_offset + outward * lead_in_m, 0.3),
                 GripperCommand::Hold,
@@ -322,6 +395,27 @@ pub fn join_command(
     }
 }
 
+/// [`join_command`] through the avoidance (the docking target exempt), written to `io.motion`.
+pub fn drive_to_slot(
+    driver: &mut Driver,
+    io: &mut BehaviourIo<'_>,
+    params: &DockingParams,
+    body_radius_m: f64,
+    role: &Role,
+    rng: &mut dyn Rng,
+) {
+    let (twist, gripper) = join_command(params, &driver.steering, io.sensors, body_radius_m, role);
+    let docking_target = match *role {
+        Role::Join { end, .. } => Some(end),
+        _ => None,
+    };
+    let exemptions = Exemptions {
+        docking_target,
+        ignore_gaps: false,
+    };
+    driver.drive(io, twist, gripper, exemptions, rng);
+}
+
 /// The first docked partner that is not on the structure's slots (left over from an earlier
 /// behaviour, or docked askew), to be released.
 pub fn misfit_partner(formation: &Formation, sensors: &Sensors) -> Option<RobotId> {
@@ -341,6 +435,8 @@ mod tests {
     const LINE: Shape = Shape {
         axis: Vector2::new(0.0, 1.0),
         two_sided: true,
+        heading: 0.0,
+        alternate: true,
     };
 
     fn survey_as(id: u32, sensors: &Sensors) -> Survey {
@@ -418,18 +514,18 @@ mod tests {
             heading_gain_per_s: 2.0,
         };
         let params = DockingParams::default();
-        // Robot 3 sits just above anchor 0, facing up.
+        // Robot 3 sits just above anchor 0, facing up; slot 1 faces −x.
         let mut sensors = Sensors {
             pose: crate::controller::Pose::new(0.0, 0.61, FRAC_PI_2),
             neighbours: vec![neighbour(0, Vector2::new(0.0, -0.615), 0.0)],
             ..Sensors::default()
         };
         let survey = survey_as(3, &sensors);
-        let (turn, grip) = join_command(&params, &steering, &sensors, 0.3, &survey.role, 0.0);
+        let (turn, grip) = join_command(&params, &steering, &sensors, 0.3, &survey.role);
         assert_eq!(grip, GripperCommand::Hold);
-        assert!(turn.angular_radps < 0.0 && turn.linear_mps == 0.0);
-        sensors.pose.heading = 0.05;
-        let (stop, grip) = join_command(&params, &steering, &sensors, 0.3, &survey.role, 0.0);
+        assert!(turn.angular_radps > 0.0 && turn.linear_mps == 0.0);
+        sensors.pose.heading = -PI + 0.02;
+        let (stop, grip) = join_command(&params, &steering, &sensors, 0.3, &survey.role);
         assert_eq!(
             (stop, grip),
             (Twist::STOP, GripperCommand::Dock(RobotId(0)))

@@ -13,6 +13,7 @@
 mod bridging;
 mod circling;
 mod exploring;
+mod fixed;
 mod flocking;
 mod formation;
 mod shuttle;
@@ -24,6 +25,7 @@ mod test_support;
 pub use bridging::{Bridging, BridgingParams};
 pub use circling::{Circling, CirclingParams};
 pub use exploring::{Exploring, ExploringParams};
+pub use fixed::FixedBehaviour;
 pub use flocking::{Flocking, FlockingParams};
 pub use formation::DockingParams;
 pub use shuttle::ShuttleParams;

@@ -151,12 +151,15 @@ pub struct Leg {
     pub speed_mps: f64,
     /// Whether a gap ahead blocks the way (sweeping) or is to be crossed (bridging).
     pub gaps_block: bool,
+    /// Turn rate per radian a member is off the axis, 1/s.
+    pub heading_gain_per_s: f64,
 }
 
 impl Shuttle {
     /// One member's wheel command: the member faces along the axis one way or the other and
     /// drives (forwards or backwards) so the structure moves `direction` along it; it reverses by
-    /// the rules of the module docs. Members do not turn: the structure is rigid.
+    /// the rules of the module docs. It turns only to hold its heading on the axis (the rigid
+    /// structure turns with the mean of its members' turn commands).
     pub fn member_command(
         &mut self,
         params: &ShuttleParams,
@@ -183,7 +186,11 @@ impl Shuttle {
             sensors.speed_mps * facing,
             leg.speed_mps,
         );
-        Twist::new(self.direction * facing * leg.speed_mps, 0.0)
+        // Every member steers its own heading back to the axis: a structure turned askew while
+        // its members disagreed (during a reversal) straightens out again.
+        let facing_heading = leg.axis_heading + if facing > 0.0 { 0.0 } else { PI };
+        let turn = leg.heading_gain_per_s * wrap_angle(facing_heading - sensors.pose.heading);
+        Twist::new(self.direction * facing * leg.speed_mps, turn)
     }
 }
 

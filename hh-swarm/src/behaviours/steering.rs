@@ -22,11 +22,13 @@ pub struct Steering {
 
 impl Steering {
     /// Turn to reduce `heading_error` (radians, positive left) while driving at up to `speed_mps`;
-    /// the speed falls with the cosine of the error, so a robot facing away turns on the spot.
+    /// the speed falls from full when aligned to zero at 60° off, so a robot facing more than 60°
+    /// away turns on the spot (rather than creeping sideways into whatever is beside it).
     pub fn steer_heading(&self, heading_error: f64, speed_mps: f64) -> Twist {
         let error = wrap_angle(heading_error);
+        let drive = ((error.cos() - 0.5) / 0.5).max(0.0);
         self.limits.clamp(Twist::new(
-            speed_mps * error.cos().max(0.0),
+            speed_mps * drive,
             self.heading_gain_per_s * error,
         ))
     }

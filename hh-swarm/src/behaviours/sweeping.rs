@@ -16,7 +16,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use super::formation::{DockingParams, Formation, Role, Shape, join_command, misfit_partner};
+use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, misfit_partner};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::Driver;
 use super::{BehaviourIo, BehaviourParams};
@@ -41,11 +41,17 @@ impl Default for SweepingParams {
     }
 }
 
-/// The line grows up and down the facade (its z axis).
-const LINE: Shape = Shape {
-    axis: Vector2::new(0.0, 1.0),
-    two_sided: true,
-};
+/// The line grows up and down the facade (its z axis), its anchor facing along x whichever way
+/// is nearer, the other members alternately against and with it.
+fn line_for_anchor_heading(heading: f64) -> Shape {
+    let heading = if heading.cos() >= 0.0 { 0.0 } else { PI };
+    Shape {
+        axis: Vector2::new(0.0, 1.0),
+        two_sided: true,
+        heading,
+        alternate: true,
+    }
+}
 
 /// The sweeping behaviour; see the module docs.
 #[derive(Clone, Debug)]
@@ -115,14 +121,10 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
         let sensors = io.sensors;
         let r = self.body_radius_m;
-        let survey = self
-            .formation
-            .survey(io.id, sensors, &self.docking, r, |_| LINE);
-        let line_heading = if survey.anchor_heading.cos() >= 0.0 {
-            0.0
-        } else {
-            PI
-        };
+        let survey =
+            self.formation
+                .survey(io.id, sensors, &self.docking, r, line_for_anchor_heading);
+        let line_heading = survey.shape.heading;
         let docked = !sensors.docked_to.is_empty();
         let timed_out = sensors.time_s - self.begun_s >= self.docking.assembly_timeout_s;
         let line_moves = sensors.speed_mps.abs() > 0.05;
@@ -136,6 +138,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     axis_heading: 0.0,
                     speed_mps: self.params.speed_mps,
                     gaps_block: true,
+                    heading_gain_per_s: self.driver.steering.heading_gain_per_s,
                 };
                 let twist = self
                     .shuttle
@@ -158,33 +161,8 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                 self.driver
                     .drive(io, turn, GripperCommand::Hold, Exemptions::default(), rng);
             }
-            Role::Join { slot, end, .. } if !timed_out => {
-                let slot_heading = line_heading + if slot % 2 == 0 { 0.0 } else { PI };
-                let (twist, gripper) = join_command(
-                    &self.docking,
-                    &steering,
-                    sensors,
-                    r,
-                    &survey.role,
-                    slot_heading,
-                );
-                let exemptions = Exemptions {
-                    docking_target: Some(end),
-                    ignore_gaps: false,
-                };
-                self.driver.drive(io, twist, gripper, exemptions, rng);
-            }
-            Role::Wait { .. } if !timed_out => {
-                let (twist, gripper) = join_command(
-                    &self.docking,
-                    &steering,
-                    sensors,
-                    r,
-                    &survey.role,
-                    line_heading,
-                );
-                self.driver
-                    .drive(io, twist, gripper, Exemptions::default(), rng);
+            Role::Join { .. } | Role::Wait { .. } if !timed_out => {
+                drive_to_slot(&mut self.driver, io, &self.docking, r, &survey.role, rng);
             }
             _ => self.sweep_alone(io, rng),
         }
