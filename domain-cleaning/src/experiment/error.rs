@@ -20,6 +20,11 @@ pub enum RunError {
     NoRobots,
     #[error("scenario: give either `layout` or `[facade]`, not {0}")]
     FacadeChoice(&'static str),
-    #[error("scenario: {0}")]
-    Toml(#[from] toml::de::Error),
+    #[error("scenario line {line}, column {column} (`{source_line}`): {message}")]
+    Toml {
+        line: usize,
+        column: usize,
+        source_line: String,
+        message: String,
+    },
 }

@@ -74,7 +74,22 @@ impl Scenario {
 
     /// Parses a TOML scenario; unknown keys and bad values are errors naming the key.
     pub fn from_toml_str(text: &str) -> Result<Self, RunError> {
-        Ok(toml::from_str(text)?)
+        toml::from_str(text).map_err(|e| {
+            let offset = e.span().map_or(0, |s| s.start).min(text.len());
+            let before = &text[..offset];
+            let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+            RunError::Toml {
+                source_line: text[line_start..]
+                    .lines()
+                    .next()
+                    .unwrap_or("")
+                    .trim()
+                    .to_owned(),
+                line: before.matches('\n').count() + 1,
+                column: before.len() - line_start + 1,
+                message: e.message().replace('\n', " "),
+            }
+        })
     }
 
     /// The layout's name for reports (`custom` for a custom facade).

@@ -268,6 +268,7 @@ fn draw_figures(
     summary: &ReproduceSummary,
 ) -> Result<Figures, ProtocolError> {
     let dir = config.out_dir.join("figures");
+    std::fs::create_dir_all(&dir).map_err(ProtocolError::io(&dir))?;
     let figures = Figures {
         area_per_iteration: "figures/area-per-iteration.png".into(),
         efficiency_gain: "figures/efficiency-gain.png".into(),

@@ -1,0 +1,152 @@
+//! The `swarm-hh` command as a user meets it: short runs of each layout, bad input, resume.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn swarm_hh(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_swarm-hh"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn fresh_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swarm-hh-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn read_json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn a_short_run_of_each_layout_writes_a_complete_summary() {
+    for layout in ["flat", "obstacles", "gaps", "gaps-obstacles"] {
+        let out = fresh_dir(&format!("run-{layout}"));
+        let o = swarm_hh(&[
+            "run",
+            "--layout",
+            layout,
+            "--robots",
+            "4",
+            "--iterations",
+            "3",
+            "--seed",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            o.status.success(),
+            "{layout}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let s = read_json(&out.join("summary.json"));
+        assert_eq!(s["layout"], layout);
+        assert_eq!(
+            (
+                s["robots"].as_u64(),
+                s["seed"].as_u64(),
+                s["iterations"].as_u64()
+            ),
+            (Some(4), Some(5), Some(3))
+        );
+        assert_eq!(
+            (s["selector"].as_str(), s["learning"].as_bool()),
+            (Some("roulette"), Some(true))
+        );
+        let per_iteration = s["area_cleaned_per_iteration"].as_array().unwrap();
+        assert_eq!(per_iteration.len(), 3);
+        let sum: f64 = per_iteration.iter().map(|v| v.as_f64().unwrap()).sum();
+        assert!((sum - s["total_area_cleaned"].as_f64().unwrap()).abs() < 1e-9);
+        assert!(sum > 0.0);
+        assert!(s["robots_lost"].as_u64().unwrap() <= 4);
+        assert!(s["surfaces_reached"].as_u64().unwrap() >= 1);
+        let usage: u64 = s["heuristic_usage"]
+            .as_object()
+            .unwrap()
+            .values()
+            .map(|v| v.as_u64().unwrap())
+            .sum();
+        assert_eq!(usage, 3);
+        assert!(s["wall_seconds"].as_f64().unwrap() > 0.0);
+        let csv = std::fs::read_to_string(out.join("iterations.csv")).unwrap();
+        assert_eq!(csv.lines().count(), 4, "{csv}");
+        std::fs::remove_dir_all(out).unwrap();
+    }
+}
+
+#[test]
+fn maps_and_a_trace_are_written_when_asked() {
+    let out = fresh_dir("maps");
+    let o = swarm_hh(&[
+        "run",
+        "--robots",
+        "3",
+        "--iterations",
+        "5",
+        "--trace",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("map-05.png").metadata().unwrap().len() > 1000);
+    let trace = std::fs::read_to_string(out.join("trace.jsonl")).unwrap();
+    let first: serde_json::Value = serde_json::from_str(trace.lines().next().unwrap()).unwrap();
+    assert_eq!(first["robots"].as_array().unwrap().len(), 3);
+    std::fs::remove_dir_all(out).unwrap();
+}
+
+#[test]
+fn bad_input_is_one_line_exit_code_2_and_nothing_written() {
+    let cases: [&[&str]; 6] = [
+        &["run", "--layout", "moon"],
+        &["run", "--robots", "0"],
+        &["run", "--scenario", "does-not-exist.toml"],
+        &["run", "--iterations", "0"],
+        &["reproduce", "--runs-scale", "NaN"],
+        &["reproduce", "--runs-scale", "-1"],
+    ];
+    for args in cases {
+        let out = fresh_dir("bad");
+        let mut full: Vec<&str> = args.to_vec();
+        full.extend(["--out", out.to_str().unwrap()]);
+        let o = swarm_hh(&full);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(stderr.starts_with("error"), "{args:?}: {stderr}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
+
+#[test]
+fn a_malformed_scenario_names_the_problem() {
+    let dir = fresh_dir("scenario");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    for (text, named) in [
+        ("robots = -3", "robots"),
+        ("[swarm]\ninterval_s = -40.0", "interval_s"),
+        (
+            "[facade]\nwidth_m = 8.0\nheight_m = 8.0\nsurfaces = []",
+            "surfaces",
+        ),
+    ] {
+        std::fs::write(&file, text).unwrap();
+        let out = dir.join("out");
+        let o = swarm_hh(&[
+            "run",
+            "--scenario",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{text}: {stderr}");
+        assert!(stderr.contains(named), "{text}: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+        assert!(!out.exists());
+    }
+    std::fs::remove_dir_all(dir).unwrap();
+}
