@@ -59,6 +59,8 @@ impl CleaningTally {
 pub struct DirtGrid {
     params: CleaningParams,
     lattice: CellLattice,
+    /// The facade's upper-right corner; the last row and column of cells may reach past it.
+    max: Point2<f64>,
     kind: Vec<CellKind>,
     dirt: Vec<f64>,
     tally: CleaningTally,
@@ -113,6 +115,7 @@ impl DirtGrid {
         Ok(Self {
             params,
             lattice,
+            max,
             kind,
             dirt,
             tally: CleaningTally {
@@ -217,6 +220,12 @@ impl DirtGrid {
     /// The grid's lower-left corner, metres.
     pub fn origin(&self) -> Point2<f64> {
         self.lattice.origin
+    }
+
+    /// The box the grid was built over (lower-left, upper-right corners), metres. The cells
+    /// cover it, the last row and column reaching past it by less than a cell.
+    pub fn bounds(&self) -> (Point2<f64>, Point2<f64>) {
+        (self.lattice.origin, self.max)
     }
 
     /// Side of a cell, metres.

@@ -14,20 +14,24 @@ const DIRTY: (f64, f64, f64) = (96.0, 84.0, 72.0);
 const MAP_PX: f64 = 800.0;
 
 /// Fig. 5: writes the map of `grid` to the PNG `path` under `title` (e.g. "gaps, iteration 25").
+/// The map shows the facade's rectangle; cells reaching past it are clipped.
 pub fn cleaning_map(path: &Path, title: &str, grid: &DirtGrid) -> Result<(), CleaningError> {
     let (nx, ny) = grid.cells();
-    let px_per_cell = MAP_PX / nx.max(ny) as f64;
-    let (map_w, map_h) = (nx as f64 * px_per_cell, ny as f64 * px_per_cell);
-    let size_px = (map_w as u32 + 110, map_h as u32 + 130);
-    let (origin, cell) = (grid.origin(), grid.cell_m());
-    let (x_max, y_max) = (origin.x + nx as f64 * cell, origin.y + ny as f64 * cell);
+    let (min, max) = grid.bounds();
+    let size_m = max - min;
+    let px_per_m = MAP_PX / size_m.x.max(size_m.y);
+    let size_px = (
+        (size_m.x * px_per_m) as u32 + 110,
+        (size_m.y * px_per_m) as u32 + 130,
+    );
+    let cell = grid.cell_m();
     render_png(path, size_px, |root| {
         let mut chart = ChartBuilder::on(root)
             .caption(title, (FONT_FAMILY, 22))
             .margin(15)
             .x_label_area_size(40)
             .y_label_area_size(50)
-            .build_cartesian_2d(origin.x..x_max, origin.y..y_max)?;
+            .build_cartesian_2d(min.x..max.x, min.y..max.y)?;
         chart
             .configure_mesh()
             .disable_mesh()
