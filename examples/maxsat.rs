@@ -398,22 +398,7 @@ mod solution {
                 flips: 0,
                 best_unsat: 0,
             };
-            for c in 0..m {
-                let clause = formula.clause(c);
-                let t = clause.iter().filter(|&&l| s.is_true(l)).count();
-                s.true_literals[c] = t as u32;
-                match t {
-                    0 => {
-                        s.add_unsat(c);
-                        clause.iter().for_each(|l| s.make[l.var as usize] += 1);
-                    }
-                    1 => {
-                        let sole = s.sole_true_var(c);
-                        s.brk[sole] += 1;
-                    }
-                    _ => {}
-                }
-            }
+            s.recount();
             s.best_unsat = s.unsat.len();
             s
         }
@@ -446,16 +431,44 @@ mod solution {
             self.last_flip[var]
         }
 
+        /// Whether clause `c` is unsatisfied.
+        #[cfg(test)]
+        pub fn is_unsat(&self, c: usize) -> bool {
+            self.true_literals[c] == 0
+        }
+
         /// A uniformly random unsatisfied clause, if there is one.
-        pub fn random_unsat_clause(
-            &self,
-            rng: &mut dyn Rng,
-        ) -> Option<&'f [crate::solution::Literal]> {
+        pub fn random_unsat_clause(&self, rng: &mut dyn Rng) -> Option<&'f [Literal]> {
             if self.unsat.is_empty() {
                 return None;
             }
             let c = self.unsat[rng.random_range(0..self.unsat.len())];
             Some(self.formula.clause(c as usize))
+        }
+
+        /// Recomputes all bookkeeping from the assignment alone.
+        fn recount(&mut self) {
+            self.make.fill(0);
+            self.brk.fill(0);
+            self.unsat.clear();
+            self.unsat_pos.fill(u32::MAX);
+            let formula = self.formula;
+            for c in 0..formula.clauses() {
+                let clause = formula.clause(c);
+                let t = clause.iter().filter(|&&l| self.is_true(l)).count();
+                self.true_literals[c] = t as u32;
+                match t {
+                    0 => {
+                        self.add_unsat(c);
+                        clause.iter().for_each(|l| self.make[l.var as usize] += 1);
+                    }
+                    1 => {
+                        let sole = self.sole_true_var(c);
+                        self.brk[sole] += 1;
+                    }
+                    _ => {}
+                }
+            }
         }
 
         fn is_true(&self, l: Literal) -> bool {
@@ -538,31 +551,18 @@ mod solution {
             self.best_unsat = self.best_unsat.min(self.unsat.len());
         }
 
-        /// Recomputes everything from scratch and compares (for tests).
+        /// Recounts from scratch and compares with the incremental bookkeeping (for tests).
         #[cfg(test)]
         pub fn assert_consistent(&self) {
             let mut fresh = self.clone();
-            fresh.make.fill(0);
-            fresh.brk.fill(0);
-            let mut unsat = Vec::new();
-            for c in 0..self.formula.clauses() {
-                let clause = self.formula.clause(c);
-                let t = clause.iter().filter(|&&l| self.is_true(l)).count();
-                assert_eq!(self.true_literals[c] as usize, t, "clause {c}");
-                match t {
-                    0 => {
-                        unsat.push(c as u32);
-                        clause.iter().for_each(|l| fresh.make[l.var as usize] += 1);
-                    }
-                    1 => fresh.brk[self.sole_true_var(c)] += 1,
-                    _ => {}
-                }
-            }
+            fresh.recount();
+            assert_eq!(self.true_literals, fresh.true_literals);
             assert_eq!(self.make, fresh.make);
             assert_eq!(self.brk, fresh.brk);
-            let mut listed = self.unsat.clone();
+            let (mut listed, mut expected) = (self.unsat.clone(), fresh.unsat);
             listed.sort_unstable();
-            assert_eq!(listed, unsat);
+            expected.sort_unstable();
+            assert_eq!(listed, expected);
             for (pos, &c) in self.unsat.iter().enumerate() {
                 assert_eq!(self.unsat_pos[c as usize] as usize, pos);
             }
@@ -730,10 +730,79 @@ mod heuristics {
             let rank = |v: usize| (s.gain(v), std::cmp::Reverse(s.last_flip(v)));
             let best = best_by(vars(clause), rank, rng)?;
             let newest = vars(clause).max_by_key(|&v| s.last_flip(v))?;
-            if best != newest || clause.len() == 1 || !rng.random_bool(self.noise) {
+            let best_is_newest = best == newest && s.last_flip(best) > 0;
+            if !best_is_newest || clause.len() == 1 || !rng.random_bool(self.noise) {
                 return Some(best);
             }
             best_by(vars(clause).filter(|&v| v != best), rank, rng)
+        }
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use rand::SeedableRng;
+        use rand_chacha::ChaCha8Rng;
+
+        use super::*;
+        use crate::cnf::{Cnf, random_ksat};
+        use crate::solution::Formula;
+
+        fn rules() -> Vec<Box<dyn FlipRule>> {
+            vec![
+                Box::new(RandomWalk),
+                Box::new(Gsat),
+                Box::new(WalkSat { noise: 0.5 }),
+                Box::new(Novelty { noise: 0.5 }),
+            ]
+        }
+
+        #[test]
+        fn gsat_flips_a_best_gain_variable_and_local_rules_stay_in_unsat_clauses() {
+            let formula = Formula::new(&random_ksat(40, 180, 3, 1));
+            let mut rng = ChaCha8Rng::seed_from_u64(5);
+            let mut s = Solution::random(&formula, &mut rng);
+            let mut rules = rules();
+            for round in 0..300 {
+                if s.unsat_count() == 0 {
+                    break;
+                }
+                let rule = &mut rules[round % 4];
+                let var = rule.pick(&s, &mut rng).expect("a clause is unsatisfied");
+                let best_gain = (0..formula.variables()).map(|v| s.gain(v)).max();
+                match rule.name() {
+                    "gsat" => assert_eq!(Some(s.gain(var)), best_gain),
+                    "walksat" | "novelty" => assert!(
+                        (0..formula.clauses()).any(|c| formula
+                            .clause(c)
+                            .iter()
+                            .any(|l| { l.var as usize == var })
+                            && s.is_unsat(c)),
+                        "{} flipped {var}, which is in no unsatisfied clause",
+                        rule.name()
+                    ),
+                    _ => {}
+                }
+                s.flip(var);
+            }
+        }
+
+        #[test]
+        fn every_rule_stops_once_all_clauses_are_satisfied() {
+            let cnf = Cnf {
+                variables: 2,
+                clauses: vec![vec![1, 2], vec![-1, 2]],
+                tautologies: 0,
+            };
+            let formula = Formula::new(&cnf);
+            let mut rng = ChaCha8Rng::seed_from_u64(0);
+            let mut s = Solution::random(&formula, &mut rng);
+            while s.unsat_count() > 0 {
+                let var = Gsat.pick(&s, &mut rng).unwrap();
+                s.flip(var);
+            }
+            for mut rule in rules() {
+                assert_eq!(rule.pick(&s, &mut rng), None, "{}", rule.name());
+            }
         }
     }
 }
@@ -755,7 +824,7 @@ usage: cargo run --release --example maxsat -- [FILE.cnf] [options]
 
   FILE.cnf          a DIMACS CNF file; without it, random 3-SAT (200 variables, 852 clauses)
   --seeds N         runs per strategy, seeds 0..N (default 30)
-  --iterations N    hyper-heuristic iterations per run (default 1000)
+  --iterations N    hyper-heuristic iterations per run (default 200)
   --flips N         flips per iteration (default 10)
   --help            this text";
 
@@ -764,7 +833,7 @@ fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Option
     let mut options = Options {
         file: None,
         seeds: 30,
-        iterations: 1000,
+        iterations: 200,
         flips: 10,
     };
     let mut args = args.into_iter();
@@ -929,13 +998,30 @@ fn main() -> ExitCode {
         "best unsatisfied clauses per run", "mean", "best", "worst", "solved"
     );
     let started = Instant::now();
-    for (name, config) in &strategies {
-        let results: Vec<RunResult> = (0..options.seeds)
-            .map(|seed| run(&formula, config, seed, &options))
-            .collect();
-        summarise(name, &results, &names);
+    let results: Vec<Vec<RunResult>> = strategies
+        .iter()
+        .map(|(name, config)| {
+            let results: Vec<RunResult> = (0..options.seeds)
+                .map(|seed| run(&formula, config, seed, &options))
+                .collect();
+            summarise(name, &results, &names);
+            results
+        })
+        .collect();
+    // Both strategies start each seed from the same assignment: compare them seed by seed.
+    let (mut better, mut equal, mut worse) = (0, 0, 0);
+    for (l, r) in results[0].iter().zip(&results[1]) {
+        match l.best_unsat.cmp(&r.best_unsat) {
+            std::cmp::Ordering::Less => better += 1,
+            std::cmp::Ordering::Equal => equal += 1,
+            std::cmp::Ordering::Greater => worse += 1,
+        }
     }
-    println!("\n({:.1} s)", started.elapsed().as_secs_f64());
+    println!(
+        "\nseed by seed, learning is better on {better}, equal on {equal}, worse on {worse} \
+         ({:.1} s)",
+        started.elapsed().as_secs_f64()
+    );
     ExitCode::SUCCESS
 }
 
@@ -951,7 +1037,7 @@ mod tests {
     fn options_have_defaults_and_accept_a_file() {
         let o = args(&["f.cnf", "--seeds", "3"]).unwrap().unwrap();
         assert_eq!(o.file.as_deref(), Some("f.cnf"));
-        assert_eq!((o.seeds, o.iterations, o.flips), (3, 1000, 10));
+        assert_eq!((o.seeds, o.iterations, o.flips), (3, 200, 10));
         assert_eq!(args(&["--help"]), Ok(None));
     }
 
