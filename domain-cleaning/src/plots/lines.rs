@@ -225,12 +225,19 @@ mod tests {
     }
 
     #[test]
-    fn a_bad_path_is_an_error_naming_it() {
-        let path = Path::new("/nonexistent-dir/fig.png");
-        let err = line_panels(path, "t", &[]).unwrap_err();
-        assert!(
-            err.to_string().contains("/nonexistent-dir/fig.png"),
-            "{err}"
-        );
+    fn missing_directories_are_created() {
+        let dir = temp_dir("nested");
+        let path = dir.join("figures").join("deeper").join("fig.png");
+        line_panels(&path, "t", &[]).unwrap();
+        assert!(path.exists());
+    }
+
+    #[test]
+    fn an_unwritable_path_is_an_error_naming_it() {
+        let dir = temp_dir("unwritable");
+        let blocker = dir.join("a-file");
+        std::fs::write(&blocker, b"not a directory").unwrap();
+        let err = line_panels(&blocker.join("fig.png"), "t", &[]).unwrap_err();
+        assert!(err.to_string().contains("a-file"), "{err}");
     }
 }

@@ -5,7 +5,8 @@
 //! Text uses DejaVu Sans, embedded from `assets/fonts/` and registered with plotters' `ab_glyph`
 //! font table, so no system font library is involved. Every function takes plain data and a
 //! path and writes atomically: the PNG is drawn into a temporary file in the same directory and
-//! renamed over `path`, so a reader (or an interrupted run) never sees half a figure.
+//! renamed over `path`, so a reader (or an interrupted run) never sees half a figure. Missing
+//! directories on the way to `path` are created.
 
 mod boxes;
 mod lines;
@@ -50,13 +51,20 @@ fn register_font() -> Result<(), CleaningError> {
     }
 }
 
-/// Draws a `size_px` PNG with `draw` and moves it to `path` atomically.
+/// Draws a `size_px` PNG with `draw` and moves it to `path` atomically, creating `path`'s
+/// directory if need be.
 fn render_png(
     path: &Path,
     size_px: (u32, u32),
     draw: impl FnOnce(&Root<'_>) -> DrawResult,
 ) -> Result<(), CleaningError> {
     register_font()?;
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|source| CleaningError::Io {
+            path: dir.to_owned(),
+            source,
+        })?;
+    }
     let temp = temp_path(path);
     let drawn = (|| {
         let root = BitMapBackend::new(&temp, size_px).into_drawing_area();
