@@ -53,21 +53,27 @@ pub(crate) fn sample_weighted(
     last_positive
 }
 
-/// Picks uniformly among the indices whose score equals the maximum.
+/// Picks uniformly among the indices whose score equals the maximum. One pass finds the
+/// maximum, how many hold it and the first that does; the RNG is drawn only for a tie.
 pub(crate) fn argmax_random_tie(scores: &[f64], rng: &mut dyn Rng) -> usize {
-    let best = max_score(scores);
-    let ties = scores.iter().filter(|&&s| s == best).count();
-    let pick = if ties == 1 {
-        0
-    } else {
-        rng.random_range(0..ties)
-    };
-    scores
+    let (mut best, mut ties, mut first) = (f64::NEG_INFINITY, 0usize, 0usize);
+    for (i, &s) in scores.iter().enumerate() {
+        if s > best {
+            (best, ties, first) = (s, 1, i);
+        } else if s == best {
+            ties += 1;
+        }
+    }
+    if ties <= 1 {
+        return first;
+    }
+    let pick = rng.random_range(0..ties);
+    scores[first..]
         .iter()
         .enumerate()
         .filter(|&(_, &s)| s == best)
         .nth(pick)
-        .map_or(0, |(i, _)| i)
+        .map_or(first, |(i, _)| first + i)
 }
 
 pub(crate) fn max_score(scores: &[f64]) -> f64 {
