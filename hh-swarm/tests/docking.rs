@@ -157,3 +157,43 @@ fn sensors_report_docking_links() {
         "a docked partner is masked from the IR ring"
     );
 }
+
+#[test]
+fn docked_chain_of_five_keeps_its_shape_while_turning() {
+    let starts: Vec<Pose> = (0..5)
+        .map(|k| Pose::new(2.0 + 0.62 * k as f64, 4.0, 0.0))
+        .collect();
+    let controllers = (0..5)
+        .map(|k| Scripted {
+            linear_mps: 0.3,
+            angular_radps: 0.3,
+            start_tick: 1,
+            dock: if k == 0 { vec![] } else { vec![RobotId(k - 1)] },
+            ..Scripted::default()
+        })
+        .collect();
+    let mut s = sim(flat_facade(8.0, 8.0, vec![]), &starts, controllers);
+    s.step();
+    assert_eq!(s.links().count(), 4);
+    let gap = |s: &hh_swarm::sim::Simulation<Scripted>, k: u32| {
+        let a = s.robot(RobotId(k)).unwrap().pose.position;
+        let b = s.robot(RobotId(k + 1)).unwrap().pose.position;
+        (a - b).norm()
+    };
+    let heading_0 = s.robot(RobotId(0)).unwrap().pose.heading;
+    for _ in 0..ticks(8.0) {
+        s.step();
+        for k in 0..4 {
+            assert!((gap(&s, k) - 0.62).abs() < 0.01, "link {k}: {}", gap(&s, k));
+        }
+    }
+    let turned = s.robot(RobotId(0)).unwrap().pose.heading - heading_0;
+    assert!(turned > 0.1, "the chain turned by {turned} rad");
+    let end_to_end = (s.robot(RobotId(0)).unwrap().pose.position
+        - s.robot(RobotId(4)).unwrap().pose.position)
+        .norm();
+    assert!(
+        (end_to_end - 4.0 * 0.62).abs() < 0.02,
+        "the chain stayed straight: {end_to_end}"
+    );
+}

@@ -13,6 +13,7 @@
 //! Candidates come from uniform grids (robots: rebuilt each tick; obstacles and barriers: built
 //! once); ray casts against them are exact.
 
+mod angle;
 mod grid;
 mod ray;
 mod statics;
@@ -25,7 +26,7 @@ use crate::facade::Facade;
 use crate::robot::RobotParams;
 use crate::sim::RobotState;
 use grid::RobotGrid;
-use statics::{Candidates, StaticGrid};
+use statics::{Candidates, StaticGrid, StaticShape};
 
 /// Wraps an angle to (−π, π].
 pub(crate) fn wrap_angle(a: f64) -> f64 {
@@ -61,7 +62,8 @@ const CACHE_MARGIN_M: f64 = 0.25;
 
 struct StaticCache {
     anchor: Point2<f64>,
-    shapes: Vec<u32>,
+    /// Copies, not indices: the IR ring then reads one small contiguous list per robot.
+    shapes: Vec<StaticShape>,
 }
 
 impl Sensing {
@@ -164,16 +166,12 @@ impl Sensing {
                     // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
                     let ahead = cos_h * offset.x + sin_h * offset.y;
                     let left = cos_h * offset.y - sin_h * offset.x;
-                    let bearing = left.atan2(ahead);
+                    let bearing = angle::atan2(left, ahead);
                     s.neighbours.push(Neighbour {
                         id: RobotId(j as u32),
                         offset,
                         distance_m: d2.sqrt(),
-                        bearing: if bearing == -std::f64::consts::PI {
-                            std::f64::consts::PI
-                        } else {
-                            bearing
-                        },
+                        bearing,
                         heading,
                         docked,
                     });
@@ -190,8 +188,7 @@ impl Sensing {
                 self.statics
                     .gather(p, ir_reach + CACHE_MARGIN_M, &mut cache.shapes);
             }
-            self.statics
-                .candidates(p, ir_reach, &cache.shapes, &mut self.near);
+            self.near.add_statics(p, ir_reach, &cache.shapes);
             s.ir.resize(
                 self.rays.len(),
                 IrRay {
@@ -208,8 +205,10 @@ impl Sensing {
                         t = t.min(hit);
                     }
                 }
-                for b in &self.near.boxes {
-                    if let Some(hit) = ray::ray_box(p, dir, b) {
+                for (b, circle) in &self.near.boxes {
+                    if ray::ray_disk_from(*circle, dir).is_some_and(|enter| enter < t)
+                        && let Some(hit) = ray::ray_box(p, dir, b)
+                    {
                         t = t.min(hit);
                     }
                 }

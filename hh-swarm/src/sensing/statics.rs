@@ -6,7 +6,7 @@ use nalgebra::Point2;
 use crate::facade::{Facade, Obstacle, Rect};
 
 #[derive(Clone, Copy, Debug)]
-enum StaticShape {
+pub(crate) enum StaticShape {
     Disk { centre: Point2<f64>, radius_m: f64 },
     Box(Rect),
 }
@@ -27,13 +27,34 @@ impl StaticShape {
 pub(crate) struct Candidates {
     /// Disks as `(m_x, m_y, c)`: `m` = ray origin − centre, `c` = |m|² − r² (see `ray`).
     pub(crate) disks: Vec<[f64; 3]>,
-    pub(crate) boxes: Vec<Rect>,
+    /// Boxes with their bounding circles in the disks' form: a ray that misses the circle
+    /// misses the box, which spares most slab tests.
+    pub(crate) boxes: Vec<(Rect, [f64; 3])>,
 }
 
 impl Candidates {
     pub(crate) fn clear(&mut self) {
         self.disks.clear();
         self.boxes.clear();
+    }
+
+    /// Adds each of `shapes` with a part within `reach_m` metres of `p`.
+    pub(crate) fn add_statics(&mut self, p: Point2<f64>, reach_m: f64, shapes: &[StaticShape]) {
+        for shape in shapes {
+            match *shape {
+                StaticShape::Disk { centre, radius_m } => {
+                    self.push_disk(p, centre, radius_m, reach_m)
+                }
+                StaticShape::Box(r) => {
+                    if r.distance2_to(p) <= reach_m * reach_m {
+                        let m = p - r.centre();
+                        let half_diagonal2 = 0.25 * (r.width_m().powi(2) + r.height_m().powi(2));
+                        self.boxes
+                            .push((r, [m.x, m.y, m.norm_squared() - half_diagonal2]));
+                    }
+                }
+            }
+        }
     }
 
     /// Adds a disk if any part of it is within `reach_m` of `p`.
@@ -125,9 +146,9 @@ impl StaticGrid {
         (col(r.x_min), row(r.y_min), col(r.x_max), row(r.y_max))
     }
 
-    /// Pushes into `out` (cleared first) the index of every shape with a part within `reach_m`
-    /// metres of `p`, once each.
-    pub(crate) fn gather(&mut self, p: Point2<f64>, reach_m: f64, out: &mut Vec<u32>) {
+    /// Pushes into `out` (cleared first) every shape with a part within `reach_m` metres of `p`,
+    /// once each.
+    pub(crate) fn gather(&mut self, p: Point2<f64>, reach_m: f64, out: &mut Vec<StaticShape>) {
         out.clear();
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -154,29 +175,7 @@ impl StaticGrid {
                     StaticShape::Box(r) => r.distance2_to(p) <= reach_m * reach_m,
                 };
                 if within {
-                    out.push(i);
-                }
-            }
-        }
-    }
-
-    /// Adds to `out` each shape of `indices` with a part within `reach_m` metres of `p`.
-    pub(crate) fn candidates(
-        &self,
-        p: Point2<f64>,
-        reach_m: f64,
-        indices: &[u32],
-        out: &mut Candidates,
-    ) {
-        for &i in indices {
-            match self.shapes[i as usize] {
-                StaticShape::Disk { centre, radius_m } => {
-                    out.push_disk(p, centre, radius_m, reach_m)
-                }
-                StaticShape::Box(r) => {
-                    if r.distance2_to(p) <= reach_m * reach_m {
-                        out.boxes.push(r);
-                    }
+                    out.push(self.shapes[k]);
                 }
             }
         }

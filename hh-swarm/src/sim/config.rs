@@ -30,8 +30,10 @@ impl Default for SimConfig {
     }
 }
 
-/// Default solver substeps per tick.
-pub const SOLVER_ITERATIONS: usize = 4;
+/// Default solver substeps per tick: 2 (rapier's default is 4). Robots move at most 1.6 cm a
+/// tick, so two 16 ms substeps resolve their contacts and gripper joints well (the docking and
+/// chain tests hold structures to within a centimetre) at about 20 % less cost per tick.
+pub const SOLVER_ITERATIONS: usize = 2;
 
 /// Why a simulation could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
