@@ -105,10 +105,7 @@ fn learning_section(
             "| {name} | {ours:.2} % | {theirs:.2} % | {:+.2} points |",
             ours - theirs
         );
-        let (close, sentence) = improvement_verdict(&name, ours, theirs);
-        if !close {
-            differences.push(sentence);
-        }
+        differences.extend(improvement_difference(&name, ours, theirs));
     }
     out.push('\n');
 
@@ -150,28 +147,27 @@ fn learning_section(
     out.push('\n');
 }
 
-/// Whether our improvement is close to the paper's, and a plain sentence saying how it compares.
-fn improvement_verdict(name: &str, ours: f64, theirs: f64) -> (bool, String) {
+/// A plain sentence saying how our improvement differs from the paper's, or `None` when it is
+/// positive and within [`IMPROVEMENT_TOLERANCE_POINTS`] of it.
+fn improvement_difference(name: &str, ours: f64, theirs: f64) -> Option<String> {
+    let place = if name == "overall" {
+        "Over all layouts".to_string()
+    } else {
+        format!("In {name}")
+    };
     let diff = ours - theirs;
     if ours <= 0.0 {
-        let sentence = format!(
-            "In {name}, learning did not improve on no learning ({ours:.2} %); the paper reports {theirs:.2} %."
-        );
-        (false, sentence)
-    } else if diff.abs() <= IMPROVEMENT_TOLERANCE_POINTS {
-        (
-            true,
-            format!(
-                "In {name}, the improvement is close to the paper's ({ours:.2} % against {theirs:.2} %)."
-            ),
-        )
-    } else {
+        Some(format!(
+            "{place}, learning did not improve on no learning ({ours:.2} %); the paper reports {theirs:.2} %."
+        ))
+    } else if diff.abs() > IMPROVEMENT_TOLERANCE_POINTS {
         let side = if diff > 0.0 { "above" } else { "below" };
-        let sentence = format!(
-            "In {name}, our improvement of {ours:.2} % is {:.2} points {side} the paper's {theirs:.2} %.",
+        Some(format!(
+            "{place}, our improvement of {ours:.2} % is {:.2} points {side} the paper's {theirs:.2} %.",
             diff.abs()
-        );
-        (false, sentence)
+        ))
+    } else {
+        None
     }
 }
 
@@ -291,7 +287,9 @@ fn selector_section(
         Some(ours) => {
             let _ = writeln!(
                 out,
-                "Over the layouts, the roulette wheel has **{ours:.2} % less variance** than greedy (1 − Σ var roulette / Σ var greedy); the paper reports {:.2} % less.\n",
+                "Over the layouts, the roulette wheel has **{:.2} % {} variance** than greedy (1 − Σ var roulette / Σ var greedy); the paper reports {:.2} % less.\n",
+                ours.abs(),
+                if ours >= 0.0 { "less" } else { "more" },
                 paper::ROULETTE_VARIANCE_REDUCTION_PERCENT
             );
             if ours <= 0.0 {
@@ -332,5 +330,31 @@ fn format_p(p: f64) -> String {
         format!("{p:.2e}")
     } else {
         format!("{p:.4}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn improvement_differences_are_said_plainly() {
+        assert_eq!(improvement_difference("flat", 30.0, 28.86), None);
+        assert_eq!(
+            improvement_difference("gaps", 5.0, 21.51).as_deref(),
+            Some("In gaps, our improvement of 5.00 % is 16.51 points below the paper's 21.51 %.")
+        );
+        assert_eq!(
+            improvement_difference("overall", -1.0, 27.52).as_deref(),
+            Some(
+                "Over all layouts, learning did not improve on no learning (-1.00 %); the paper reports 27.52 %."
+            )
+        );
+    }
+
+    #[test]
+    fn p_values_keep_their_digits() {
+        assert_eq!(format_p(0.04567), "0.0457");
+        assert_eq!(format_p(6.8e-8), "6.80e-8");
     }
 }
