@@ -1,0 +1,272 @@
+//! A batch of rendezvous runs: learning against no learning on each layout, over `runs` seeds
+//! derived from the batch seed (after mahf: each run is seeded from its index, the configuration
+//! is written beside the results, and the batch resumes where it stopped).
+//!
+//! Every run's summary is written atomically to `runs/<layout>-<arm>-<index>.json` as soon as the
+//! run finishes; a run whose file is already there is read back instead of recomputed. Runs are
+//! pure functions of their configuration, so the results do not depend on `jobs`. When all runs
+//! are in, the report (`rendezvous.json`, `REPORT.md`, `rendezvous-usage.png`) is written.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use hh_swarm::facade::Layout;
+use hh_swarm::sim::derive_seed;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::files::{create_dir, write_json};
+use crate::report::{CleaningUsage, RendezvousReport};
+use crate::{RendezvousError, RendezvousRunConfig, RendezvousSummary, run_rendezvous};
+
+/// What a batch runs and where it writes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BatchConfig {
+    /// The layouts to compare on, in report order.
+    pub layouts: Vec<Layout>,
+    /// Seeds per layout and arm (each seed runs once with learning and once without, on the same
+    /// facade and start positions).
+    pub runs: usize,
+    /// Run `r` gets the seed `derive_seed(seed, r)`.
+    pub seed: u64,
+    /// Worker threads (a local rayon pool); does not change the results.
+    pub jobs: usize,
+    /// The output folder.
+    pub out_dir: PathBuf,
+    /// Every run's configuration (robots, iterations, interval, selector, threshold, beacons,
+    /// swarm); its `layout`, `learning` and `seed` are set per run.
+    pub run: RendezvousRunConfig,
+    /// The cleaning task's heuristic usage to show beside the rendezvous usage, if known.
+    pub cleaning_usage: Option<CleaningUsage>,
+}
+
+/// One run of a batch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RunKey {
+    pub layout: Layout,
+    pub learning: bool,
+    /// 0-based index of the run's seed.
+    pub index: usize,
+}
+
+/// Reported after each run, computed or resumed.
+#[derive(Clone, Copy, Debug)]
+pub struct BatchProgress<'a> {
+    /// Runs finished so far, this one included.
+    pub done: usize,
+    pub total: usize,
+    pub key: RunKey,
+    pub summary: &'a RendezvousSummary,
+    /// Read back from `out_dir` rather than computed.
+    pub resumed: bool,
+}
+
+/// What a batch did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchOutcome {
+    pub report: RendezvousReport,
+    /// Every run, in the order of [`BatchConfig::keys`].
+    pub summaries: Vec<RendezvousSummary>,
+    /// Runs computed now, and runs read back from `out_dir`.
+    pub computed: usize,
+    pub resumed: usize,
+}
+
+impl BatchConfig {
+    /// Every run of the batch: layouts in order, then seeds, learning before no learning.
+    pub fn keys(&self) -> Vec<RunKey> {
+        self.layouts
+            .iter()
+            .flat_map(|&layout| {
+                (0..self.runs).flat_map(move |index| {
+                    [true, false].map(|learning| RunKey {
+                        layout,
+                        learning,
+                        index,
+                    })
+                })
+            })
+            .collect()
+    }
+
+    /// The configuration of one run.
+    pub fn run_config(&self, key: RunKey) -> RendezvousRunConfig {
+        RendezvousRunConfig {
+            layout: key.layout,
+            learning: key.learning,
+            seed: derive_seed(self.seed, key.index as u64),
+            ..self.run.clone()
+        }
+    }
+
+    /// Where one run's summary is written.
+    pub fn run_path(&self, key: RunKey) -> PathBuf {
+        let arm = if key.learning {
+            "learning"
+        } else {
+            "no-learning"
+        };
+        self.out_dir
+            .join("runs")
+            .join(format!("{}-{arm}-{:03}.json", key.layout, key.index))
+    }
+
+    /// Checks the batch's own fields and the run template; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), RendezvousError> {
+        let field = |field, value: usize, expected| {
+            Err(RendezvousError::Field {
+                field,
+                value: value as f64,
+                expected,
+            })
+        };
+        if self.layouts.is_empty() {
+            return field("layouts", 0, "at least one layout");
+        }
+        if self.runs == 0 {
+            return field("runs", 0, "at least 1 run per layout and arm");
+        }
+        if self.jobs == 0 {
+            return field("jobs", 0, "at least 1 thread");
+        }
+        self.run.validate()
+    }
+}
+
+/// Runs the batch (skipping runs already in `out_dir`), writes the report and returns it.
+/// `progress` is called from the worker threads after each run.
+pub fn run_batch(
+    config: &BatchConfig,
+    progress: impl Fn(&BatchProgress<'_>) + Sync,
+) -> Result<BatchOutcome, RendezvousError> {
+    config.validate()?;
+    create_dir(&config.out_dir.join("runs"))?;
+    write_json(&config.out_dir.join("batch.json"), config)?;
+    let keys = config.keys();
+    let done = AtomicUsize::new(0);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(config.jobs)
+        .build()
+        .map_err(|e| RendezvousError::ThreadPool {
+            jobs: config.jobs,
+            message: e.to_string(),
+        })?;
+    let results = pool.install(|| {
+        keys.par_iter()
+            .map(|&key| {
+                let (summary, resumed) = obtain(config, key)?;
+                progress(&BatchProgress {
+                    done: done.fetch_add(1, Ordering::Relaxed) + 1,
+                    total: keys.len(),
+                    key,
+                    summary: &summary,
+                    resumed,
+                });
+                Ok((summary, resumed))
+            })
+            .collect::<Result<Vec<_>, RendezvousError>>()
+    })?;
+    let resumed = results.iter().filter(|(_, r)| *r).count();
+    let summaries: Vec<RendezvousSummary> = results.into_iter().map(|(s, _)| s).collect();
+    let report = RendezvousReport::from_runs(config, &summaries)?;
+    report.write(&config.out_dir)?;
+    Ok(BatchOutcome {
+        report,
+        computed: summaries.len() - resumed,
+        resumed,
+        summaries,
+    })
+}
+
+/// One run's summary: read back if its file is there, else computed and written.
+fn obtain(config: &BatchConfig, key: RunKey) -> Result<(RendezvousSummary, bool), RendezvousError> {
+    let path = config.run_path(key);
+    let run = config.run_config(key);
+    if let Some(summary) = read_existing(&path, &run)? {
+        return Ok((summary, true));
+    }
+    let summary = run_rendezvous(&run)?;
+    write_json(&path, &summary)?;
+    Ok((summary, false))
+}
+
+/// The summary at `path`, if there is one; an error if it belongs to another configuration
+/// (a different batch wrote into this folder).
+fn read_existing(
+    path: &Path,
+    run: &RendezvousRunConfig,
+) -> Result<Option<RendezvousSummary>, RendezvousError> {
+    let bytes = match std::fs::read(path) {
+        Ok(bytes) => bytes,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(RendezvousError::io(path)(e)),
+    };
+    let summary: RendezvousSummary =
+        serde_json::from_slice(&bytes).map_err(|source| RendezvousError::Json {
+            path: path.to_owned(),
+            source,
+        })?;
+    let matches = summary.layout == run.layout
+        && summary.robots == run.robots
+        && summary.seed == run.seed
+        && summary.learning == run.learning
+        && summary.iterations == run.iterations
+        && summary.interval_s == run.interval_s
+        && summary.gather_threshold_m == run.gather_threshold_m;
+    if matches {
+        Ok(Some(summary))
+    } else {
+        Err(RendezvousError::ForeignRun {
+            path: path.to_owned(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn config(runs: usize) -> BatchConfig {
+        BatchConfig {
+            layouts: vec![Layout::Flat, Layout::Gaps],
+            runs,
+            seed: 4,
+            jobs: 1,
+            out_dir: PathBuf::from("unused"),
+            run: RendezvousRunConfig::default(),
+            cleaning_usage: None,
+        }
+    }
+
+    #[test]
+    fn every_seed_runs_in_both_arms_on_the_same_world() {
+        let c = config(3);
+        let keys = c.keys();
+        assert_eq!(keys.len(), 12);
+        let (a, b) = (c.run_config(keys[0]), c.run_config(keys[1]));
+        assert_eq!((a.learning, b.learning), (true, false));
+        assert_eq!((a.seed, a.layout), (b.seed, b.layout));
+        assert_ne!(a.seed, c.run_config(keys[2]).seed);
+        assert_eq!(
+            c.run_path(keys[1]),
+            PathBuf::from("unused/runs/flat-no-learning-000.json")
+        );
+    }
+
+    #[test]
+    fn empty_batches_are_refused_by_field() {
+        let mut c = config(0);
+        assert!(c.validate().unwrap_err().to_string().starts_with("`runs`"));
+        c.runs = 1;
+        c.jobs = 0;
+        assert!(c.validate().unwrap_err().to_string().starts_with("`jobs`"));
+        c.jobs = 1;
+        c.layouts.clear();
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .starts_with("`layouts`")
+        );
+    }
+}

@@ -1,0 +1,259 @@
+//! `REPORT.md`: the comparison as tables, the findings in plain words, the usage contrast.
+
+use std::fmt::Write;
+
+use super::stats::MannWhitney;
+use super::{ArmSummary, LayoutComparison, RendezvousReport, SIGNIFICANCE, USAGE_PNG};
+
+/// The whole report.
+pub(super) fn render(r: &RendezvousReport) -> String {
+    let mut md = String::new();
+    let _ = writeln!(md, "# Rendezvous: learning against no learning\n");
+    let _ = writeln!(
+        md,
+        "{} runs per layout and arm (run seeds derived from batch seed {}; each seed runs once \
+         with learning and once without, on the same facade and start positions). {} robots \
+         start scattered over all surfaces; {} iterations of T = {} s; learning selector `{}`, \
+         no learning = a random behaviour at each decision. Each robot's objective is how much \
+         its distance to the swarm's centroid, estimated from radio beacons, shrank over the \
+         interval, divided by T. The swarm has gathered when its diameter (the largest distance \
+         between two live robots, measured from the simulation) is at most {} m.\n",
+        r.runs, r.seed, r.robots, r.iterations, r.interval_s, r.selector, r.gather_threshold_m
+    );
+    outcome_table(&mut md, r);
+    tests_table(&mut md, r);
+    let _ = writeln!(md, "## Findings\n");
+    for c in &r.layouts {
+        let _ = writeln!(md, "- **{}**: {}", c.layout, c.finding);
+    }
+    let _ = writeln!(md);
+    usage_section(&mut md, r);
+    md
+}
+
+fn outcome_table(md: &mut String, r: &RendezvousReport) {
+    let _ = writeln!(md, "## Time to gather and final diameter\n");
+    let _ = writeln!(
+        md,
+        "| layout | arm | gathered | mean iterations to gather (gathered runs) | mean start \
+         diameter (m) | mean final diameter (m) | mean robots lost |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|");
+    for c in &r.layouts {
+        for (arm, a) in [("learning", &c.learning), ("no learning", &c.no_learning)] {
+            let _ = writeln!(
+                md,
+                "| {} | {arm} | {}/{} ({:.0} %) | {} | {:.2} | {:.2} | {:.2} |",
+                c.layout,
+                a.gathered,
+                a.runs,
+                100.0 * a.gathered_share,
+                a.mean_iterations_to_gather
+                    .map_or_else(|| "never".to_owned(), |m| format!("{m:.1}")),
+                a.mean_initial_diameter_m,
+                a.mean_final_diameter_m,
+                a.mean_robots_lost
+            );
+        }
+    }
+    let _ = writeln!(md);
+}
+
+fn tests_table(md: &mut String, r: &RendezvousReport) {
+    let _ = writeln!(
+        md,
+        "Two-sided Mann–Whitney U tests, learning against no learning (normal approximation \
+         with tie and continuity correction; exact for small samples without ties). For the \
+         time to gather, a run that never gathered counts as {} iterations (iterations + 1).\n",
+        r.iterations + 1
+    );
+    let _ = writeln!(
+        md,
+        "| layout | U (final diameter) | p (final diameter) | U (iterations to gather) | p \
+         (iterations to gather) |"
+    );
+    let _ = writeln!(md, "|---|---|---|---|---|");
+    for c in &r.layouts {
+        let (d, t) = (&c.final_diameter_test, &c.gather_time_test);
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            c.layout,
+            d.u_learning,
+            p_value(d.p),
+            t.u_learning,
+            p_value(t.p)
+        );
+    }
+    let _ = writeln!(md);
+}
+
+fn usage_section(md: &mut String, r: &RendezvousReport) {
+    let _ = writeln!(md, "## Heuristic usage\n");
+    let _ = writeln!(
+        md,
+        "Share of all iterations in which the swarm chose each behaviour. Without learning the \
+         choice is random, so its shares only show what chance gives."
+    );
+    match &r.cleaning_usage {
+        Some(_) => {
+            let _ = writeln!(
+                md,
+                "The cleaning column is the cleaning task's usage on the same layout: the same \
+                 engine and behaviours, a different objective.\n"
+            );
+        }
+        None => {
+            let _ = writeln!(
+                md,
+                "No cleaning usage was given, so the contrast with the cleaning task is not \
+                 shown.\n"
+            );
+        }
+    }
+    for c in &r.layouts {
+        let cleaning = r
+            .cleaning_usage
+            .as_ref()
+            .and_then(|u| u.get(&c.layout.to_string()));
+        let _ = writeln!(md, "### {}\n", c.layout);
+        let _ = write!(
+            md,
+            "| behaviour | rendezvous, learning | rendezvous, no learning |"
+        );
+        let _ = writeln!(
+            md,
+            "{}",
+            if cleaning.is_some() {
+                " cleaning |"
+            } else {
+                ""
+            }
+        );
+        let _ = writeln!(
+            md,
+            "|---|---|---|{}",
+            if cleaning.is_some() { "---|" } else { "" }
+        );
+        for (name, share) in &c.learning.usage {
+            let none = c.no_learning.usage.get(name).copied().unwrap_or(0.0);
+            let _ = write!(md, "| {name} | {} | {} |", percent(*share), percent(none));
+            let clean = cleaning.map(|u| percent(u.get(name).copied().unwrap_or(0.0)));
+            let _ = writeln!(
+                md,
+                "{}",
+                clean.map_or_else(String::new, |p| format!(" {p} |"))
+            );
+        }
+        let _ = writeln!(md);
+        let _ = writeln!(md, "{}\n", contrast(c, cleaning));
+    }
+    let _ = writeln!(md, "![heuristic usage]({USAGE_PNG})");
+}
+
+/// The usage contrast of one layout, in one sentence.
+fn contrast(
+    c: &LayoutComparison,
+    cleaning: Option<&std::collections::BTreeMap<String, f64>>,
+) -> String {
+    let Some((name, share)) = top(&c.learning.usage) else {
+        return "No iteration had a swarm choice.".to_owned();
+    };
+    let rendezvous = format!(
+        "With learning, rendezvous chose {name} most ({}).",
+        percent(share)
+    );
+    match cleaning.and_then(top) {
+        Some((clean, clean_share)) if clean == name => format!(
+            "{rendezvous} Cleaning chose {clean} most too ({}): on this layout the top choice \
+             does not change with the objective.",
+            percent(clean_share)
+        ),
+        Some((clean, clean_share)) => format!(
+            "{rendezvous} Cleaning chose {clean} most ({}): the objective changed the choice.",
+            percent(clean_share)
+        ),
+        None => rendezvous,
+    }
+}
+
+/// The most used behaviour and its share (the first by name on ties).
+fn top(usage: &std::collections::BTreeMap<String, f64>) -> Option<(&str, f64)> {
+    usage
+        .iter()
+        .fold(None, |best: Option<(&str, f64)>, (n, &s)| match best {
+            Some((_, b)) if b >= s => best,
+            _ => Some((n.as_str(), s)),
+        })
+}
+
+/// One layout's finding: counts, means and what the tests say, plainly.
+pub(super) fn finding(
+    learning: &ArmSummary,
+    none: &ArmSummary,
+    diameter: &MannWhitney,
+    time: &MannWhitney,
+) -> String {
+    let when = |a: &ArmSummary| {
+        a.mean_iterations_to_gather
+            .map_or_else(String::new, |m| format!(" (mean {m:.1} iterations)"))
+    };
+    let half = (learning.runs * none.runs) as f64 / 2.0;
+    let diameter_verdict = if diameter.p < SIGNIFICANCE {
+        let side = if diameter.u_learning < half {
+            "smaller with learning"
+        } else {
+            "larger with learning"
+        };
+        format!(
+            "The final diameters differ significantly ({}): {side}.",
+            p_value(diameter.p)
+        )
+    } else {
+        format!(
+            "The final diameters do not differ significantly ({}).",
+            p_value(diameter.p)
+        )
+    };
+    let time_verdict = if time.p < SIGNIFICANCE {
+        let side = if time.u_learning < half {
+            "learning gathers sooner"
+        } else {
+            "learning gathers later"
+        };
+        format!(
+            "The times to gather differ significantly ({}): {side}.",
+            p_value(time.p)
+        )
+    } else {
+        format!(
+            "The times to gather do not differ significantly ({}).",
+            p_value(time.p)
+        )
+    };
+    format!(
+        "with learning the swarm gathered in {} of {} runs{}, without learning in {} of {}{}; \
+         the mean final diameter was {:.2} m with learning against {:.2} m without. \
+         {diameter_verdict} {time_verdict}",
+        learning.gathered,
+        learning.runs,
+        when(learning),
+        none.gathered,
+        none.runs,
+        when(none),
+        learning.mean_final_diameter_m,
+        none.mean_final_diameter_m
+    )
+}
+
+fn p_value(p: f64) -> String {
+    if p < 0.001 {
+        "p < 0.001".to_owned()
+    } else {
+        format!("p = {p:.3}")
+    }
+}
+
+fn percent(share: f64) -> String {
+    format!("{:.0} %", 100.0 * share)
+}

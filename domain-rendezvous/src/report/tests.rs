@@ -1,0 +1,125 @@
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use hh_swarm::facade::Layout;
+
+use super::*;
+use crate::RendezvousRunConfig;
+
+fn summary(learning: bool, seed: u64, gather: Option<u32>, final_m: f64) -> RendezvousSummary {
+    let usage = |name: &str| {
+        ["bridging", "circling", "exploring", "flocking", "sweeping"]
+            .iter()
+            .map(|&n| (n.to_owned(), if n == name { 4 } else { 0 }))
+            .collect()
+    };
+    RendezvousSummary {
+        layout: Layout::Flat,
+        robots: 4,
+        seed,
+        learning,
+        selector: if learning { "roulette" } else { "random" }.to_owned(),
+        iterations: 4,
+        interval_s: 5.0,
+        gather_threshold_m: 2.0,
+        iterations_to_gather: gather,
+        diameter_per_iteration: vec![8.0, 6.0, 4.0, 3.0, final_m],
+        final_diameter: final_m,
+        robots_lost: 0,
+        heuristic_usage: usage(if learning { "sweeping" } else { "circling" }),
+        chosen_per_iteration: vec![None; 4],
+        mean_objective_per_iteration: vec![0.0; 4],
+        wall_seconds: 0.0,
+    }
+}
+
+fn batch(cleaning_usage: Option<CleaningUsage>) -> BatchConfig {
+    BatchConfig {
+        layouts: vec![Layout::Flat],
+        runs: 3,
+        seed: 1,
+        jobs: 1,
+        out_dir: PathBuf::from("unused"),
+        run: RendezvousRunConfig {
+            robots: 4,
+            iterations: 4,
+            interval_s: 5.0,
+            ..RendezvousRunConfig::default()
+        },
+        cleaning_usage,
+    }
+}
+
+fn runs() -> Vec<RendezvousSummary> {
+    vec![
+        summary(true, 1, Some(2), 1.0),
+        summary(true, 2, Some(4), 1.5),
+        summary(true, 3, None, 2.5),
+        summary(false, 1, None, 5.0),
+        summary(false, 2, None, 6.0),
+        summary(false, 3, Some(4), 1.9),
+    ]
+}
+
+#[test]
+fn arms_are_summarised_apart_and_never_counts_as_iterations_plus_one() {
+    let r = RendezvousReport::from_runs(&batch(None), &runs()).unwrap();
+    let c = &r.layouts[0];
+    assert_eq!((c.learning.gathered, c.no_learning.gathered), (2, 1));
+    assert_eq!(c.learning.mean_iterations_to_gather, Some(3.0));
+    assert!((c.learning.mean_final_diameter_m - 5.0 / 3.0).abs() < 1e-12);
+    assert_eq!(c.learning.usage["sweeping"], 1.0);
+    assert_eq!(c.no_learning.usage["circling"], 1.0);
+    // Times: learning [2, 4, 5], none [5, 5, 4]: U_learning = 0 + 1.5 + 1·2.5 ... = 2.
+    assert_eq!(c.gather_time_test.u_learning, 2.0);
+    assert!(c.gather_time_test.p > 0.05);
+    assert!(
+        c.finding.contains("gathered in 2 of 3 runs"),
+        "{}",
+        c.finding
+    );
+    assert!(
+        c.finding.contains("do not differ significantly"),
+        "{}",
+        c.finding
+    );
+}
+
+#[test]
+fn the_markdown_shows_the_cleaning_contrast_only_when_given() {
+    let without = RendezvousReport::from_runs(&batch(None), &runs()).unwrap();
+    assert!(without.markdown().contains("No cleaning usage was given"));
+    let cleaning: CleaningUsage = BTreeMap::from([(
+        "flat".to_owned(),
+        BTreeMap::from([("sweeping".to_owned(), 0.2), ("exploring".to_owned(), 0.7)]),
+    )]);
+    let with = RendezvousReport::from_runs(&batch(Some(cleaning)), &runs()).unwrap();
+    let md = with.markdown();
+    assert!(
+        md.contains("| behaviour | rendezvous, learning | rendezvous, no learning | cleaning |")
+    );
+    assert!(md.contains("| exploring | 0 % | 0 % | 70 % |"), "{md}");
+    assert!(
+        md.contains("Cleaning chose exploring most (70 %): the objective changed"),
+        "{md}"
+    );
+}
+
+#[test]
+fn the_report_files_are_written() {
+    let dir = std::env::temp_dir().join(format!("rdv-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let r = RendezvousReport::from_runs(&batch(None), &runs()).unwrap();
+    r.write(&dir).unwrap();
+    let png = std::fs::read(dir.join(USAGE_PNG)).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let back: RendezvousReport =
+        serde_json::from_slice(&std::fs::read(dir.join(REPORT_JSON)).unwrap()).unwrap();
+    assert_eq!(back, r);
+    assert!(
+        std::fs::read_to_string(dir.join(REPORT_MD))
+            .unwrap()
+            .starts_with("# Rendezvous")
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
