@@ -73,4 +73,5 @@ fn a_map_of_each_layout_renders() {
         plots::cleaning_map(&path, &format!("{layout}, fresh dirt"), dirt.grid()).unwrap();
         assert!(std::fs::metadata(&path).unwrap().len() > 10_000, "{layout}");
     }
+    std::fs::remove_dir_all(&dir).unwrap();
 }

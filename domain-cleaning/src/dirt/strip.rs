@@ -133,7 +133,7 @@ mod tests {
     }
 
     #[test]
-    fn cells_in_finds_exactly_the_centres_inside() {
+    fn for_each_cell_in_visits_exactly_the_centres_inside() {
         let lattice = CellLattice {
             origin: Point2::new(-1.0, -1.0),
             cell_m: 0.1,

@@ -124,13 +124,30 @@ fn colour(index: usize) -> RGBColor {
 pub(crate) mod test_support {
     use std::path::{Path, PathBuf};
 
+    /// A directory for one test, removed when dropped.
+    pub(crate) struct TempDir(PathBuf);
+
+    impl std::ops::Deref for TempDir {
+        type Target = Path;
+
+        fn deref(&self) -> &Path {
+            &self.0
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
     /// A fresh, empty directory under the system temp dir for one test.
-    pub(crate) fn temp_dir(test: &str) -> PathBuf {
+    pub(crate) fn temp_dir(test: &str) -> TempDir {
         let dir =
             std::env::temp_dir().join(format!("domain-cleaning-{test}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
-        dir
+        TempDir(dir)
     }
 
     /// The file is a PNG bigger than a blank page would compress to, and nothing else (no
