@@ -189,31 +189,20 @@ pub struct Exemptions {
     pub ignore_gaps: bool,
 }
 
-/// The nearest IR reading that does not come from an exempt neighbour: a docked partner (always
-/// exempt: it touches the body) or the docking target. Without exempt neighbours in sight this is
-/// `sensors.nearest_obstacle` itself, at no cost.
-pub fn nearest_obstacle(
+/// The nearest IR reading in the front half (|θ_obs| < π/2) that does not come from an exempt
+/// neighbour: a docked partner (it touches the body) or the docking target. This, not the nearest
+/// reading overall, is what the law acts on: a robot sliding along a wall with another robot
+/// just ahead must react to the robot, though the wall is nearer.
+pub fn nearest_obstacle_ahead(
     sensors: &Sensors,
     body_radius_m: f64,
     docking_target: Option<RobotId>,
 ) -> Option<ObstacleReading> {
-    nearest_obstacle_excluding(sensors, body_radius_m, |n| {
+    obstacle_readings(sensors, body_radius_m, |n| {
         n.docked || Some(n.id) == docking_target
     })
-}
-
-/// The nearest IR reading whose ray does not end on a neighbour for which `exempt` holds. Without
-/// such a neighbour in sight this is `sensors.nearest_obstacle` itself, at no cost.
-pub fn nearest_obstacle_excluding(
-    sensors: &Sensors,
-    body_radius_m: f64,
-    exempt: impl Fn(&Neighbour) -> bool,
-) -> Option<ObstacleReading> {
-    if !sensors.neighbours.iter().any(&exempt) {
-        return sensors.nearest_obstacle;
-    }
-    obstacle_readings(sensors, body_radius_m, exempt)
-        .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
+    .filter(|o| o.bearing.abs() < FRAC_PI_2)
+    .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
 }
 
 /// The IR readings whose rays do not end on a neighbour for which `exempt` holds: a ray belongs
@@ -240,23 +229,41 @@ pub fn obstacle_readings<'a>(
     })
 }
 
-/// The gap rule of Sect. 4.3: on a gap ("cliff") reading, rotate in place in a random direction
-/// until the probes are clear and the robot has turned `gap_clearance_rad` further, then let the
-/// behaviour drive on. The direction is drawn at random once per escape (so the robot does not
-/// dither) when the gap is dead ahead (the centre probe, or both side probes); when only one side
-/// probe sees it, the robot turns away from that side, the only way that clears it quickly.
+/// The gap rule of Sect. 4.3: "if a gap is detected, the robot will rotate in a random direction
+/// until it orients away from the gap, and continue to move".
+///
+/// - **Probes**: on a cliff reading the robot rotates in place until the probes are clear and it
+///   has turned `gap_clearance_rad` further. The direction is drawn at random once per escape
+///   (so the robot does not dither) when the gap is dead ahead (the centre probe, or both side
+///   probes); when only one side probe sees it, the robot turns away from that side, the only
+///   way that clears it quickly.
+/// - **Suction cups**: the probes look ahead only, so a robot can drift over an edge sideways
+///   unseen. When its support falls below full and is still falling, the robot rotates in place
+///   in a random direction until its probes find the gap (they reach past the body, so a full
+///   turn always finds an edge the body hangs over), then escapes as above. A scan that finds
+///   nothing in a full turn gives up.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GapEscape {
     state: Option<Escape>,
+    /// Support at the last update, to tell a growing overhang.
+    last_support: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Escape {
     /// +1 turns left, −1 right.
     direction: f64,
+    /// Whether the probes have seen the gap in this escape.
+    seen: bool,
     /// Heading when the probes cleared, radians; `None` while they still see the gap.
     cleared_at_heading: Option<f64>,
+    /// Rotation so far, radians, and the heading it was last measured at.
+    turned_rad: f64,
+    last_heading: f64,
 }
+
+/// Support at or above this is full.
+const FULL_SUPPORT: f64 = 1.0 - 1e-9;
 
 impl GapEscape {
     /// Whether an escape is under way.
@@ -266,7 +273,7 @@ impl GapEscape {
 
     /// Forgets any escape in progress (a behaviour's `begin`).
     pub fn reset(&mut self) {
-        self.state = None;
+        *self = Self::default();
     }
 
     /// The turn-in-place command while escaping, or `None` when the behaviour may drive.
@@ -277,28 +284,38 @@ impl GapEscape {
         rng: &mut dyn Rng,
     ) -> Option<Twist> {
         let heading = sensors.pose.heading;
-        if sensors.cliff.any() {
+        let overhang_grows =
+            sensors.support < FULL_SUPPORT && sensors.support < self.last_support - 1e-6;
+        self.last_support = sensors.support;
+        let random_direction = |rng: &mut dyn Rng| if rng.random_bool(0.5) { 1.0 } else { -1.0 };
+        if sensors.cliff.any() || (self.state.is_none() && overhang_grows) {
             let direction = match self.state {
                 Some(escape) => escape.direction,
                 None if sensors.cliff.left && !sensors.cliff.right => -1.0,
                 None if sensors.cliff.right && !sensors.cliff.left => 1.0,
-                None => {
-                    if rng.random_bool(0.5) {
-                        1.0
-                    } else {
-                        -1.0
-                    }
-                }
+                None => random_direction(rng),
             };
+            let seen = sensors.cliff.any() || self.state.is_some_and(|e| e.seen);
+            let turned_rad = self.state.map_or(0.0, |e| e.turned_rad);
             self.state = Some(Escape {
                 direction,
+                seen,
                 cleared_at_heading: None,
+                turned_rad,
+                last_heading: heading,
             });
             return Some(Twist::new(0.0, direction * params.gap_turn_radps));
         }
         let escape = self.state.as_mut()?;
-        let cleared_at = *escape.cleared_at_heading.get_or_insert(heading);
-        if wrap_angle(heading - cleared_at).abs() >= params.gap_clearance_rad {
+        escape.turned_rad += wrap_angle(heading - escape.last_heading).abs();
+        escape.last_heading = heading;
+        let done = if escape.seen {
+            let cleared_at = *escape.cleared_at_heading.get_or_insert(heading);
+            wrap_angle(heading - cleared_at).abs() >= params.gap_clearance_rad
+        } else {
+            escape.turned_rad >= 2.0 * PI
+        };
+        if done {
             self.state = None;
             return None;
         }
@@ -351,7 +368,7 @@ impl Avoidance {
         } else if let Some(turn) = self.gap.update(&self.params, sensors, rng) {
             return (turn, Reaction::Gap);
         }
-        match nearest_obstacle(
+        match nearest_obstacle_ahead(
             sensors,
             self.params.body_radius_m,
             exemptions.docking_target,
@@ -380,6 +397,7 @@ mod tests {
     use crate::controller::{CliffReading, IrRay, Pose};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+    use std::f64::consts::FRAC_PI_4;
 
     fn reading(distance_m: f64, bearing: f64) -> ObstacleReading {
         ObstacleReading {
@@ -445,29 +463,35 @@ mod tests {
     }
 
     #[test]
-    fn docked_partner_and_docking_target_are_not_obstacles() {
-        // Robot at the origin facing +x; a docked partner touching it on the left, a docking target
-        // just ahead, and a wall on the right at 0.4 m.
+    fn docked_partner_docking_target_and_obstacles_behind_are_ignored() {
+        // Robot at the origin facing +x: a docked partner touching it ahead-left, a docking target
+        // just ahead, a wall ahead-right at 0.4 m and a robot touching it from behind.
         let ray = |bearing: f64, d: f64| IrRay {
             bearing,
             distance_m: Some(d),
         };
+        let diagonal = Vector2::new(FRAC_PI_4.cos(), FRAC_PI_4.sin()) * 0.6;
         let sensors = Sensors {
-            ir: vec![ray(FRAC_PI_2, 0.0), ray(0.0, 0.05), ray(-FRAC_PI_2, 0.4)],
-            nearest_obstacle: Some(reading(0.0, FRAC_PI_2)),
+            ir: vec![
+                ray(FRAC_PI_4, 0.0),
+                ray(0.0, 0.05),
+                ray(-FRAC_PI_4, 0.4),
+                ray(PI, 0.0),
+            ],
             neighbours: vec![
-                neighbour(1, Vector2::new(0.0, 0.6), true),
+                neighbour(1, diagonal, true),
                 neighbour(2, Vector2::new(0.65, 0.0), false),
+                neighbour(3, Vector2::new(-0.6, 0.0), false),
             ],
             ..Sensors::default()
         };
         assert_eq!(
-            nearest_obstacle(&sensors, 0.3, None),
+            nearest_obstacle_ahead(&sensors, 0.3, None),
             Some(reading(0.05, 0.0))
         );
         assert_eq!(
-            nearest_obstacle(&sensors, 0.3, Some(RobotId(2))),
-            Some(reading(0.4, -FRAC_PI_2))
+            nearest_obstacle_ahead(&sensors, 0.3, Some(RobotId(2))),
+            Some(reading(0.4, -FRAC_PI_4))
         );
     }
 
@@ -503,6 +527,34 @@ mod tests {
         sensors.pose.heading = 1.6;
         assert_eq!(escape.update(&params, &sensors, &mut rng), None);
         assert!(!escape.is_active());
+    }
+
+    #[test]
+    fn a_growing_overhang_starts_a_scan_for_the_gap() {
+        let params = AvoidanceParams::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut escape = GapEscape::default();
+        let mut sensors = Sensors {
+            support: 1.0,
+            ..Sensors::default()
+        };
+        assert_eq!(escape.update(&params, &sensors, &mut rng), None);
+        sensors.support = 0.9;
+        let turn = escape.update(&params, &sensors, &mut rng).expect("scans");
+        assert_eq!(turn.linear_mps, 0.0);
+        // Rotating in place does not change support; the scan goes on until the probes see the
+        // gap, then the usual escape takes over.
+        for k in 1..20 {
+            sensors.pose.heading = 0.1 * k as f64;
+            assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        }
+        sensors.cliff.centre = true;
+        assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        sensors.cliff.centre = false;
+        sensors.pose.heading = 2.0;
+        assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        sensors.pose.heading = 2.6;
+        assert_eq!(escape.update(&params, &sensors, &mut rng), None);
     }
 
     #[test]
