@@ -1,5 +1,7 @@
-//! The dirt layer and the dirt sensor (Sect. 5.1, Fig. 4, Fig. 5): a loop function that the
-//! simulation calls after each physics step with every live robot's previous and current pose.
+//! The dirt layer and the dirt sensor (Sect. 5.1, Fig. 4, Fig. 5). After each physics step the
+//! simulation's loop function (`experiment::CleaningLoop`) hands [`DirtGrid::step_robot`] every
+//! live robot's previous and current pose and gets back its dirt-sensor reading; nothing is
+//! allocated per tick.
 //!
 //! The facade's bounding box is cut into square cells ([`CleaningParams::cell_m`]). A cell whose
 //! centre lies on a surface starts with dirt 1.0; cells in gaps or under obstacles hold none,
