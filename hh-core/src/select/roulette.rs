@@ -1,6 +1,6 @@
 use rand::Rng;
 
-use super::{Selector, max_score, sample_weighted};
+use super::{Selector, sample_weighted};
 
 /// Roulette-wheel selection (Sect. 3.2, [10]): probability in proportion to the score.
 ///
@@ -16,52 +16,55 @@ pub struct RouletteWheel;
 /// The floor given to the lowest score, as a fraction of the spread.
 const FLOOR_FRACTION: f64 = 0.01;
 
-/// The wheel for one table of scores: `weight(s)` is the documented weight divided by the
-/// largest score magnitude, so the probabilities are the same but no finite scores can overflow
-/// the sum, even near `f64::MAX`. Scores that become equal once scaled count as equal.
+/// Scores larger in magnitude than this are scaled down before weighting, so that the weights'
+/// sum cannot overflow (for fewer than 10^7 heuristics).
+const SCALE_ABOVE: f64 = 1e300;
+
+/// The wheel for one table of scores: `weight(s) = s · scale + shift` is the documented weight,
+/// except that when some |s| exceeds [`SCALE_ABOVE`] the scores are first divided by the
+/// largest magnitude (same probabilities, no overflow, even near `f64::MAX`; scores that
+/// become equal once scaled count as equal).
 struct Wheel {
-    /// Scores are divided by this (> 0) before use.
-    unit: f64,
-    /// Added to every scaled score.
+    scale: f64,
     shift: f64,
-    /// All weights are equal: a uniform wheel.
-    uniform: bool,
 }
 
 impl Wheel {
     fn new(scores: &[f64]) -> Self {
-        let min = scores.iter().copied().fold(f64::INFINITY, f64::min);
-        let max = max_score(scores);
-        let unit = min.abs().max(max.abs());
-        let (lo, hi) = (min / unit, max / unit);
-        if unit == 0.0 || hi == lo {
+        let (mut min, mut max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &s in scores {
+            if s < min {
+                min = s;
+            }
+            if s > max {
+                max = s;
+            }
+        }
+        let magnitude = min.abs().max(max.abs());
+        let scale = if magnitude > SCALE_ABOVE {
+            1.0 / magnitude
+        } else {
+            1.0
+        };
+        let (lo, hi) = (min * scale, max * scale);
+        if hi == lo {
+            // All equal: a uniform wheel (every weight 1).
             Self {
-                unit: 1.0,
-                shift: 0.0,
-                uniform: true,
+                scale: 0.0,
+                shift: 1.0,
             }
         } else if min > 0.0 {
-            Self {
-                unit,
-                shift: 0.0,
-                uniform: false,
-            }
+            Self { scale, shift: 0.0 }
         } else {
-            // Scaled scores lie in [−1, 1], so the shifted weights lie in (0, 2.02].
             Self {
-                unit,
+                scale,
                 shift: -lo + FLOOR_FRACTION * (hi - lo),
-                uniform: false,
             }
         }
     }
 
     fn weight(&self, score: f64) -> f64 {
-        if self.uniform {
-            1.0
-        } else {
-            score / self.unit + self.shift
-        }
+        score * self.scale + self.shift
     }
 
     fn total(&self, scores: &[f64]) -> f64 {
