@@ -3,7 +3,9 @@
 use std::fmt::Write;
 
 use super::stats::MannWhitney;
-use super::{ArmSummary, LayoutComparison, RendezvousReport, SIGNIFICANCE, USAGE_PNG};
+use super::{
+    ArmSummary, LayoutComparison, RendezvousReport, SIGNIFICANCE, USAGE_PNG, behaviour_names,
+};
 
 /// The whole report.
 pub(super) fn render(r: &RendezvousReport) -> String {
@@ -135,10 +137,13 @@ fn usage_section(md: &mut String, r: &RendezvousReport) {
             "|---|---|---|{}",
             if cleaning.is_some() { "---|" } else { "" }
         );
-        for (name, share) in &c.learning.usage {
-            let none = c.no_learning.usage.get(name).copied().unwrap_or(0.0);
-            let _ = write!(md, "| {name} | {} | {} |", percent(*share), percent(none));
-            let clean = cleaning.map(|u| percent(u.get(name).copied().unwrap_or(0.0)));
+        for name in behaviour_names() {
+            let share = |u: &std::collections::BTreeMap<String, f64>| {
+                percent(u.get(name).copied().unwrap_or(0.0))
+            };
+            let (with, none) = (share(&c.learning.usage), share(&c.no_learning.usage));
+            let _ = write!(md, "| {name} | {with} | {none} |");
+            let clean = cleaning.map(share);
             let _ = writeln!(
                 md,
                 "{}",

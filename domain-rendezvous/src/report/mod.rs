@@ -10,6 +10,7 @@ pub mod stats;
 use std::collections::BTreeMap;
 use std::path::Path;
 
+use hh_swarm::behaviours::BehaviourKind;
 use hh_swarm::facade::Layout;
 use serde::{Deserialize, Serialize};
 
@@ -138,6 +139,11 @@ impl RendezvousReport {
     pub fn markdown(&self) -> String {
         markdown::render(self)
     }
+}
+
+/// The behaviours in repository order, the order of every table and plot.
+fn behaviour_names() -> impl Iterator<Item = &'static str> {
+    BehaviourKind::ALL.iter().map(|k| k.name())
 }
 
 fn compare(

@@ -10,10 +10,9 @@ use std::error::Error;
 use std::path::Path;
 use std::sync::OnceLock;
 
-use hh_swarm::behaviours::BehaviourKind;
 use plotters::prelude::*;
 
-use super::{LayoutComparison, RendezvousReport};
+use super::{LayoutComparison, RendezvousReport, behaviour_names};
 use crate::RendezvousError;
 use crate::files::{commit, temp_path};
 
@@ -79,7 +78,7 @@ fn draw_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let names: Vec<&str> = BehaviourKind::ALL.iter().map(|k| k.name()).collect();
+    let names: Vec<&str> = behaviour_names().collect();
     let shares = |usage: &BTreeMap<String, f64>| -> Vec<f64> {
         names
             .iter()
@@ -101,12 +100,17 @@ where
     if let Some(u) = cleaning {
         series.push(("cleaning", RGBColor(255, 127, 14), shares(u)));
     }
+    let highest = series
+        .iter()
+        .flat_map(|s| &s.2)
+        .fold(0.0f64, |a, &b| a.max(b));
+    let top = (highest * 1.4).clamp(0.1, 1.0);
     let mut chart = ChartBuilder::on(panel)
         .caption(c.layout.to_string(), (FONT_FAMILY, 22))
         .margin(12)
         .x_label_area_size(32)
         .y_label_area_size(56)
-        .build_cartesian_2d(-0.5f64..(names.len() as f64 - 0.5), 0f64..1f64)?;
+        .build_cartesian_2d(-0.5f64..(names.len() as f64 - 0.5), 0f64..top)?;
     let label = |x: &f64| {
         let i = x.round();
         let name = (i >= 0.0 && (x - i).abs() < 1e-6).then(|| names.get(i as usize));

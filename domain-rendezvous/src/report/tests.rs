@@ -70,8 +70,8 @@ fn arms_are_summarised_apart_and_never_counts_as_iterations_plus_one() {
     assert!((c.learning.mean_final_diameter_m - 5.0 / 3.0).abs() < 1e-12);
     assert_eq!(c.learning.usage["sweeping"], 1.0);
     assert_eq!(c.no_learning.usage["circling"], 1.0);
-    // Times: learning [2, 4, 5], none [5, 5, 4]: U_learning = 0 + 1.5 + 1·2.5 ... = 2.
-    assert_eq!(c.gather_time_test.u_learning, 2.0);
+    // Times: learning [2, 4, 5], none [5, 5, 4]: U_learning = 0 + 0.5 + (0.5 + 0.5 + 1) = 2.5.
+    assert_eq!(c.gather_time_test.u_learning, 2.5);
     assert!(c.gather_time_test.p > 0.05);
     assert!(
         c.finding.contains("gathered in 2 of 3 runs"),
