@@ -1,5 +1,6 @@
 //! hh-swarm: a physics simulation of self-assembling swarm robots on a building facade.
 
+mod angle;
 mod assembly;
 pub mod avoidance;
 pub mod batch;

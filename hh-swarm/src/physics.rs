@@ -113,7 +113,7 @@ impl Physics {
         let forward = Vector2::new(rotation.re as f64, rotation.im as f64);
         let pose = Pose {
             position: Point2::new(t.x as f64, t.y as f64),
-            heading: (rotation.im as f64).atan2(rotation.re as f64),
+            heading: crate::angle::atan2(rotation.im as f64, rotation.re as f64),
         };
         Some((pose, forward))
     }

@@ -13,7 +13,7 @@
 //! Candidates come from uniform grids (robots: rebuilt each tick; obstacles and barriers: built
 //! once); ray casts against them are exact.
 
-mod angle;
+mod cache;
 mod grid;
 mod ray;
 mod statics;
@@ -25,8 +25,10 @@ use crate::controller::{CliffReading, IrRay, Neighbour, ObstacleReading, RobotId
 use crate::facade::Facade;
 use crate::robot::RobotParams;
 use crate::sim::RobotState;
+use cache::StaticCaches;
 use grid::RobotGrid;
-use statics::{Candidates, StaticGrid, StaticShape};
+use ray::RayScratch;
+use statics::{Candidates, StaticGrid};
 
 /// Wraps an angle to (−π, π].
 pub(crate) fn wrap_angle(a: f64) -> f64 {
@@ -49,21 +51,11 @@ pub(crate) struct Sensing {
     /// Cliff probe offsets in the robot frame (left, centre, right), metres.
     probes: [Vector2<f64>; 3],
     near: Candidates,
-    /// Per robot: the static shapes within reach + [`CACHE_MARGIN_M`] of `anchor`.
-    caches: Vec<StaticCache>,
+    ray_scratch: RayScratch,
+    caches: StaticCaches,
     /// Compact copy of each robot's position and heading for the neighbour queries.
     bodies: Vec<[f64; 3]>,
     params: RobotParams,
-}
-
-/// How far a robot may move before its list of nearby static shapes is gathered again, metres.
-/// Any shape within reach of the robot is within reach + margin of where the list was made.
-const CACHE_MARGIN_M: f64 = 0.25;
-
-struct StaticCache {
-    anchor: Point2<f64>,
-    /// Copies, not indices: the IR ring then reads one small contiguous list per robot.
-    shapes: Vec<StaticShape>,
 }
 
 impl Sensing {
@@ -89,7 +81,8 @@ impl Sensing {
                 Vector2::new(d * b.cos(), -d * b.sin()),
             ],
             near: Candidates::default(),
-            caches: Vec::new(),
+            ray_scratch: RayScratch::new(params.ir_ray_count),
+            caches: StaticCaches::new(),
             bodies: Vec::new(),
             params: params.clone(),
         }
@@ -120,13 +113,6 @@ impl Sensing {
                 .iter()
                 .map(|r| [r.pose.position.x, r.pose.position.y, r.pose.heading]),
         );
-        if self.caches.len() != robots.len() {
-            let stale = Point2::new(f64::INFINITY, f64::INFINITY);
-            self.caches.resize_with(robots.len(), || StaticCache {
-                anchor: stale,
-                shapes: Vec::new(),
-            });
-        }
         let bodies = &self.bodies;
         // Robots are visited in grid order (only live robots are in the grid).
         for &i in self.robots.in_cell_order() {
@@ -166,7 +152,7 @@ impl Sensing {
                     // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
                     let ahead = cos_h * offset.x + sin_h * offset.y;
                     let left = cos_h * offset.y - sin_h * offset.x;
-                    let bearing = angle::atan2(left, ahead);
+                    let bearing = crate::angle::atan2(left, ahead);
                     s.neighbours.push(Neighbour {
                         id: RobotId(j as u32),
                         offset,
@@ -182,13 +168,10 @@ impl Sensing {
             });
 
             // IR ring.
-            let cache = &mut self.caches[i];
-            if (p - cache.anchor).norm_squared() > CACHE_MARGIN_M * CACHE_MARGIN_M {
-                cache.anchor = p;
-                self.statics
-                    .gather(p, ir_reach + CACHE_MARGIN_M, &mut cache.shapes);
-            }
-            self.near.add_statics(p, ir_reach, &cache.shapes);
+            let shapes = self
+                .caches
+                .near(&mut self.statics, robots.len(), i, p, ir_reach);
+            self.near.add_statics(p, ir_reach, shapes);
             s.ir.resize(
                 self.rays.len(),
                 IrRay {
@@ -196,22 +179,29 @@ impl Sensing {
                     distance_m: None,
                 },
             );
-            let mut nearest: Option<ObstacleReading> = None;
-            for (ray, &(cb, sb, bearing)) in s.ir.iter_mut().zip(&self.rays) {
-                let dir = Vector2::new(cos_h * cb - sin_h * sb, sin_h * cb + cos_h * sb);
-                let mut t = ir_reach;
-                for &mc in &self.near.disks {
-                    if let Some(hit) = ray::ray_disk_from(mc, dir) {
-                        t = t.min(hit);
-                    }
-                }
-                for (b, circle) in &self.near.boxes {
-                    if ray::ray_disk_from(*circle, dir).is_some_and(|enter| enter < t)
+            // Every ray against every candidate, a candidate at a time so the inner loop over
+            // the rays is branch-free and vectorises.
+            let rays = &mut self.ray_scratch;
+            for (k, &(cb, sb, _)) in self.rays.iter().enumerate() {
+                rays.dx[k] = cos_h * cb - sin_h * sb;
+                rays.dy[k] = sin_h * cb + cos_h * sb;
+                rays.t[k] = ir_reach;
+            }
+            for &mc in &self.near.disks {
+                rays.cast_disk(mc);
+            }
+            for (b, circle) in &self.near.boxes {
+                for k in 0..rays.t.len() {
+                    let dir = Vector2::new(rays.dx[k], rays.dy[k]);
+                    if ray::ray_disk_from(*circle, dir).is_some_and(|enter| enter < rays.t[k])
                         && let Some(hit) = ray::ray_box(p, dir, b)
                     {
-                        t = t.min(hit);
+                        rays.t[k] = rays.t[k].min(hit);
                     }
                 }
+            }
+            let mut nearest: Option<ObstacleReading> = None;
+            for ((ray, &(_, _, bearing)), &t) in s.ir.iter_mut().zip(&self.rays).zip(&rays.t) {
                 ray.bearing = bearing;
                 ray.distance_m = (t < ir_reach).then(|| (t - r).max(0.0));
                 if let Some(d) = ray.distance_m

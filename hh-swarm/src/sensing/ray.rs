@@ -37,6 +37,42 @@ pub(crate) fn ray_disk_from(mc: [f64; 3], dir: Vector2<f64>) -> Option<f64> {
     Some(-b - disc.sqrt())
 }
 
+/// One robot's IR rays as arrays (directions and the nearest hit so far), cast against one
+/// candidate at a time.
+pub(crate) struct RayScratch {
+    pub(crate) dx: Vec<f64>,
+    pub(crate) dy: Vec<f64>,
+    pub(crate) t: Vec<f64>,
+}
+
+impl RayScratch {
+    pub(crate) fn new(rays: usize) -> Self {
+        Self {
+            dx: vec![0.0; rays],
+            dy: vec![0.0; rays],
+            t: vec![0.0; rays],
+        }
+    }
+
+    /// [`ray_disk_from`] for every ray, lowering each ray's `t` to its hit; branch-free.
+    pub(crate) fn cast_disk(&mut self, mc: [f64; 3]) {
+        let [mx, my, c] = mc;
+        for ((t, &dx), &dy) in self.t.iter_mut().zip(&self.dx).zip(&self.dy) {
+            let b = mx * dx + my * dy;
+            let disc = b * b - c;
+            let hit = -b - disc.max(0.0).sqrt();
+            let hit = if c <= 0.0 {
+                0.0
+            } else if b < 0.0 && disc >= 0.0 {
+                hit
+            } else {
+                f64::INFINITY
+            };
+            *t = t.min(hit);
+        }
+    }
+}
+
 /// Where the ray first meets the box, if it does (slab method).
 pub(crate) fn ray_box(origin: Point2<f64>, dir: Vector2<f64>, rect: &Rect) -> Option<f64> {
     let mut t_enter: f64 = 0.0;

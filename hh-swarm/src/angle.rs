@@ -1,5 +1,5 @@
-//! A fast two-argument arctangent for the range-and-bearing sensor (libm's correctly rounded
-//! `atan2` was the largest single cost of sensing). Cephes' rational approximation of `atan` on
+//! A fast two-argument arctangent for headings and bearings (libm's correctly rounded `atan2`
+//! was the largest single cost of sensing). Cephes' rational approximation of `atan` on
 //! [0, 0.66] with the usual reductions; agrees with `f64::atan2` to a few ulps.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
