@@ -2,8 +2,10 @@
 //! cross gaps and small obstacles, as a connection is formed between robots to keep them from
 //! falling when they lose contact with the surface."
 //!
-//! - **Forming** ([`super::formation`]): the lowest id in sight leads; the others dock in single
-//!   file behind it, each facing the leader's heading.
+//! - **Forming** ([`super::formation`]): the lowest id in sight leads and squares up to the
+//!   facade's grid (turns to the nearest of 0, ±π/2, π), so that the chain meets the facade's
+//!   gaps — stripes along x or z — head on, where it spends least time over them; the others
+//!   dock in single file behind it, each facing the leader's heading.
 //! - **Crossing**: once every robot in sight is in the chain (or `assembly_timeout_s` after
 //!   `begin`, or as soon as a member feels the chain moving) the chain drives straight ahead. Its
 //!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
@@ -21,8 +23,9 @@
 use nalgebra::{Point2, Vector2};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
+use std::f64::consts::FRAC_PI_2;
 
-use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, misfit_partner};
+use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
@@ -176,6 +179,7 @@ impl Bridging {
             axis_heading,
             speed_mps: self.params.speed_mps,
             gaps_block: false,
+            robots_block: false,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
         };
         let twist =
@@ -213,11 +217,14 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
             return self.drive_on(io, rng);
         }
         let r = self.body_radius_m;
-        let behind_anchor = |heading: f64| Shape {
-            axis: -Vector2::new(heading.cos(), heading.sin()),
-            two_sided: false,
-            heading,
-            alternate: false,
+        let behind_anchor = |heading: f64| {
+            let heading = (heading / FRAC_PI_2).round() * FRAC_PI_2;
+            Shape {
+                axis: -Vector2::new(heading.cos(), heading.sin()),
+                two_sided: false,
+                heading,
+                alternate: false,
+            }
         };
         let survey = self
             .formation
@@ -232,6 +239,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
             self.phase = Phase::Moving {
                 axis_heading: survey.shape.heading,
             };
+            self.shuttle = Shuttle::start(sensors.time_s);
         }
         match (self.phase, survey.role) {
             (Phase::Moving { axis_heading }, _) if docked => self.cross(io, axis_heading),
@@ -241,15 +249,13 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                 self.drive_on(io, rng);
             }
             (_, Role::Anchor | Role::Member) if docked => {
-                let gripper = misfit_partner(&self.formation, sensors)
-                    .map_or(GripperCommand::Hold, GripperCommand::Undock);
-                self.driver.command(io, Default::default(), gripper);
+                hold_while_forming(&self.driver, io, &self.formation, &survey);
             }
             (_, Role::Anchor) if sensors.neighbours.is_empty() => {
                 self.set_free(sensors, rng);
                 self.drive_on(io, rng);
             }
-            // The leader waits; the others join or queue.
+            (_, Role::Anchor) => hold_while_forming(&self.driver, io, &self.formation, &survey),
             (_, role) => drive_to_slot(&mut self.driver, io, &self.docking, r, &role, rng),
         }
     }

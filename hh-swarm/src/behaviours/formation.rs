@@ -416,9 +416,35 @@ pub fn drive_to_slot(
     driver.drive(io, twist, gripper, exemptions, rng);
 }
 
+/// While the structure forms, its anchor turns on the spot to the structure's heading and its
+/// members hold still; both release any link that is not on the structure's slots (left over
+/// from an earlier behaviour, or docked askew).
+pub fn hold_while_forming(
+    driver: &Driver,
+    io: &mut BehaviourIo<'_>,
+    formation: &Formation,
+    survey: &Survey,
+) {
+    let sensors = io.sensors;
+    let turn = match survey.role {
+        Role::Anchor => {
+            driver
+                .steering
+                .turn_to(&sensors.pose, survey.shape.heading, ANCHOR_HEADING_RAD)
+        }
+        _ => None,
+    };
+    let gripper =
+        misfit_partner(formation, sensors).map_or(GripperCommand::Hold, GripperCommand::Undock);
+    driver.command(io, turn.unwrap_or_default(), gripper);
+}
+
+/// How closely an anchor lines up with its structure's heading, radians.
+const ANCHOR_HEADING_RAD: f64 = 0.01;
+
 /// The first docked partner that is not on the structure's slots (left over from an earlier
 /// behaviour, or docked askew), to be released.
-pub fn misfit_partner(formation: &Formation, sensors: &Sensors) -> Option<RobotId> {
+fn misfit_partner(formation: &Formation, sensors: &Sensors) -> Option<RobotId> {
     sensors
         .docked_to
         .iter()

@@ -4,21 +4,21 @@
 //!
 //! Docked robots are joined by fixed joints, and the simulation moves a structure with the
 //! least-squares twist of its members' wheel commands, so a member that reverses alone only slows
-//! the structure. Each member therefore reverses when
-//! 1. its own sensors see the way blocked — the *onset* of a blocking reading (a barrier within
-//!    `reverse_distance_m`, or a gap, ahead in the direction of travel), so that a reading which
-//!    persists (a gap running alongside) does not make it reverse again and again; or
-//! 2. the structure has moved slower than `follow_fraction` of the commanded speed in the
+//! the structure. Each member therefore reverses
+//! 1. at once whenever its own sensors see the way blocked: a barrier within
+//!    `reverse_distance_m`, or a gap, ahead in its direction of travel (after reversing, the
+//!    reading is behind it; if both ways are blocked it keeps reversing, and the structure
+//!    stands); or
+//! 2. when the structure has moved slower than `follow_fraction` of the commanded speed in the
 //!    commanded direction for `follow_after_s` (some members have reversed, or the structure is
-//!    stuck);
-//!
-//! and, after reversing, ignores both for `refractory_s`, the time the others need to follow.
+//!    stuck) — but not within `refractory_s` of its last reversal or of setting off, the time
+//!    the others need to follow.
 
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 use crate::avoidance::{Twist, obstacle_readings, wrap_angle};
-use crate::controller::Sensors;
+use crate::controller::{Neighbour, Sensors};
 
 /// When the members of a structure reverse.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -32,7 +32,8 @@ pub struct ShuttleParams {
     /// How long a slowed structure is tolerated before reversing, seconds (default 0.25 s: the
     /// structure moves only a few centimetres towards a gap the others have seen).
     pub follow_after_s: f64,
-    /// How long after reversing a member ignores both rules, seconds (default 2 s).
+    /// How long after reversing or setting off a member ignores the structure's lag, seconds
+    /// (default 2 s).
     pub refractory_s: f64,
 }
 
@@ -54,7 +55,6 @@ pub struct Shuttle {
     pub direction: f64,
     last_reversal_s: f64,
     slow_since_s: Option<f64>,
-    was_blocked: bool,
 }
 
 impl Default for Shuttle {
@@ -63,15 +63,29 @@ impl Default for Shuttle {
             direction: 1.0,
             last_reversal_s: f64::NEG_INFINITY,
             slow_since_s: None,
-            was_blocked: false,
         }
     }
 }
 
 impl Shuttle {
-    /// One tick: `blocked` is this member's reading of the way ahead, `speed_along_mps` the
-    /// structure's measured speed along the axis (signed) and `commanded_mps` the speed it was
-    /// asked for (> 0). Returns whether the member reversed.
+    /// A member setting off at `now_s` along +1: the structure needs a moment to get going.
+    pub fn start(now_s: f64) -> Self {
+        Self {
+            last_reversal_s: now_s,
+            ..Self::default()
+        }
+    }
+
+    /// Reverses the direction of travel.
+    pub fn reverse(&mut self, now_s: f64) {
+        self.direction = -self.direction;
+        self.last_reversal_s = now_s;
+        self.slow_since_s = None;
+    }
+
+    /// One tick: `blocked` is this member's reading of the way ahead in its direction of travel,
+    /// `speed_along_mps` the structure's measured speed along the axis (signed) and
+    /// `commanded_mps` the speed it was asked for (> 0).
     pub fn update(
         &mut self,
         params: &ShuttleParams,
@@ -79,9 +93,7 @@ impl Shuttle {
         blocked: bool,
         speed_along_mps: f64,
         commanded_mps: f64,
-    ) -> bool {
-        let onset = blocked && !self.was_blocked;
-        self.was_blocked = blocked;
+    ) {
         let slow = speed_along_mps * self.direction < params.follow_fraction * commanded_mps;
         let slow_since = if slow {
             *self.slow_since_s.get_or_insert(now_s)
@@ -93,52 +105,9 @@ impl Shuttle {
         }
         let settled = now_s - self.last_reversal_s >= params.refractory_s;
         let lagging = now_s - slow_since >= params.follow_after_s;
-        if settled && (onset || lagging) {
-            self.direction = -self.direction;
-            self.last_reversal_s = now_s;
-            self.slow_since_s = None;
-            true
-        } else {
-            false
+        if blocked || (settled && lagging) {
+            self.reverse(now_s);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn reverses_on_the_onset_of_a_blocked_reading_only() {
-        let p = ShuttleParams::default();
-        let mut s = Shuttle::default();
-        assert!(s.update(&p, 0.0, true, 0.5, 0.5));
-        assert_eq!(s.direction, -1.0);
-        // Still blocked (now behind it) and moving the new way: no second reversal.
-        for k in 1..200 {
-            assert!(!s.update(&p, 0.032 * k as f64, true, -0.5, 0.5));
-        }
-    }
-
-    #[test]
-    fn follows_a_structure_that_lags_behind_its_command() {
-        let p = ShuttleParams::default();
-        let mut s = Shuttle::default();
-        // Others reversed: the structure crawls forward at a third of the speed.
-        assert!(!s.update(&p, 0.0, false, 0.17, 0.5));
-        assert!(!s.update(&p, 0.2, false, 0.17, 0.5));
-        assert!(s.update(&p, 0.3, false, 0.17, 0.5));
-        assert_eq!(s.direction, -1.0);
-    }
-
-    #[test]
-    fn ignores_the_structure_while_others_catch_up() {
-        let p = ShuttleParams::default();
-        let mut s = Shuttle::default();
-        assert!(s.update(&p, 0.0, true, 0.5, 0.5));
-        // The others have not followed yet: the structure stands still; wait for them.
-        assert!(!s.update(&p, 0.5, false, 0.0, 0.5));
-        assert!(!s.update(&p, 1.9, false, 0.0, 0.5));
     }
 }
 
@@ -151,6 +120,10 @@ pub struct Leg {
     pub speed_mps: f64,
     /// Whether a gap ahead blocks the way (sweeping) or is to be crossed (bridging).
     pub gaps_block: bool,
+    /// Whether other robots ahead block the way (sweeping: a line must not shove free robots
+    /// into gaps) or only static obstacles and barriers do (bridging: a freed leader drives on
+    /// just ahead of its chain).
+    pub robots_block: bool,
     /// Turn rate per radian a member is off the axis, 1/s.
     pub heading_gain_per_s: f64,
 }
@@ -175,7 +148,8 @@ impl Shuttle {
         let forwards = self.direction * facing > 0.0;
         let travel_bearing = if forwards { 0.0 } else { PI };
         let gap_ahead = leg.gaps_block && forwards && sensors.cliff.any();
-        let barrier_ahead = obstacle_readings(sensors, body_radius_m, |_| true).any(|o| {
+        let exempt = |n: &Neighbour| n.docked || !leg.robots_block;
+        let barrier_ahead = obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
             o.distance_m <= params.reverse_distance_m
                 && wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
         });
@@ -196,3 +170,48 @@ impl Shuttle {
 
 /// Half-width of the cone in which an IR reading lies "ahead" (50°: the rays at ±45° count).
 const AHEAD_HALF_ANGLE_RAD: f64 = 50.0 * PI / 180.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reverses_at_once_when_blocked_even_just_after_reversing() {
+        let p = ShuttleParams::default();
+        let mut s = Shuttle::start(0.0);
+        s.update(&p, 0.1, true, 0.5, 0.5);
+        assert_eq!(s.direction, -1.0);
+        // The way is clear now (the barrier is behind): it carries on.
+        for k in 1..100 {
+            s.update(&p, 0.1 + 0.032 * k as f64, false, -0.5, 0.5);
+            assert_eq!(s.direction, -1.0);
+        }
+        // A gap ahead the other way, within the refractory time of nothing: reverse again.
+        s.update(&p, 3.5, true, -0.5, 0.5);
+        assert_eq!(s.direction, 1.0);
+    }
+
+    #[test]
+    fn follows_a_structure_that_lags_behind_its_command() {
+        let p = ShuttleParams::default();
+        let mut s = Shuttle::default();
+        // Others reversed: the structure crawls forward at a third of the speed.
+        s.update(&p, 0.0, false, 0.17, 0.5);
+        s.update(&p, 0.2, false, 0.17, 0.5);
+        assert_eq!(s.direction, 1.0);
+        s.update(&p, 0.3, false, 0.17, 0.5);
+        assert_eq!(s.direction, -1.0);
+    }
+
+    #[test]
+    fn waits_for_the_others_after_setting_off_or_reversing() {
+        let p = ShuttleParams::default();
+        let mut s = Shuttle::start(0.0);
+        // The structure has not got going yet: no reversal within the refractory time.
+        s.update(&p, 0.5, false, 0.0, 0.5);
+        s.update(&p, 1.9, false, 0.0, 0.5);
+        assert_eq!(s.direction, 1.0);
+        s.update(&p, 2.3, false, 0.0, 0.5);
+        assert_eq!(s.direction, -1.0, "still stuck after the refractory time");
+    }
+}

@@ -16,11 +16,11 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, misfit_partner};
+use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::Driver;
 use super::{BehaviourIo, BehaviourParams};
-use crate::avoidance::{Exemptions, Reaction};
+use crate::avoidance::Reaction;
 use crate::controller::GripperCommand;
 use hh_core::Heuristic;
 
@@ -64,6 +64,8 @@ pub struct Sweeping {
     shuttle: Shuttle,
     /// Whether this robot's line has set off.
     moving: bool,
+    /// Whether the avoidance acted last tick (a lone sweeper turns round when it starts to).
+    avoiding: bool,
     begun_s: f64,
 }
 
@@ -77,6 +79,7 @@ impl Sweeping {
             formation: Formation::default(),
             shuttle: Shuttle::default(),
             moving: false,
+            avoiding: false,
             begun_s: 0.0,
         }
     }
@@ -94,15 +97,11 @@ impl Sweeping {
             .driver
             .steering
             .steer_heading(heading - sensors.pose.heading, self.params.speed_mps);
-        let reaction = self.driver.drive_free(io, desired, rng);
-        let speed = self.params.speed_mps;
-        self.shuttle.update(
-            &self.params.shuttle,
-            sensors.time_s,
-            reaction != Reaction::Clear,
-            self.shuttle.direction * speed,
-            speed,
-        );
+        let reacting = self.driver.drive_free(io, desired, rng) != Reaction::Clear;
+        if reacting && !self.avoiding {
+            self.shuttle.reverse(sensors.time_s);
+        }
+        self.avoiding = reacting;
     }
 }
 
@@ -115,6 +114,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
         self.driver.reset();
         self.shuttle = Shuttle::default();
         self.moving = false;
+        self.avoiding = false;
         self.begun_s = io.sensors.time_s;
     }
 
@@ -124,20 +124,20 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
         let survey =
             self.formation
                 .survey(io.id, sensors, &self.docking, r, line_for_anchor_heading);
-        let line_heading = survey.shape.heading;
         let docked = !sensors.docked_to.is_empty();
         let timed_out = sensors.time_s - self.begun_s >= self.docking.assembly_timeout_s;
         let line_moves = sensors.speed_mps.abs() > 0.05;
-        if docked && (survey.complete || timed_out || line_moves) {
+        if docked && !self.moving && (survey.complete || timed_out || line_moves) {
             self.moving = true;
+            self.shuttle = Shuttle::start(sensors.time_s);
         }
-        let steering = self.driver.steering;
         match survey.role {
             _ if docked && self.moving => {
                 let leg = Leg {
                     axis_heading: 0.0,
                     speed_mps: self.params.speed_mps,
                     gaps_block: true,
+                    robots_block: true,
                     heading_gain_per_s: self.driver.steering.heading_gain_per_s,
                 };
                 let twist = self
@@ -145,21 +145,11 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     .member_command(&self.params.shuttle, sensors, r, leg);
                 self.driver.command(io, twist, GripperCommand::Hold);
             }
-            Role::Anchor | Role::Member if docked => {
-                let gripper = misfit_partner(&self.formation, sensors)
-                    .map_or(GripperCommand::Hold, GripperCommand::Undock);
-                let turn = match survey.role {
-                    Role::Anchor => steering.turn_to(&sensors.pose, line_heading, 0.02),
-                    _ => None,
-                };
-                self.driver.command(io, turn.unwrap_or_default(), gripper);
-            }
-            Role::Anchor if !(timed_out || sensors.neighbours.is_empty()) => {
-                let turn = steering
-                    .turn_to(&sensors.pose, line_heading, 0.02)
-                    .unwrap_or_default();
-                self.driver
-                    .drive(io, turn, GripperCommand::Hold, Exemptions::default(), rng);
+            // A lone anchor waits for joiners until the time-out.
+            Role::Anchor | Role::Member
+                if docked || !(timed_out || sensors.neighbours.is_empty()) =>
+            {
+                hold_while_forming(&self.driver, io, &self.formation, &survey);
             }
             Role::Join { .. } | Role::Wait { .. } if !timed_out => {
                 drive_to_slot(&mut self.driver, io, &self.docking, r, &survey.role, rng);
