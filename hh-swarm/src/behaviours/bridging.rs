@@ -9,8 +9,8 @@
 //! - **Crossing**: once every robot in sight is in the chain (or `assembly_timeout_s` after
 //!   `begin`, or as soon as a member feels the chain moving) the chain drives straight ahead. Its
 //!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
-//!   barriers and static obstacles ([`super::shuttle`]; robots ahead are not barriers: a freed
-//!   leader drives on in front of the chain).
+//!   barriers, obstacles and other robots ([`super::shuttle`]), except a partner released in the
+//!   last few seconds, which drives off just ahead.
 //! - **Undocking on the far surface**: a member notes where it regained full support after losing
 //!   some (it has crossed a gap, and the far edge is behind it). It releases a partner once that
 //!   partner's centre has passed the same line, so the chain peels off from the front, link by
@@ -29,7 +29,7 @@ use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hol
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
-use crate::controller::{GripperCommand, Sensors};
+use crate::controller::{GripperCommand, RobotId, Sensors};
 use hh_core::Heuristic;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -128,7 +128,14 @@ pub struct Bridging {
     cruise: Cruise,
     phase: Phase,
     begun_s: f64,
+    /// Partners held last tick (a robot holds at most two links).
+    partners: [Option<RobotId>; 2],
+    /// The partner released last, and when (seconds).
+    released: Option<(RobotId, f64)>,
 }
+
+/// How long a released partner is let drive off just ahead of the chain, seconds.
+const RELEASE_GRACE_S: f64 = 3.0;
 
 impl Bridging {
     pub fn new(params: &BehaviourParams) -> Self {
@@ -143,6 +150,8 @@ impl Bridging {
             cruise: Cruise::default(),
             phase: Phase::Forming,
             begun_s: 0.0,
+            partners: [None; 2],
+            released: None,
         }
     }
 
@@ -170,6 +179,23 @@ impl Bridging {
     fn cross(&mut self, io: &mut BehaviourIo<'_>, axis_heading: f64) {
         let sensors = io.sensors;
         self.crossing.update(sensors);
+        let now_s = sensors.time_s;
+        if let Some(gone) = self
+            .partners
+            .iter()
+            .flatten()
+            .find(|p| !sensors.docked_to.contains(p))
+        {
+            self.released = Some((*gone, now_s));
+        }
+        self.partners = [
+            sensors.docked_to.first().copied(),
+            sensors.docked_to.get(1).copied(),
+        ];
+        let passing = self
+            .released
+            .filter(|&(_, at_s)| now_s - at_s < RELEASE_GRACE_S)
+            .map(|(id, _)| id);
         let released = sensors
             .neighbours
             .iter()
@@ -179,7 +205,7 @@ impl Bridging {
             axis_heading,
             speed_mps: self.params.speed_mps,
             gaps_block: false,
-            robots_block: false,
+            passing,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
         };
         let twist =
@@ -204,6 +230,8 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         self.crossing = Crossing::Before;
         self.phase = Phase::Forming;
         self.begun_s = io.sensors.time_s;
+        self.partners = [None; 2];
+        self.released = None;
     }
 
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {

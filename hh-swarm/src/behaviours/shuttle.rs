@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 use crate::avoidance::{Twist, obstacle_readings, wrap_angle};
-use crate::controller::{Neighbour, Sensors};
+use crate::controller::{Neighbour, RobotId, Sensors};
 
 /// When the members of a structure reverse.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -120,10 +120,9 @@ pub struct Leg {
     pub speed_mps: f64,
     /// Whether a gap ahead blocks the way (sweeping) or is to be crossed (bridging).
     pub gaps_block: bool,
-    /// Whether other robots ahead block the way (sweeping: a line must not shove free robots
-    /// into gaps) or only static obstacles and barriers do (bridging: a freed leader drives on
-    /// just ahead of its chain).
-    pub robots_block: bool,
+    /// A robot that does not block the way: a partner just released, driving off just ahead of
+    /// the chain. Every other robot does (a structure must not shove free robots into gaps).
+    pub passing: Option<RobotId>,
     /// Turn rate per radian a member is off the axis, 1/s.
     pub heading_gain_per_s: f64,
 }
@@ -148,7 +147,7 @@ impl Shuttle {
         let forwards = self.direction * facing > 0.0;
         let travel_bearing = if forwards { 0.0 } else { PI };
         let gap_ahead = leg.gaps_block && forwards && sensors.cliff.any();
-        let exempt = |n: &Neighbour| n.docked || !leg.robots_block;
+        let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing;
         let barrier_ahead = obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
             o.distance_m <= params.reverse_distance_m
                 && wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD

@@ -137,7 +137,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     axis_heading: 0.0,
                     speed_mps: self.params.speed_mps,
                     gaps_block: true,
-                    robots_block: true,
+                    passing: None,
                     heading_gain_per_s: self.driver.steering.heading_gain_per_s,
                 };
                 let twist = self
