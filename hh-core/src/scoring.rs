@@ -145,18 +145,21 @@ impl ScoreTable {
     pub fn update(&mut self, credit: &impl CreditAssignment, just_ran: usize) {
         let LearningParams { theta, gamma, .. } = self.params;
         let two_ln_total = 2.0 * (self.total as f64).ln();
+        let mut best_explored = f64::NEG_INFINITY;
         for i in 0..self.counts.len() {
             if self.counts[i] == 0 {
                 continue;
             }
-            let Some(performance) = credit.credit(i, Some(just_ran)) else {
-                continue;
-            };
-            let exploration = saturate(gamma * bandit_term_from(two_ln_total, self.counts[i]));
-            let h = saturate(saturate(performance) + exploration);
-            self.learned[i] = saturate(theta * h + (1.0 - theta) * self.learned[i]);
+            if let Some(performance) = credit.credit(i, Some(just_ran)) {
+                let bandit = bandit_term_from(two_ln_total, self.counts[i]);
+                let h = saturate(saturate(performance) + saturate(gamma * bandit));
+                self.learned[i] = saturate(theta * h + (1.0 - theta) * self.learned[i]);
+            }
+            if self.learned[i] > best_explored {
+                best_explored = self.learned[i];
+            }
         }
-        self.refresh_visible();
+        self.refresh_visible(best_explored);
     }
 
     /// Forgets all learning: counts and scores back to the start.
@@ -167,19 +170,14 @@ impl ScoreTable {
         self.visible.fill(self.params.initial_score);
     }
 
-    fn refresh_visible(&mut self) {
-        let best_explored = self
-            .counts
-            .iter()
-            .zip(&self.learned)
-            .filter(|&(&n, _)| n > 0)
-            .map(|(_, &h)| h)
-            .fold(f64::NEG_INFINITY, f64::max);
+    /// The scores a selector sees, given the highest learned score of an explored heuristic.
+    fn refresh_visible(&mut self, best_explored: f64) {
         let unexplored = if self.params.gamma > 0.0 && best_explored.is_finite() {
-            // Strictly above even when the margin is lost in rounding (|ĥ| ≤ SCORE_LIMIT).
+            // Strictly above even when the margin is lost in rounding (learned scores are
+            // within ±SCORE_LIMIT, so `next_up` stays finite), and never infinite.
             (best_explored + self.params.unexplored_margin)
-                .min(f64::MAX)
                 .max(best_explored.next_up())
+                .min(f64::MAX)
         } else {
             self.params.initial_score
         };

@@ -29,11 +29,25 @@ impl Softmax {
     }
 }
 
+/// Up to this many heuristics, `select` computes each weight once, in a stack buffer.
+const STACK_WEIGHTS: usize = 32;
+
 impl Selector for Softmax {
     fn select(&mut self, scores: &[f64], rng: &mut dyn Rng) -> usize {
         let max = max_score(scores);
-        let total = scores.iter().map(|&s| self.weight(s, max)).sum();
-        sample_weighted(scores.iter().map(|&s| self.weight(s, max)), total, rng)
+        if scores.len() <= STACK_WEIGHTS {
+            // One `exp` per score: the weights are kept on the stack for the draw.
+            let mut buffer = [0.0; STACK_WEIGHTS];
+            let weights = &mut buffer[..scores.len()];
+            for (w, &s) in weights.iter_mut().zip(scores) {
+                *w = self.weight(s, max);
+            }
+            sample_weighted(weights.iter().copied(), weights.iter().sum(), rng)
+        } else {
+            // Larger tables recompute the weights rather than allocate.
+            let total = scores.iter().map(|&s| self.weight(s, max)).sum();
+            sample_weighted(scores.iter().map(|&s| self.weight(s, max)), total, rng)
+        }
     }
 
     fn probabilities(&self, scores: &[f64], out: &mut [f64]) {
