@@ -96,6 +96,9 @@ impl Physics {
 
     /// Sets a robot's velocity for the next step: linear (m/s, facade frame) and angular (rad/s).
     pub(crate) fn set_velocity(&mut self, index: usize, linear: Vector2<f64>, angular_radps: f64) {
+        // rapier records the change in a list it empties every step, growing it again here.
+        #[cfg(test)]
+        let _inside = crate::sim::allocation_tests::InsidePhysics::enter();
         if let Some(handle) = self.robots[index] {
             let moving = linear.x != 0.0 || linear.y != 0.0 || angular_radps != 0.0;
             let body = &mut self.world.bodies[handle];
@@ -139,6 +142,8 @@ impl Physics {
 
     /// Advances the world by one tick.
     pub(crate) fn step(&mut self) {
+        #[cfg(test)]
+        let _inside = crate::sim::allocation_tests::InsidePhysics::enter();
         self.world.step();
     }
 }

@@ -18,6 +18,8 @@
 //! bit-identical trajectories. The hot loop reuses its buffers and allocates nothing once warm
 //! (inboxes, outboxes and neighbour lists keep their capacity).
 
+#[cfg(test)]
+pub(crate) mod allocation_tests;
 mod config;
 mod kill;
 mod view;
