@@ -76,10 +76,8 @@ proptest! {
     #[test]
     fn roulette_gives_every_heuristic_a_chance(scores in scores(64)) {
         let p = probabilities(&RouletteWheel, &scores);
-        let spread = scores.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-            - scores.iter().copied().fold(f64::INFINITY, f64::min);
         // Only when all scores are positive can a tiny one round to a zero weight.
-        if scores.iter().any(|&s| s <= 0.0) && spread.is_finite() {
+        if scores.iter().any(|&s| s <= 0.0) {
             prop_assert!(p.iter().all(|&x| x > 0.0), "{scores:?} → {p:?}");
         }
     }
