@@ -54,7 +54,7 @@ mod cnf {
 
     impl std::error::Error for ParseError {}
 
-    /// The header `p cnf V C` once read, and the clauses so far.
+    /// The header `p cnf V C`: the declared numbers of variables and clauses.
     struct Header {
         variables: usize,
         declared: usize,
