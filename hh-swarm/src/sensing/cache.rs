@@ -59,6 +59,9 @@ impl StaticCaches {
         }
         if (p - self.anchors[i]).norm_squared() > CACHE_MARGIN_M * CACHE_MARGIN_M {
             grid.gather(p, reach_m + CACHE_MARGIN_M, &mut self.scratch);
+            // Disks first, then boxes: the per-tick conversion then branches predictably.
+            self.scratch
+                .sort_unstable_by_key(|s| matches!(s, StaticShape::Box(_)));
             if self.scratch.len() > self.stride {
                 self.stride = self.scratch.len().next_power_of_two();
                 self.layout(robots);

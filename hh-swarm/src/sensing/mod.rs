@@ -171,7 +171,7 @@ impl Sensing {
             let shapes = self
                 .caches
                 .near(&mut self.statics, robots.len(), i, p, ir_reach);
-            self.near.add_statics(p, ir_reach, shapes);
+            self.near.add_statics(p, shapes);
             s.ir.resize(
                 self.rays.len(),
                 IrRay {

@@ -38,38 +38,23 @@ impl Candidates {
         self.boxes.clear();
     }
 
-    /// Adds each of `shapes` with a part within `reach_m` metres of `p`.
-    pub(crate) fn add_statics(&mut self, p: Point2<f64>, reach_m: f64, shapes: &[StaticShape]) {
+    /// Adds each of `shapes` in the ray casts' forms. No distance filter: a ray cast only
+    /// keeps hits within the IR reach, so a shape a little beyond it changes nothing.
+    pub(crate) fn add_statics(&mut self, p: Point2<f64>, shapes: &[StaticShape]) {
         for shape in shapes {
             match *shape {
                 StaticShape::Disk { centre, radius_m } => {
-                    self.push_disk(p, centre, radius_m, reach_m)
+                    let m = p - centre;
+                    self.disks
+                        .push([m.x, m.y, m.norm_squared() - radius_m * radius_m]);
                 }
                 StaticShape::Box(r) => {
-                    if r.distance2_to(p) <= reach_m * reach_m {
-                        let m = p - r.centre();
-                        let half_diagonal2 = 0.25 * (r.width_m().powi(2) + r.height_m().powi(2));
-                        self.boxes
-                            .push((r, [m.x, m.y, m.norm_squared() - half_diagonal2]));
-                    }
+                    let m = p - r.centre();
+                    let half_diagonal2 = 0.25 * (r.width_m().powi(2) + r.height_m().powi(2));
+                    self.boxes
+                        .push((r, [m.x, m.y, m.norm_squared() - half_diagonal2]));
                 }
             }
-        }
-    }
-
-    /// Adds a disk if any part of it is within `reach_m` of `p`.
-    pub(crate) fn push_disk(
-        &mut self,
-        p: Point2<f64>,
-        centre: Point2<f64>,
-        radius_m: f64,
-        reach_m: f64,
-    ) {
-        let m = p - centre;
-        let d2 = m.norm_squared();
-        let within = reach_m + radius_m;
-        if d2 <= within * within {
-            self.disks.push([m.x, m.y, d2 - radius_m * radius_m]);
         }
     }
 }
