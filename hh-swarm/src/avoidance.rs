@@ -157,14 +157,26 @@ impl AvoidanceParams {
     }
 
     /// Applies the obstacle law to a desired command when it [acts on](Self::acts_on) `obstacle`.
+    ///
+    /// For an obstacle (nearly) dead ahead, within [`DEAD_AHEAD_RAD`], either way round avoids
+    /// it; the law as written breaks the tie to the left, and we break it to the side the
+    /// behaviour is already turning to, so that the two do not cancel and stall the robot facing
+    /// the obstacle.
     pub fn avoid(&self, obstacle: Option<ObstacleReading>, desired: Twist) -> Twist {
         match obstacle {
-            Some(o) if self.acts_on(o, desired) => Twist::new(
-                desired.linear_mps * self.v_multi(o.distance_m),
-                desired.angular_radps
-                    + (desired.linear_mps / self.cruise_speed_mps).min(1.0)
-                        * self.omega_multi(o.bearing),
-            ),
+            Some(o) if self.acts_on(o, desired) => {
+                let theta = if o.bearing.abs() < DEAD_AHEAD_RAD && desired.angular_radps != 0.0 {
+                    // Place the obstacle on the side away from the desired turn.
+                    -desired.angular_radps.signum() * o.bearing.abs().max(f64::MIN_POSITIVE)
+                } else {
+                    o.bearing
+                };
+                let scale = (desired.linear_mps / self.cruise_speed_mps).min(1.0);
+                Twist::new(
+                    desired.linear_mps * self.v_multi(o.distance_m),
+                    desired.angular_radps + scale * self.omega_multi(theta),
+                )
+            }
             _ => desired,
         }
     }
@@ -193,17 +205,36 @@ pub struct Exemptions {
 /// neighbour: a docked partner (it touches the body) or the docking target. This, not the nearest
 /// reading overall, is what the law acts on: a robot sliding along a wall with another robot
 /// just ahead must react to the robot, though the wall is nearer.
+///
+/// Readings within [`TIE_M`] of the nearest are one obstacle, at the mean of their bearings: the
+/// ring is coarse (8 rays), and an obstacle between the rays at 0 and +π/4 taken as dead ahead
+/// would make the law turn into it.
 pub fn nearest_obstacle_ahead(
     sensors: &Sensors,
     body_radius_m: f64,
     docking_target: Option<RobotId>,
 ) -> Option<ObstacleReading> {
-    obstacle_readings(sensors, body_radius_m, |n| {
-        n.docked || Some(n.id) == docking_target
+    let ahead = || {
+        obstacle_readings(sensors, body_radius_m, move |n| {
+            n.docked || Some(n.id) == docking_target
+        })
+        .filter(|o| o.bearing.abs() < FRAC_PI_2)
+    };
+    let distance_m = ahead().map(|o| o.distance_m).min_by(f64::total_cmp)?;
+    let (sum, count) = ahead()
+        .filter(|o| o.distance_m <= distance_m + TIE_M)
+        .fold((0.0, 0.0), |(sum, count), o| (sum + o.bearing, count + 1.0));
+    Some(ObstacleReading {
+        distance_m,
+        bearing: sum / count,
     })
-    .filter(|o| o.bearing.abs() < FRAC_PI_2)
-    .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
 }
+
+/// Half-width of "dead ahead", radians (π/8: half the spacing of an 8-ray ring).
+pub const DEAD_AHEAD_RAD: f64 = std::f64::consts::FRAC_PI_8;
+
+/// Readings this close to the nearest one, metres, belong to the same obstacle.
+pub const TIE_M: f64 = 0.02;
 
 /// The IR readings whose rays do not end on a neighbour for which `exempt` holds: a ray belongs
 /// to a neighbour if its hit point lies on that neighbour's body (radius `body_radius_m`, like
@@ -423,6 +454,37 @@ mod tests {
         assert_eq!(p.v_multi(0.0), 0.0);
         assert!((p.v_multi(0.46) - (1.0 - (-1.0f64).exp())).abs() < 1e-12);
         assert!(p.v_multi(0.1) < p.v_multi(0.3));
+    }
+
+    #[test]
+    fn an_obstacle_dead_ahead_is_passed_on_the_side_the_behaviour_turns_to() {
+        let p = AvoidanceParams::default();
+        let ahead = Some(reading(0.2, 0.0));
+        assert!(p.avoid(ahead, Twist::new(0.3, -0.5)).angular_radps < -0.5);
+        assert!(p.avoid(ahead, Twist::new(0.3, 0.5)).angular_radps > 0.5);
+        assert!(
+            p.avoid(ahead, Twist::new(0.3, 0.0)).angular_radps > 0.0,
+            "the paper's tie-break"
+        );
+    }
+
+    #[test]
+    fn an_obstacle_seen_by_two_rays_lies_between_them() {
+        let ray = |bearing: f64, d: f64| IrRay {
+            bearing,
+            distance_m: Some(d),
+        };
+        let sensors = Sensors {
+            ir: vec![ray(0.0, 0.164), ray(FRAC_PI_4, 0.165), ray(-FRAC_PI_4, 0.3)],
+            ..Sensors::default()
+        };
+        let o = nearest_obstacle_ahead(&sensors, 0.3, None).unwrap();
+        assert_eq!(o.distance_m, 0.164);
+        assert!((o.bearing - FRAC_PI_4 / 2.0).abs() < 1e-12);
+        assert!(
+            AvoidanceParams::default().omega_multi(o.bearing) < 0.0,
+            "turns right, away"
+        );
     }
 
     #[test]

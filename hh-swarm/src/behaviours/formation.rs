@@ -341,7 +341,7 @@ pub fn join_command(
     sensors: &Sensors,
     body_radius_m: f64,
     role: &Role,
-) -> (Twist, GripperCommand) {
+) -> (Twist, GripperCommand, Option<RobotId>) {
     let pose = &sensors.pose;
     match *role {
         Role::Join {
@@ -359,8 +359,8 @@ pub fn join_command(
             };
             if params.in_grip(&spot, Vector2::zeros(), body_radius_m) {
                 return match steering.turn_to(pose, heading, params.grip_heading_rad) {
-                    Some(turn) => (turn, GripperCommand::Hold),
-                    None => (Twist::STOP, GripperCommand::Dock(end)),
+                    Some(turn) => (turn, GripperCommand::Hold, Some(end)),
+                    None => (Twist::STOP, GripperCommand::Dock(end), Some(end)),
                 };
             }
             // Close to the slot, creep straight in; further out, aim at a point on the axis
@@ -373,9 +373,14 @@ pub fn join_command(
             } else {
                 (1.5 * lateral + 2.0 * (-along).max(0.0)).min(0.8)
             };
+            // The member is no obstacle only on the final approach along the axis, where the
+            // robot creeps in and cannot shove it aside.
+            let final_approach =
+                slot_offset.norm() < FINAL_APPROACH_M && lateral < FINAL_APPROACH_LATERAL_M;
             (
                 steering.steer_towards(pose, slot_offset + outward * lead_in_m, 0.3),
                 GripperCommand::Hold,
+                final_approach.then_some(end),
             )
         }
         Role::Wait { slot_offset } => {
@@ -389,13 +394,14 @@ pub fn join_command(
             } else {
                 Twist::STOP
             };
-            (twist, GripperCommand::Hold)
+            (twist, GripperCommand::Hold, None)
         }
-        Role::Anchor | Role::Member => (Twist::STOP, GripperCommand::Hold),
+        Role::Anchor | Role::Member => (Twist::STOP, GripperCommand::Hold, None),
     }
 }
 
-/// [`join_command`] through the avoidance (the docking target exempt), written to `io.motion`.
+/// [`join_command`] through the avoidance (exempting the member it docks to on the final
+/// approach), written to `io.motion`.
 pub fn drive_to_slot(
     driver: &mut Driver,
     io: &mut BehaviourIo<'_>,
@@ -404,11 +410,8 @@ pub fn drive_to_slot(
     role: &Role,
     rng: &mut dyn Rng,
 ) {
-    let (twist, gripper) = join_command(params, &driver.steering, io.sensors, body_radius_m, role);
-    let docking_target = match *role {
-        Role::Join { end, .. } => Some(end),
-        _ => None,
-    };
+    let (twist, gripper, docking_target) =
+        join_command(params, &driver.steering, io.sensors, body_radius_m, role);
     let exemptions = Exemptions {
         docking_target,
         ignore_gaps: false,
@@ -438,6 +441,11 @@ pub fn hold_while_forming(
         misfit_partner(formation, sensors).map_or(GripperCommand::Hold, GripperCommand::Undock);
     driver.command(io, turn.unwrap_or_default(), gripper);
 }
+
+/// Within this distance of its slot, metres, and this close to the axis, a joining robot is on
+/// its final approach.
+const FINAL_APPROACH_M: f64 = 0.5;
+const FINAL_APPROACH_LATERAL_M: f64 = 0.2;
 
 /// How closely an anchor lines up with its structure's heading, radians.
 const ANCHOR_HEADING_RAD: f64 = 0.01;
@@ -547,11 +555,11 @@ mod tests {
             ..Sensors::default()
         };
         let survey = survey_as(3, &sensors);
-        let (turn, grip) = join_command(&params, &steering, &sensors, 0.3, &survey.role);
+        let (turn, grip, _) = join_command(&params, &steering, &sensors, 0.3, &survey.role);
         assert_eq!(grip, GripperCommand::Hold);
         assert!(turn.angular_radps > 0.0 && turn.linear_mps == 0.0);
         sensors.pose.heading = -PI + 0.02;
-        let (stop, grip) = join_command(&params, &steering, &sensors, 0.3, &survey.role);
+        let (stop, grip, _) = join_command(&params, &steering, &sensors, 0.3, &survey.role);
         assert_eq!(
             (stop, grip),
             (Twist::STOP, GripperCommand::Dock(RobotId(0)))

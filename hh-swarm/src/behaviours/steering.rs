@@ -12,7 +12,7 @@ use crate::avoidance::{
 };
 use crate::controller::{GripperCommand, Pose};
 
-/// A proportional heading controller within the robot's speed limits.
+/// A proportional heading controller.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Steering {
     pub limits: SpeedLimits,
@@ -23,14 +23,17 @@ pub struct Steering {
 impl Steering {
     /// Turn to reduce `heading_error` (radians, positive left) while driving at up to `speed_mps`;
     /// the speed falls from full when aligned to zero at 60° off, so a robot facing more than 60°
-    /// away turns on the spot (rather than creeping sideways into whatever is beside it).
+    /// away turns on the spot (rather than creeping sideways into whatever is beside it). The
+    /// turn rate is left unclamped (the [`Driver`] clamps what reaches the wheels), so that a
+    /// large heading error outweighs the avoidance's turn away from an obstacle beside the
+    /// path, and the robot can swing past it rather than stall facing it.
     pub fn steer_heading(&self, heading_error: f64, speed_mps: f64) -> Twist {
         let error = wrap_angle(heading_error);
         let drive = ((error.cos() - 0.5) / 0.5).max(0.0);
-        self.limits.clamp(Twist::new(
-            speed_mps * drive,
+        Twist::new(
+            speed_mps.min(self.limits.linear_mps) * drive,
             self.heading_gain_per_s * error,
-        ))
+        )
     }
 
     /// Drive towards a point `offset` from the robot (facade frame, metres) at full speed,
@@ -188,7 +191,7 @@ mod tests {
         assert!(left.angular_radps > 0.0 && left.linear_mps > 0.0);
         let behind = steering().steer_towards(&pose, Vector2::new(-3.0, -0.1), 0.5);
         assert_eq!(behind.linear_mps, 0.0, "turns on the spot when facing away");
-        assert!(behind.angular_radps.abs() <= 0.66);
+        assert!(behind.angular_radps < -0.66, "unclamped: the driver clamps");
         let near = steering().steer_towards(&pose, Vector2::new(0.1, 0.0), 0.5);
         assert!(
             (near.linear_mps - 0.1).abs() < 1e-12,
