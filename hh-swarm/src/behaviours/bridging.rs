@@ -2,10 +2,11 @@
 //! cross gaps and small obstacles, as a connection is formed between robots to keep them from
 //! falling when they lose contact with the surface."
 //!
-//! - **Forming** ([`super::formation`]): the lowest id in sight leads and squares up to the
-//!   facade's grid (turns to the nearest of 0, ±π/2, π), so that the chain meets the facade's
-//!   gaps — stripes along x or z — head on, where it spends least time over them; the others
-//!   dock in single file behind it, each facing the leader's heading.
+//! - **Forming** ([`super::formation`]): the lowest id in sight leads. It turns along the
+//!   facade's grid (to the nearest of 0, ±π/2, π), so that the chain meets the facade's gaps —
+//!   stripes along x or z — head on, where it spends least time over them, and away from the
+//!   robots it sees, so that the chain grows back over their surface. The others dock in single
+//!   file behind it, each facing the leader's heading.
 //! - **Crossing**: once every robot in sight is in the chain (or `assembly_timeout_s` after
 //!   `begin`, or as soon as a member feels the chain moving) the chain drives straight ahead. Its
 //!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
@@ -132,6 +133,25 @@ pub struct Bridging {
     partners: [Option<RobotId>; 2],
     /// The partner released last, and when (seconds).
     released: Option<(RobotId, f64)>,
+    /// While this robot leads a forming chain: the heading it chose, radians.
+    leader_heading: Option<f64>,
+}
+
+/// The heading a leader gives its chain: along the facade's grid (the nearest of 0, ±π/2, π),
+/// pointing away from the robots it sees, so that the chain grows back towards them, over the
+/// surface they stand on, rather than off an edge behind the leader.
+fn lead_heading(sensors: &Sensors) -> f64 {
+    let away = -sensors
+        .neighbours
+        .iter()
+        .map(|n| n.offset)
+        .sum::<Vector2<f64>>();
+    let heading = if away.norm() > 1e-9 {
+        away.y.atan2(away.x)
+    } else {
+        sensors.pose.heading
+    };
+    (heading / FRAC_PI_2).round() * FRAC_PI_2
 }
 
 /// How long a released partner is let drive off just ahead of the chain, seconds.
@@ -152,6 +172,7 @@ impl Bridging {
             begun_s: 0.0,
             partners: [None; 2],
             released: None,
+            leader_heading: None,
         }
     }
 
@@ -232,6 +253,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         self.begun_s = io.sensors.time_s;
         self.partners = [None; 2];
         self.released = None;
+        self.leader_heading = None;
     }
 
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
@@ -245,8 +267,15 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
             return self.drive_on(io, rng);
         }
         let r = self.body_radius_m;
-        let behind_anchor = |heading: f64| {
-            let heading = (heading / FRAC_PI_2).round() * FRAC_PI_2;
+        let leads = sensors.neighbours.iter().all(|n| n.id > io.id);
+        self.leader_heading = match self.leader_heading {
+            _ if !leads || self.phase != Phase::Forming => None,
+            Some(heading) => Some(heading),
+            None => Some(lead_heading(sensors)),
+        };
+        let leader_heading = self.leader_heading;
+        let behind_anchor = move |heading: f64| {
+            let heading = leader_heading.unwrap_or((heading / FRAC_PI_2).round() * FRAC_PI_2);
             Shape {
                 axis: -Vector2::new(heading.cos(), heading.sin()),
                 two_sided: false,
