@@ -150,3 +150,73 @@ fn a_malformed_scenario_names_the_problem() {
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+#[test]
+fn rendezvous_runs_once_or_as_a_batch_with_the_cleaning_contrast() {
+    let out = fresh_dir("rendezvous-one");
+    let o = swarm_hh(&[
+        "rendezvous",
+        "--robots",
+        "4",
+        "--iterations",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = read_json(&out.join("summary.json"));
+    for key in [
+        "layout",
+        "robots",
+        "seed",
+        "learning",
+        "iterations_to_gather",
+        "diameter_per_iteration",
+        "robots_lost",
+        "heuristic_usage",
+    ] {
+        assert!(s.get(key).is_some(), "summary.json lacks {key}");
+    }
+    std::fs::remove_dir_all(out).unwrap();
+
+    let out = fresh_dir("rendezvous-batch");
+    let args = [
+        "rendezvous",
+        "--layout",
+        "gaps",
+        "--runs",
+        "2",
+        "--robots",
+        "3",
+        "--iterations",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let o = swarm_hh(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    assert!(
+        report.contains("cleaning"),
+        "the usage contrast is in the report"
+    );
+    let json = read_json(&out.join("rendezvous.json"));
+    assert!(!json["cleaning_usage"]["gaps"].is_null(), "{json}");
+    // Run again: everything is resumed, nothing recomputed.
+    let o = swarm_hh(&args);
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("(4 resumed)"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    std::fs::remove_dir_all(out).unwrap();
+
+    let o = swarm_hh(&[
+        "rendezvous",
+        "--robots",
+        "1",
+        "--out",
+        fresh_dir("rendezvous-bad").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -3,6 +3,7 @@
 mod error;
 mod output;
 mod progress;
+mod rendezvous;
 mod reproduce;
 mod run;
 
@@ -27,6 +28,10 @@ enum Command {
     /// The experiments of Sect. 5: learning vs none, roulette vs greedy vs random, the maps,
     /// into REPORT.md with plots beside the paper's figures. Resumable.
     Reproduce(reproduce::ReproduceArgs),
+    /// Rendezvous: the same swarm, behaviours and engine, retargeted by the objective alone.
+    /// One run, or a batch (--runs) comparing learning with none and the heuristic usage with
+    /// the cleaning task's.
+    Rendezvous(rendezvous::RendezvousArgs),
 }
 
 /// Runs the parsed command.
@@ -34,5 +39,6 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Run(args) => run::execute(args),
         Command::Reproduce(args) => reproduce::execute(args),
+        Command::Rendezvous(args) => rendezvous::execute(args),
     }
 }
