@@ -116,9 +116,9 @@ impl RendezvousRunConfig {
         swarm.learning = self.learning;
         swarm.agent.selector = self.selector;
         swarm.sim.seed = self.seed;
-        swarm.validate()?;
         let period = (self.beacon_period_s / swarm.sim.tick_s).round().max(1.0);
         swarm.beacon_period_ticks = Some(period.min(f64::from(u32::MAX)) as u32);
+        swarm.validate()?;
         Ok(swarm)
     }
 

@@ -1,5 +1,6 @@
 //! `REPORT.md`: the comparison as tables, the findings in plain words, the usage contrast.
 
+use std::collections::BTreeMap;
 use std::fmt::Write;
 
 use super::stats::MannWhitney;
@@ -119,71 +120,102 @@ fn usage_section(md: &mut String, r: &RendezvousReport) {
             .as_ref()
             .and_then(|u| u.get(&c.layout.to_string()));
         let _ = writeln!(md, "### {}\n", c.layout);
-        let _ = write!(
-            md,
-            "| behaviour | rendezvous, learning | rendezvous, no learning |"
-        );
+        let (extra_head, extra_rule) = match cleaning {
+            Some(_) => (" cleaning |", "---|"),
+            None => ("", ""),
+        };
         let _ = writeln!(
             md,
-            "{}",
-            if cleaning.is_some() {
-                " cleaning |"
-            } else {
-                ""
-            }
-        );
-        let _ = writeln!(
-            md,
-            "|---|---|---|{}",
-            if cleaning.is_some() { "---|" } else { "" }
+            "| behaviour | mean f_t when chosen (mm/s) | rendezvous, learning | rendezvous, no \
+             learning |{extra_head}\n|---|---|---|---|{extra_rule}"
         );
         for name in behaviour_names() {
-            let share = |u: &std::collections::BTreeMap<String, f64>| {
-                percent(u.get(name).copied().unwrap_or(0.0))
-            };
+            let share = |u: &BTreeMap<String, f64>| percent(u.get(name).copied().unwrap_or(0.0));
+            let f = c.mean_objective_by_behaviour.get(name);
+            let f = f.map_or_else(|| "—".to_owned(), |f| format!("{:.1}", 1000.0 * f));
             let (with, none) = (share(&c.learning.usage), share(&c.no_learning.usage));
-            let _ = write!(md, "| {name} | {with} | {none} |");
-            let clean = cleaning.map(share);
-            let _ = writeln!(
-                md,
-                "{}",
-                clean.map_or_else(String::new, |p| format!(" {p} |"))
-            );
+            let clean = cleaning.map_or_else(String::new, |u| format!(" {} |", share(u)));
+            let _ = writeln!(md, "| {name} | {f} | {with} | {none} |{clean}");
         }
-        let _ = writeln!(md);
-        let _ = writeln!(md, "{}\n", contrast(c, cleaning));
+        let sentences = [exploitation(c), contrast(c, cleaning)];
+        let sentences: Vec<&str> = sentences
+            .iter()
+            .map(String::as_str)
+            .filter(|t| !t.is_empty())
+            .collect();
+        let _ = writeln!(md, "\n{}\n", sentences.join(" "));
     }
     let _ = writeln!(md, "![heuristic usage]({USAGE_PNG})");
 }
 
-/// The usage contrast of one layout, in one sentence.
-fn contrast(
-    c: &LayoutComparison,
-    cleaning: Option<&std::collections::BTreeMap<String, f64>>,
-) -> String {
-    let Some((name, share)) = top(&c.learning.usage) else {
-        return "No iteration had a swarm choice.".to_owned();
+/// Whether learning concentrated on the behaviour the objective ranks highest, in one sentence.
+fn exploitation(c: &LayoutComparison) -> String {
+    let Some((best, f)) = top(&c.mean_objective_by_behaviour) else {
+        return String::new();
     };
-    let rendezvous = format!(
-        "With learning, rendezvous chose {name} most ({}).",
-        percent(share)
-    );
-    match cleaning.and_then(top) {
-        Some((clean, clean_share)) if clean == name => format!(
-            "{rendezvous} Cleaning chose {clean} most too ({}): on this layout the top choice \
-             does not change with the objective.",
-            percent(clean_share)
-        ),
-        Some((clean, clean_share)) => format!(
-            "{rendezvous} Cleaning chose {clean} most ({}): the objective changed the choice.",
-            percent(clean_share)
-        ),
-        None => rendezvous,
+    let share = c.learning.usage.get(best).copied().unwrap_or(0.0);
+    let chance = 1.0 / behaviour_names().count() as f64;
+    let verdict = if share >= 1.5 * chance {
+        "learning concentrated on it"
+    } else {
+        "learning did not concentrate on it"
+    };
+    format!(
+        "The objective ranks {best} highest (mean f_t {:.1} mm/s); with learning the swarm chose \
+         it in {} of the iterations against {} by chance: {verdict}.",
+        1000.0 * f,
+        percent(share),
+        percent(chance)
+    )
+}
+
+/// The usage contrast of one layout: each task's usage described, and how far apart they are.
+fn contrast(c: &LayoutComparison, cleaning: Option<&BTreeMap<String, f64>>) -> String {
+    let rendezvous = format!("With learning, rendezvous {}.", describe(&c.learning.usage));
+    let Some(cleaning) = cleaning else {
+        return rendezvous;
+    };
+    let distance = 0.5
+        * behaviour_names()
+            .map(|n| {
+                let share = |u: &BTreeMap<String, f64>| u.get(n).copied().unwrap_or(0.0);
+                (share(&c.learning.usage) - share(cleaning)).abs()
+            })
+            .sum::<f64>();
+    let verdict = if distance < 0.1 {
+        "the two tasks' usage barely differs"
+    } else {
+        "the objective changed the usage"
+    };
+    format!(
+        "{rendezvous} Cleaning {}. Total variation distance between the two usages: {distance:.2} \
+         (0 identical, 1 disjoint): {verdict}.",
+        describe(cleaning)
+    )
+}
+
+/// "chose X most (s %)" when one behaviour stands out (at least 1.5 × the chance share),
+/// otherwise the range of the shares.
+fn describe(usage: &BTreeMap<String, f64>) -> String {
+    let chance = 1.0 / behaviour_names().count() as f64;
+    match top(usage) {
+        Some((name, share)) if share >= 1.5 * chance => {
+            format!("chose {name} most ({})", percent(share))
+        }
+        _ => {
+            let shares = behaviour_names().map(|n| usage.get(n).copied().unwrap_or(0.0));
+            let (low, high) = shares.fold((1.0f64, 0.0f64), |(l, h), s| (l.min(s), h.max(s)));
+            format!(
+                "chose about evenly ({}–{} per behaviour)",
+                percent(low),
+                percent(high)
+            )
+        }
     }
 }
 
 /// The most used behaviour and its share (the first by name on ties).
-fn top(usage: &std::collections::BTreeMap<String, f64>) -> Option<(&str, f64)> {
+fn top(usage: &BTreeMap<String, f64>) -> Option<(&str, f64)> {
     usage
         .iter()
         .fold(None, |best: Option<(&str, f64)>, (n, &s)| match best {

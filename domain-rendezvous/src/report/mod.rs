@@ -55,6 +55,9 @@ pub struct LayoutComparison {
     pub final_diameter_test: MannWhitney,
     /// On the iterations to gather, a run that never gathered counting as `iterations + 1`.
     pub gather_time_test: MannWhitney,
+    /// Behaviour → mean objective value `f_t` (m/s) over the iterations in which the swarm chose
+    /// it, both arms pooled: how the objective ranks the behaviours.
+    pub mean_objective_by_behaviour: BTreeMap<String, f64>,
     /// What the numbers say, in one plain paragraph.
     pub finding: String,
 }
@@ -191,8 +194,27 @@ fn compare(
         no_learning,
         final_diameter_test,
         gather_time_test,
+        mean_objective_by_behaviour: objective_by_behaviour(with.iter().chain(&without)),
         finding,
     })
+}
+
+/// Mean `f_t` per behaviour over the iterations in which the swarm chose it, m/s.
+fn objective_by_behaviour<'a>(
+    runs: impl Iterator<Item = &'a &'a RendezvousSummary>,
+) -> BTreeMap<String, f64> {
+    let mut sums: BTreeMap<String, (f64, f64)> = BTreeMap::new();
+    for s in runs {
+        let pairs = s
+            .chosen_per_iteration
+            .iter()
+            .zip(&s.mean_objective_per_iteration);
+        for (name, &f) in pairs.filter_map(|(c, f)| c.as_ref().map(|c| (c, f))) {
+            let e = sums.entry(name.clone()).or_default();
+            *e = (e.0 + f, e.1 + 1.0);
+        }
+    }
+    sums.into_iter().map(|(k, (sum, n))| (k, sum / n)).collect()
 }
 
 #[cfg(test)]

@@ -13,6 +13,7 @@ fn summary(learning: bool, seed: u64, gather: Option<u32>, final_m: f64) -> Rend
             .map(|&n| (n.to_owned(), if n == name { 4 } else { 0 }))
             .collect()
     };
+    let chosen = if learning { "sweeping" } else { "circling" };
     RendezvousSummary {
         layout: Layout::Flat,
         robots: 4,
@@ -26,9 +27,9 @@ fn summary(learning: bool, seed: u64, gather: Option<u32>, final_m: f64) -> Rend
         diameter_per_iteration: vec![8.0, 6.0, 4.0, 3.0, final_m],
         final_diameter: final_m,
         robots_lost: 0,
-        heuristic_usage: usage(if learning { "sweeping" } else { "circling" }),
-        chosen_per_iteration: vec![None; 4],
-        mean_objective_per_iteration: vec![0.0; 4],
+        heuristic_usage: usage(chosen),
+        chosen_per_iteration: vec![Some(chosen.to_owned()); 4],
+        mean_objective_per_iteration: vec![if learning { 0.02 } else { 0.01 }; 4],
         wall_seconds: 0.0,
     }
 }
@@ -95,14 +96,24 @@ fn the_markdown_shows_the_cleaning_contrast_only_when_given() {
     )]);
     let with = RendezvousReport::from_runs(&batch(Some(cleaning)), &runs()).unwrap();
     let md = with.markdown();
+    assert!(md.contains("| rendezvous, learning | rendezvous, no learning | cleaning |"));
+    assert!(md.contains("| exploring | — | 0 % | 0 % | 70 % |"), "{md}");
     assert!(
-        md.contains("| behaviour | rendezvous, learning | rendezvous, no learning | cleaning |")
-    );
-    assert!(md.contains("| exploring | 0 % | 0 % | 70 % |"), "{md}");
-    assert!(
-        md.contains("Cleaning chose exploring most (70 %): the objective changed"),
+        md.contains("| sweeping | 20.0 | 100 % | 0 % | 20 % |"),
         "{md}"
     );
+    assert!(
+        md.contains("ranks sweeping highest (mean f_t 20.0 mm/s)"),
+        "{md}"
+    );
+    assert!(md.contains("learning concentrated on it"), "{md}");
+    assert!(
+        md.contains("rendezvous chose sweeping most (100 %)"),
+        "{md}"
+    );
+    assert!(md.contains("Cleaning chose exploring most (70 %)"), "{md}");
+    assert!(md.contains("distance between the two usages: 0.75"), "{md}");
+    assert!(md.contains("the objective changed the usage"), "{md}");
 }
 
 #[test]
