@@ -17,8 +17,12 @@ pub struct ExploringParams {
     /// of travel at full speed).
     pub heading_interval_s: (f64, f64),
     /// Distance to the furthest neighbour beyond which the robot heads back towards it, metres
-    /// (default 5 m: well inside the radio's 200 m, but it keeps a swarm of ten on an 8 m facade
-    /// spread rather than split).
+    /// (default 5 m). The paper's threshold guards the radio's 200 m range and so never binds on
+    /// an 8 m facade: exploring is, in effect, a pure scatter. Behaviours read only their own
+    /// sensors, and the default range-and-bearing sensor sees 3 m
+    /// (`RobotParams::neighbour_range_m`), so the default 5 m keeps that: it never binds either.
+    /// Set it below the sensor's range for a swarm that stays together (at 2.8 m, six robots
+    /// keep within about 3 m of each other).
     pub max_spread_m: f64,
 }
 
