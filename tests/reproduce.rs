@@ -110,3 +110,16 @@ fn a_stopped_batch_resumes_with_nothing_lost_or_duplicated_and_jobs_do_not_matte
     assert_eq!(first.summary, second.summary);
     std::fs::remove_dir_all(&config.out_dir).unwrap();
 }
+
+#[test]
+fn a_folder_of_another_batch_is_refused_not_mixed_in() {
+    let config = tiny("foreign", 2);
+    reproduce(&config, |_| {}).unwrap();
+    let other = ProtocolConfig {
+        seed: 12,
+        ..config.clone()
+    };
+    let err = reproduce(&other, |_| {}).unwrap_err().to_string();
+    assert!(err.contains("another batch"), "{err}");
+    std::fs::remove_dir_all(&config.out_dir).unwrap();
+}

@@ -158,7 +158,10 @@ pub fn reproduce(
     write_json(&out.join("config.json"), config)?;
 
     let keys = config.keys();
-    let stored: Vec<Option<CleaningSummary>> = keys.iter().map(|k| store.load(&k.path())).collect();
+    let stored = keys
+        .iter()
+        .map(|k| load_own(&store, config, k))
+        .collect::<Result<Vec<_>, _>>()?;
     let todo: Vec<RunKey> = keys
         .iter()
         .zip(&stored)
@@ -230,6 +233,29 @@ pub fn reproduce(
         wall_seconds: started.elapsed().as_secs_f64(),
         report: report_path,
     })
+}
+
+/// The stored result of `key`, if any; an error if it was made by another batch's settings.
+fn load_own(
+    store: &RunStore,
+    config: &ProtocolConfig,
+    key: &RunKey,
+) -> Result<Option<CleaningSummary>, ProtocolError> {
+    let Some(s) = store.load::<CleaningSummary>(&key.path()) else {
+        return Ok(None);
+    };
+    let own = s.seed == key.seed(config.seed)
+        && s.robots == config.robots
+        && s.iterations == config.iterations
+        && s.selector == key.arm.name()
+        && s.layout == key.layout.to_string();
+    if own {
+        Ok(Some(s))
+    } else {
+        Err(ProtocolError::ForeignRun {
+            path: store.path(&key.path()),
+        })
+    }
 }
 
 fn collect_runs(config: &ProtocolConfig, results: &Results) -> ReproduceRuns {

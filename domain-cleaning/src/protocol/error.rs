@@ -14,6 +14,10 @@ pub enum ProtocolError {
     },
     #[error("run {key}: {source}")]
     Run { key: String, source: RunError },
+    #[error(
+        "{path} holds a run of another batch (different seed, robots or iterations): use another --out folder"
+    )]
+    ForeignRun { path: PathBuf },
     #[error(transparent)]
     Report(#[from] CleaningError),
     #[error("{path}: {source}")]
