@@ -17,6 +17,24 @@
 //! Deterministic: the same facade, parameters, start poses, controllers and seed give
 //! bit-identical trajectories. The hot loop reuses its buffers and allocates nothing once warm
 //! (inboxes, outboxes and neighbour lists keep their capacity).
+//!
+//! ```
+//! use hh_swarm::facade::{Layout, Placement, place_robots};
+//! use hh_swarm::robot::RobotParams;
+//! use hh_swarm::sim::{SimConfig, Simulation};
+//! use hh_swarm::wander::WanderAvoid;
+//!
+//! let facade = Layout::Gaps.generate(7)?;
+//! let start_surface = Placement::OnSurface(facade.largest_surface());
+//! let starts = place_robots(&facade, 10, 0.3, 0.1, start_surface, 7)?;
+//! let controllers = vec![WanderAvoid::default(); 10];
+//! let config = SimConfig { seed: 7, ..SimConfig::default() };
+//! let mut sim = Simulation::new(facade, RobotParams::default(), config, &starts, controllers)?;
+//! sim.run(100, &mut ()); // `()`: no loop functions
+//! assert_eq!(sim.tick(), 100);
+//! assert_eq!(sim.live_robots().count() + sim.lost_count(), 10);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 #[cfg(test)]
 pub(crate) mod allocation_tests;
