@@ -73,3 +73,23 @@ fn commands_are_clamped_to_the_robot_limits() {
     );
     assert!((r.odometry_m - 0.5 * 0.032).abs() < 1e-4);
 }
+
+#[test]
+fn a_resting_robot_is_pushed_by_one_driving_into_it() {
+    // Robot 1 stands still long enough to fall asleep in the physics, then robot 0 arrives.
+    let starts = [Pose::new(1.0, 3.0, 0.0), Pose::new(5.0, 3.0, 0.0)];
+    let controllers = vec![
+        Scripted {
+            linear_mps: 0.5,
+            start_tick: ticks(4.0),
+            ..Scripted::default()
+        },
+        Scripted::default(),
+    ];
+    let mut s = sim(flat_facade(8.0, 6.0, vec![]), &starts, controllers);
+    s.run(ticks(14.0), &mut ());
+    let pushed = s.robot(RobotId(1)).unwrap().pose.position;
+    let pusher = s.robot(RobotId(0)).unwrap().pose.position;
+    assert!(pushed.x > 5.5, "the resting robot was pushed to {pushed}");
+    assert!((pushed - pusher).norm() > 0.58);
+}
