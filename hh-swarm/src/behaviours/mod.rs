@@ -36,6 +36,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::avoidance::{AvoidanceParams, SpeedLimits};
 use crate::controller::{GripperCommand, RobotId, Sensors};
+use crate::robot::RobotParams;
 use hh_core::Heuristic;
 
 /// What a behaviour commands in one tick.
@@ -157,6 +158,25 @@ pub struct BehaviourParams {
     pub flocking: FlockingParams,
 }
 
+/// A [`BehaviourParams`] field with a value it cannot take.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum BehaviourParamsError {
+    #[error("behaviour parameter {field} must be positive and finite, got {value}")]
+    NotPositive { field: &'static str, value: f64 },
+    #[error("behaviour parameter {field} must be non-negative and finite, got {value}")]
+    Negative { field: &'static str, value: f64 },
+    #[error("behaviour parameter {field} must be an interval 0 < lo <= hi, got ({lo}, {hi})")]
+    BadInterval {
+        field: &'static str,
+        lo: f64,
+        hi: f64,
+    },
+    #[error("behaviour parameter {field} must be in [0, 1], got {value}")]
+    NotAFraction { field: &'static str, value: f64 },
+    #[error("behaviour parameter bridging.min_chain_length must be at least 2, got {0}")]
+    ChainTooShort(usize),
+}
+
 /// The heading controller every behaviour steers with.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -175,6 +195,143 @@ impl Default for SteeringParams {
 }
 
 impl BehaviourParams {
+    /// These parameters with the robot-dependent ones taken from `robot`: the speed limits, the
+    /// body radius, and a grip range inside the gripper's docking range.
+    pub fn for_robot(mut self, robot: &RobotParams) -> Self {
+        self.limits = SpeedLimits {
+            linear_mps: robot.max_linear_mps,
+            angular_radps: robot.max_angular_radps,
+        };
+        self.avoidance.body_radius_m = robot.radius_m;
+        self.docking.grip_range_m = self.docking.grip_range_m.min(0.9 * robot.dock_range_m);
+        self
+    }
+
+    /// Checks that every parameter is finite, that speeds, distances, times and gains are
+    /// positive where zero would make a behaviour meaningless, that fractions lie in [0, 1] and
+    /// that intervals are ordered.
+    pub fn validate(&self) -> Result<(), BehaviourParamsError> {
+        let positive = [
+            ("limits.linear_mps", self.limits.linear_mps),
+            ("limits.angular_radps", self.limits.angular_radps),
+            ("avoidance.k_rise", self.avoidance.k_rise),
+            ("avoidance.r_avoid_m", self.avoidance.r_avoid_m),
+            ("avoidance.gap_turn_radps", self.avoidance.gap_turn_radps),
+            ("avoidance.body_radius_m", self.avoidance.body_radius_m),
+            (
+                "avoidance.cruise_speed_mps",
+                self.avoidance.cruise_speed_mps,
+            ),
+            (
+                "steering.heading_gain_per_s",
+                self.steering.heading_gain_per_s,
+            ),
+            ("docking.slot_tolerance_m", self.docking.slot_tolerance_m),
+            ("docking.grip_range_m", self.docking.grip_range_m),
+            ("docking.grip_lateral_m", self.docking.grip_lateral_m),
+            ("docking.grip_heading_rad", self.docking.grip_heading_rad),
+            ("sweeping.speed_mps", self.sweeping.speed_mps),
+            ("bridging.speed_mps", self.bridging.speed_mps),
+            ("exploring.max_spread_m", self.exploring.max_spread_m),
+            (
+                "circling.spiral_initial_radius_m",
+                self.circling.spiral_initial_radius_m,
+            ),
+            ("flocking.arrive_radius_m", self.flocking.arrive_radius_m),
+        ];
+        let non_negative = [
+            ("avoidance.k_omega", self.avoidance.k_omega),
+            (
+                "avoidance.gap_clearance_rad",
+                self.avoidance.gap_clearance_rad,
+            ),
+            ("docking.slot_gap_m", self.docking.slot_gap_m),
+            ("docking.queue_distance_m", self.docking.queue_distance_m),
+            (
+                "docking.assembly_timeout_s",
+                self.docking.assembly_timeout_s,
+            ),
+            ("circling.spiral_pitch_m", self.circling.spiral_pitch_m),
+            (
+                "circling.spiral_duration_s",
+                self.circling.spiral_duration_s,
+            ),
+            ("flocking.s_x", self.flocking.s_x),
+            ("flocking.s_z", self.flocking.s_z),
+            (
+                "sweeping.shuttle.reverse_distance_m",
+                self.sweeping.shuttle.reverse_distance_m,
+            ),
+            (
+                "sweeping.shuttle.follow_after_s",
+                self.sweeping.shuttle.follow_after_s,
+            ),
+            (
+                "sweeping.shuttle.refractory_s",
+                self.sweeping.shuttle.refractory_s,
+            ),
+            (
+                "bridging.shuttle.reverse_distance_m",
+                self.bridging.shuttle.reverse_distance_m,
+            ),
+            (
+                "bridging.shuttle.follow_after_s",
+                self.bridging.shuttle.follow_after_s,
+            ),
+            (
+                "bridging.shuttle.refractory_s",
+                self.bridging.shuttle.refractory_s,
+            ),
+        ];
+        let fractions = [
+            (
+                "sweeping.shuttle.follow_fraction",
+                self.sweeping.shuttle.follow_fraction,
+            ),
+            (
+                "bridging.shuttle.follow_fraction",
+                self.bridging.shuttle.follow_fraction,
+            ),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(BehaviourParamsError::NotPositive { field, value });
+            }
+        }
+        for (field, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(BehaviourParamsError::Negative { field, value });
+            }
+        }
+        for (field, value) in fractions {
+            if !(0.0..=1.0).contains(&value) {
+                return Err(BehaviourParamsError::NotAFraction { field, value });
+            }
+        }
+        let intervals = [
+            (
+                "exploring.heading_interval_s",
+                self.exploring.heading_interval_s,
+            ),
+            ("circling.line_interval_s", self.circling.line_interval_s),
+            (
+                "bridging.free_heading_interval_s",
+                self.bridging.free_heading_interval_s,
+            ),
+        ];
+        for (field, (lo, hi)) in intervals {
+            if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo <= hi) {
+                return Err(BehaviourParamsError::BadInterval { field, lo, hi });
+            }
+        }
+        if self.bridging.min_chain_length < 2 {
+            return Err(BehaviourParamsError::ChainTooShort(
+                self.bridging.min_chain_length,
+            ));
+        }
+        Ok(())
+    }
+
     /// The shared last stage for a behaviour built from these parameters.
     fn driver(&self) -> Driver {
         Driver::new(
@@ -221,6 +378,47 @@ mod tests {
             (1.0, 10.0, 0.46)
         );
         assert_eq!((p.limits.linear_mps, p.limits.angular_radps), (0.5, 0.66));
+    }
+
+    #[test]
+    fn validation_names_the_bad_field() {
+        assert_eq!(BehaviourParams::default().validate(), Ok(()));
+        let mut p = BehaviourParams::default();
+        p.flocking.s_x = f64::NAN;
+        assert!(matches!(
+            p.validate(),
+            Err(BehaviourParamsError::Negative {
+                field: "flocking.s_x",
+                ..
+            })
+        ));
+        let mut p = BehaviourParams::default();
+        p.exploring.heading_interval_s = (5.0, 1.0);
+        assert!(
+            p.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("exploring.heading_interval_s")
+        );
+        let mut p = BehaviourParams::default();
+        p.sweeping.shuttle.follow_fraction = 2.0;
+        assert!(p.validate().is_err());
+    }
+
+    #[test]
+    fn robot_parameters_carry_over() {
+        let robot = RobotParams {
+            radius_m: 0.25,
+            max_linear_mps: 0.3,
+            dock_range_m: 0.02,
+            ..RobotParams::default()
+        };
+        let p = BehaviourParams::default().for_robot(&robot);
+        assert_eq!(
+            (p.limits.linear_mps, p.avoidance.body_radius_m),
+            (0.3, 0.25)
+        );
+        assert!(p.docking.grip_range_m < 0.02);
     }
 
     #[test]
