@@ -1,6 +1,6 @@
 //! The obstacle and gap avoidance mechanism of Sect. 4.3, shared by every behaviour.
 //!
-//! **Obstacles** — a potential field on the nearest IR reading (`d_obs`, `θ_obs`):
+//! **Obstacles** — a potential field on the nearest IR reading (`d_obs`, `θ_obs`) ahead:
 //!
 //! ```text
 //! v_multi = 1 − exp(−K_rise · d_obs / R_avoid)
@@ -22,10 +22,15 @@
 //! slides along and around it — the paper's "avoid and go around".
 //!
 //! *How we apply it* (the paper leaves this open):
-//! - the law acts only on an obstacle within `R_avoid` of the body's edge and in the front half
-//!   (|θ_obs| < π/2), and only while the robot drives forwards: an obstacle behind is not in its
-//!   way, nor is anything in the way of a robot turning on the spot, and in the front half the
-//!   law always turns away from the obstacle;
+//! - the reading is the nearest one in the front half (|θ_obs| < π/2), not the nearest overall
+//!   (a robot sliding along a wall must still see the robot just ahead); readings within 2 cm of
+//!   it count as the same obstacle, at the mean of their bearings (the ring has only 8 rays);
+//! - the law acts only on an obstacle within `R_avoid` of the body's edge, and only while the
+//!   robot drives forwards: an obstacle behind is not in its way, nor is anything in the way of
+//!   a robot turning on the spot, and in the front half the law always turns away;
+//! - for an obstacle within π/8 of dead ahead either way round avoids it; the law breaks the tie
+//!   to the left, we break it to the side the behaviour already turns to, so that the two do not
+//!   cancel and leave the robot stalled facing the obstacle;
 //! - `v = v_desired · v_multi` (a true multiplier), and `ω = ω_desired + s · ω_multi` with
 //!   `s = min(1, v_desired / cruise_speed_mps)`: ω_multi is a turn rate in rad/s (a multiplier
 //!   of a desired ω of zero could never turn a robot that drives straight at a wall), applied in
@@ -39,8 +44,12 @@
 //!   with, are not obstacles (see [`Exemptions`]).
 //!
 //! **Gaps** — "If a gap is detected, the robot will rotate in a random direction until it orients
-//! away from the gap, and continue to move" ([`GapEscape`]). A robot inside a bridge does not avoid
-//! gaps: the behaviour says so through [`Exemptions::ignore_gaps`].
+//! away from the gap, and continue to move" ([`GapEscape`]): detected by the cliff probes ahead,
+//! and by the suction cups (support falling below full) for an edge the body drifts over
+//! sideways. A robot inside a bridge does not avoid gaps: the behaviour says so through
+//! [`Exemptions::ignore_gaps`].
+//!
+//! [`Avoidance::steer`] is the one call a behaviour or a wander controller makes each tick.
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};

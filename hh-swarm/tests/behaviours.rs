@@ -231,3 +231,21 @@ fn circling_traces_a_spiral() {
         .count();
     assert!(growing >= 24, "radius not growing steadily: {radius_at:?}");
 }
+
+#[test]
+fn no_behaviour_loses_robots_on_the_gaps_layout() {
+    // Ten robots on the largest surface of a `gaps` facade, each behaviour for one decision
+    // interval (40 s): the avoidance, and for the docking behaviours the structures, keep every
+    // robot on the facade.
+    use hh_swarm::facade::{Layout, Placement, place_robots};
+    for seed in [3, 4] {
+        let facade = Layout::Gaps.generate(seed).unwrap();
+        let surface = Placement::OnSurface(facade.largest_surface());
+        let starts = place_robots(&facade, 10, 0.3, 0.1, surface, seed).unwrap();
+        for kind in BehaviourKind::ALL {
+            let mut sim = swarm(kind, facade.clone(), &starts, seed);
+            sim.run(ticks(40.0), &mut ());
+            assert_eq!(sim.lost_count(), 0, "{kind} lost robots (seed {seed})");
+        }
+    }
+}
