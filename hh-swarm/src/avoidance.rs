@@ -302,8 +302,8 @@ struct Escape {
     last_heading: f64,
 }
 
-/// Support at or above this is full.
-const FULL_SUPPORT: f64 = 1.0 - 1e-9;
+/// Support at or above this is full: the whole footprint is over a surface.
+pub const FULL_SUPPORT: f64 = 1.0 - 1e-9;
 
 impl GapEscape {
     /// Whether an escape is under way.

@@ -30,6 +30,7 @@ use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hol
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
+use crate::avoidance::FULL_SUPPORT;
 use crate::controller::{GripperCommand, RobotId, Sensors};
 use hh_core::Heuristic;
 
@@ -59,9 +60,6 @@ impl Default for BridgingParams {
         }
     }
 }
-
-/// Support at or above this counts as full (the footprint is wholly over a surface).
-const FULL_SUPPORT: f64 = 0.999;
 
 /// Where a member stands with respect to a gap.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,7 +6,8 @@
 //! least-squares twist of its members' wheel commands, so a member that reverses alone only slows
 //! the structure. Each member therefore reverses
 //! 1. at once whenever its own sensors see the way blocked: a barrier within
-//!    `reverse_distance_m`, or a gap, ahead in its direction of travel (after reversing, the
+//!    `reverse_distance_m`, or a gap, ahead in its direction of travel — seen by the cliff
+//!    probes when it drives forwards, felt as support below full when it backs (after reversing, the
 //!    reading is behind it; if both ways are blocked it keeps reversing, and the structure
 //!    stands); or
 //! 2. when the structure has moved slower than `follow_fraction` of the commanded speed in the
@@ -17,7 +18,7 @@
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use crate::avoidance::{Twist, obstacle_readings, wrap_angle};
+use crate::avoidance::{FULL_SUPPORT, Twist, obstacle_readings, wrap_angle};
 use crate::controller::{Neighbour, RobotId, Sensors};
 
 /// When the members of a structure reverse.
@@ -29,8 +30,9 @@ pub struct ShuttleParams {
     pub reverse_distance_m: f64,
     /// Below this fraction of the commanded speed the structure counts as slowed (default 0.5).
     pub follow_fraction: f64,
-    /// How long a slowed structure is tolerated before reversing, seconds (default 0.25 s: the
-    /// structure moves only a few centimetres towards a gap the others have seen).
+    /// How long a slowed structure is tolerated before reversing, seconds (default 0.1 s: while
+    /// members disagree they push a line both ways at once and turn it, so the sooner the rest
+    /// follow the better; the structure moves only a few centimetres meanwhile).
     pub follow_after_s: f64,
     /// How long after reversing or setting off a member ignores the structure's lag, seconds
     /// (default 2 s).
@@ -42,7 +44,7 @@ impl Default for ShuttleParams {
         Self {
             reverse_distance_m: 0.2,
             follow_fraction: 0.5,
-            follow_after_s: 0.25,
+            follow_after_s: 0.1,
             refractory_s: 2.0,
         }
     }
@@ -146,7 +148,13 @@ impl Shuttle {
         };
         let forwards = self.direction * facing > 0.0;
         let travel_bearing = if forwards { 0.0 } else { PI };
-        let gap_ahead = leg.gaps_block && forwards && sensors.cliff.any();
+        // Probes look ahead only; a member backing over an edge feels it by its suction cups.
+        let gap_ahead = leg.gaps_block
+            && if forwards {
+                sensors.cliff.any()
+            } else {
+                sensors.support < FULL_SUPPORT
+            };
         let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing;
         let barrier_ahead = obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
             o.distance_m <= params.reverse_distance_m
@@ -196,9 +204,9 @@ mod tests {
         let mut s = Shuttle::default();
         // Others reversed: the structure crawls forward at a third of the speed.
         s.update(&p, 0.0, false, 0.17, 0.5);
-        s.update(&p, 0.2, false, 0.17, 0.5);
+        s.update(&p, 0.05, false, 0.17, 0.5);
         assert_eq!(s.direction, 1.0);
-        s.update(&p, 0.3, false, 0.17, 0.5);
+        s.update(&p, 0.12, false, 0.17, 0.5);
         assert_eq!(s.direction, -1.0);
     }
 

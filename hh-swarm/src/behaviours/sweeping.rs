@@ -14,13 +14,13 @@
 use nalgebra::Vector2;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_4, PI};
 
 use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::Driver;
 use super::{BehaviourIo, BehaviourParams};
-use crate::avoidance::Reaction;
+use crate::avoidance::{Reaction, wrap_angle};
 use crate::controller::GripperCommand;
 use hh_core::Heuristic;
 
@@ -98,7 +98,10 @@ impl Sweeping {
             .steering
             .steer_heading(heading - sensors.pose.heading, self.params.speed_mps);
         let reacting = self.driver.drive_free(io, desired, rng) != Reaction::Clear;
-        if reacting && !self.avoiding {
+        // Turn round only when the way of travel is blocked, not for whatever the robot meets
+        // while turning round (which would keep it spinning on the spot in a crowd).
+        let on_course = wrap_angle(heading - sensors.pose.heading).abs() < FRAC_PI_4;
+        if reacting && !self.avoiding && on_course {
             self.shuttle.reverse(sensors.time_s);
         }
         self.avoiding = reacting;
