@@ -315,3 +315,56 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::behaviours::test_support::{neighbour, run_once_as};
+    use crate::controller::Pose;
+
+    fn at(x: f64, support: f64, speed_mps: f64) -> Sensors {
+        Sensors {
+            pose: Pose::new(x, 1.0, 0.0),
+            support,
+            speed_mps,
+            ..Sensors::default()
+        }
+    }
+
+    #[test]
+    fn a_member_is_across_once_it_regains_full_support_and_partners_pass_the_same_line() {
+        let mut crossing = Crossing::Before;
+        crossing.update(&at(3.3, 1.0, 0.3));
+        assert_eq!(crossing, Crossing::Before);
+        crossing.update(&at(3.5, 0.6, 0.3));
+        assert_eq!(crossing, Crossing::OverGap);
+        crossing.update(&at(4.4, 1.0, 0.3));
+        assert!(matches!(crossing, Crossing::Across { .. }));
+        // A partner 0.61 m behind is still over the gap; once it has moved up it is across.
+        let sensors = at(4.5, 1.0, 0.3);
+        assert!(!crossing.is_across(&sensors, Vector2::new(-0.61, 0.0)));
+        assert!(crossing.is_across(&at(5.1, 1.0, 0.3), Vector2::new(-0.61, 0.0)));
+    }
+
+    #[test]
+    fn the_leader_faces_along_the_grid_away_from_the_others() {
+        let sensors = Sensors {
+            pose: Pose::new(2.0, 1.0, 2.0),
+            neighbours: vec![
+                neighbour(3, Vector2::new(-1.0, 0.3), 0.0),
+                neighbour(5, Vector2::new(-2.0, -0.2), 0.0),
+            ],
+            ..Sensors::default()
+        };
+        assert_eq!(lead_heading(&sensors), 0.0);
+        // As robot 0 it leads: it holds still and turns from 2.0 rad towards 0.
+        let motion = run_once_as(
+            &mut Bridging::new(&BehaviourParams::default()),
+            &sensors,
+            RobotId(0),
+            0,
+        );
+        assert_eq!(motion.linear_mps, 0.0);
+        assert!(motion.angular_radps < 0.0);
+    }
+}
