@@ -206,7 +206,7 @@ fn describe(usage: &BTreeMap<String, f64>) -> String {
             let shares = behaviour_names().map(|n| usage.get(n).copied().unwrap_or(0.0));
             let (low, high) = shares.fold((1.0f64, 0.0f64), |(l, h), s| (l.min(s), h.max(s)));
             format!(
-                "chose about evenly ({}–{} per behaviour)",
+                "spread its choices about evenly ({}–{} per behaviour)",
                 percent(low),
                 percent(high)
             )

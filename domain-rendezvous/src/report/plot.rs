@@ -1,5 +1,6 @@
 //! `rendezvous-usage.png`: one panel per layout, grouped bars of each behaviour's share of the
-//! iterations — rendezvous with learning, rendezvous without, and the cleaning task when given.
+//! iterations — rendezvous with learning, rendezvous without, and the cleaning task when given —
+//! with the share chance would give (1 / k) as a dashed line.
 //!
 //! Text uses DejaVu Sans embedded from `assets/fonts/` and registered with plotters' `ab_glyph`
 //! font table, so no system font library is involved. The PNG is drawn into a temporary file
@@ -136,6 +137,12 @@ where
             .label(*name)
             .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled()));
     }
+    let chance = 1.0 / names.len() as f64;
+    let ends = [(-0.5, chance), (names.len() as f64 - 0.5, chance)];
+    chart
+        .draw_series(DashedLineSeries::new(ends, 6, 4, BLACK.into()))?
+        .label("chance (no preference)")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 12, y)], BLACK));
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
