@@ -195,16 +195,7 @@ impl Formation {
         let shape = shape_for_anchor_heading(anchor_heading);
         let spacing_m = 2.0 * body_radius_m + params.slot_gap_m;
         let docked = !sensors.docked_to.is_empty();
-        let bodies = || {
-            sensors
-                .neighbours
-                .iter()
-                .map(|n| Body {
-                    id: n.id,
-                    offset: n.offset,
-                })
-                .chain([me])
-        };
+        let bodies = || bodies(id, sensors);
 
         self.occupants.clear();
         self.occupants.push(anchor.id);
@@ -252,9 +243,7 @@ impl Formation {
             }
         }
         let occupants = &self.occupants;
-        let is_free = |b: &Body| !occupants.contains(&b.id);
         let complete = settled && sensors.neighbours.iter().all(|n| occupants.contains(&n.id));
-
         let role = if anchor.id == id {
             Role::Anchor
         } else if docked {
@@ -262,40 +251,8 @@ impl Formation {
         } else if let Some(slot) = arrived {
             slot.join()
         } else {
-            // Each free end goes to the free robot nearest to it (ties to the lower id), the end
-            // with the nearest candidate first; a robot claims at most one end.
-            let nearest_free = |end: &End, excluded: Option<RobotId>| {
-                bodies()
-                    .filter(|b| is_free(b) && Some(b.id) != excluded)
-                    .map(|b| ((b.offset - end.centre).norm(), b.id))
-                    .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
-            };
-            let distance = |end: &Option<End>| {
-                end.as_ref()
-                    .and_then(|e| nearest_free(e, None))
-                    .map_or(f64::INFINITY, |c| c.0)
-            };
-            if distance(&ends[1]) < distance(&ends[0]) {
-                ends.swap(0, 1);
-            }
-            let mut taken = None;
-            let mut role = None;
-            for end in ends.iter().flatten() {
-                match nearest_free(end, taken) {
-                    Some((_, claimant)) if claimant == id => {
-                        role = Some(end.join());
-                        break;
-                    }
-                    Some((_, claimant)) => taken = Some(claimant),
-                    None => {}
-                }
-            }
-            let nearest = ends
-                .iter()
-                .flatten()
-                .min_by(|a, b| a.centre.norm().total_cmp(&b.centre.norm()));
-            role.unwrap_or(Role::Wait {
-                slot_offset: nearest.map_or(anchor.offset, |e| e.centre),
+            claim(id, sensors, occupants, ends).unwrap_or(Role::Wait {
+                slot_offset: anchor.offset,
             })
         };
         Survey {
@@ -305,6 +262,61 @@ impl Formation {
             size: self.occupants.len(),
         }
     }
+}
+
+/// Every robot the survey considers: the neighbours and the surveying robot itself.
+fn bodies(id: RobotId, sensors: &Sensors) -> impl Iterator<Item = Body> + '_ {
+    sensors
+        .neighbours
+        .iter()
+        .map(|n| Body {
+            id: n.id,
+            offset: n.offset,
+        })
+        .chain([Body {
+            id,
+            offset: Vector2::zeros(),
+        }])
+}
+
+/// The claims on the free ends: each goes to the free robot nearest to it (ties to the lower
+/// id), the end with the nearest candidate first, and a robot claims at most one end. Robot
+/// `id` joins at the end it claims, or waits near the nearest end; `None` if there is no end.
+fn claim(
+    id: RobotId,
+    sensors: &Sensors,
+    occupants: &[RobotId],
+    mut ends: [Option<End>; 2],
+) -> Option<Role> {
+    let nearest_free = |end: &End, excluded: Option<RobotId>| {
+        bodies(id, sensors)
+            .filter(|b| !occupants.contains(&b.id) && Some(b.id) != excluded)
+            .map(|b| ((b.offset - end.centre).norm(), b.id))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+    };
+    let distance = |end: &Option<End>| {
+        end.as_ref()
+            .and_then(|e| nearest_free(e, None))
+            .map_or(f64::INFINITY, |c| c.0)
+    };
+    if distance(&ends[1]) < distance(&ends[0]) {
+        ends.swap(0, 1);
+    }
+    let mut taken = None;
+    for end in ends.iter().flatten() {
+        match nearest_free(end, taken) {
+            Some((_, claimant)) if claimant == id => return Some(end.join()),
+            Some((_, claimant)) => taken = Some(claimant),
+            None => {}
+        }
+    }
+    let nearest = ends
+        .iter()
+        .flatten()
+        .min_by(|a, b| a.centre.norm().total_cmp(&b.centre.norm()))?;
+    Some(Role::Wait {
+        slot_offset: nearest.centre,
+    })
 }
 
 /// Longest structure a survey follows, slots.
