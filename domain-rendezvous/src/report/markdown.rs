@@ -236,38 +236,18 @@ pub(super) fn finding(
             .map_or_else(String::new, |m| format!(" (mean {m:.1} iterations)"))
     };
     let half = (learning.runs * none.runs) as f64 / 2.0;
-    let diameter_verdict = if diameter.p < SIGNIFICANCE {
-        let side = if diameter.u_learning < half {
-            "smaller with learning"
-        } else {
-            "larger with learning"
-        };
-        format!(
-            "The final diameters differ significantly ({}): {side}.",
-            p_value(diameter.p)
-        )
-    } else {
-        format!(
-            "The final diameters do not differ significantly ({}).",
-            p_value(diameter.p)
-        )
-    };
-    let time_verdict = if time.p < SIGNIFICANCE {
-        let side = if time.u_learning < half {
-            "learning gathers sooner"
-        } else {
-            "learning gathers later"
-        };
-        format!(
-            "The times to gather differ significantly ({}): {side}.",
-            p_value(time.p)
-        )
-    } else {
-        format!(
-            "The times to gather do not differ significantly ({}).",
-            p_value(time.p)
-        )
-    };
+    let diameter_verdict = verdict(
+        "final diameters",
+        diameter,
+        half,
+        ["smaller with learning", "larger with learning"],
+    );
+    let time_verdict = verdict(
+        "times to gather",
+        time,
+        half,
+        ["learning gathers sooner", "learning gathers later"],
+    );
     format!(
         "with learning the swarm gathered in {} of {} runs{}, without learning in {} of {}{}; \
          the mean final diameter was {:.2} m with learning against {:.2} m without. \
@@ -281,6 +261,18 @@ pub(super) fn finding(
         learning.mean_final_diameter_m,
         none.mean_final_diameter_m
     )
+}
+
+/// "The {what} differ significantly (p): {side}." or "… do not differ significantly (p).";
+/// `sides` reads U below `half` (learning's values smaller) and above it.
+fn verdict(what: &str, test: &MannWhitney, half: f64, sides: [&str; 2]) -> String {
+    let p = p_value(test.p);
+    if test.p < SIGNIFICANCE {
+        let side = sides[usize::from(test.u_learning >= half)];
+        format!("The {what} differ significantly ({p}): {side}.")
+    } else {
+        format!("The {what} do not differ significantly ({p}).")
+    }
 }
 
 fn p_value(p: f64) -> String {

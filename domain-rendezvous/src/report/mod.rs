@@ -97,8 +97,11 @@ impl ArmSummary {
             gathered: gathered.len(),
             gathered_share: gathered.len() as f64 / runs.len().max(1) as f64,
             mean_iterations_to_gather: mean(gathered),
-            mean_initial_diameter_m: mean(runs.iter().map(|s| s.diameter_per_iteration[0]))
-                .unwrap_or(0.0),
+            mean_initial_diameter_m: mean(
+                runs.iter()
+                    .filter_map(|s| s.diameter_per_iteration.first().copied()),
+            )
+            .unwrap_or(0.0),
             mean_final_diameter_m: mean(runs.iter().map(|s| s.final_diameter)).unwrap_or(0.0),
             mean_robots_lost: mean(runs.iter().map(|s| s.robots_lost as f64)).unwrap_or(0.0),
             usage,
@@ -117,14 +120,13 @@ impl RendezvousReport {
             .iter()
             .map(|&layout| compare(layout, summaries))
             .collect::<Result<_, _>>()?;
-        let learning = config.run_config(config.keys()[0]);
         Ok(Self {
             runs: config.runs,
             robots: config.run.robots,
             iterations: config.run.iterations,
             interval_s: config.run.interval_s,
             gather_threshold_m: config.run.gather_threshold_m,
-            selector: learning.selector.name().to_owned(),
+            selector: config.run.selector.name().to_owned(),
             seed: config.seed,
             layouts,
             cleaning_usage: config.cleaning_usage.clone(),

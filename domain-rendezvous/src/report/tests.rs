@@ -134,3 +134,32 @@ fn the_report_files_are_written() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_significant_difference_is_called_so_with_its_direction() {
+    let mut all: Vec<RendezvousSummary> = (0..5)
+        .map(|i| summary(true, i, Some(1), 1.0 + 0.1 * i as f64))
+        .collect();
+    all.extend((0..5).map(|i| summary(false, i, None, 5.0 + i as f64)));
+    let config = BatchConfig {
+        runs: 5,
+        ..batch(None)
+    };
+    let c = &RendezvousReport::from_runs(&config, &all).unwrap().layouts[0];
+    assert!(
+        c.final_diameter_test.p < SIGNIFICANCE,
+        "{:?}",
+        c.final_diameter_test
+    );
+    assert!(
+        c.finding
+            .contains("final diameters differ significantly (p = 0.008): smaller with learning"),
+        "{}",
+        c.finding
+    );
+    assert!(
+        c.finding.contains("learning gathers sooner"),
+        "{}",
+        c.finding
+    );
+}
