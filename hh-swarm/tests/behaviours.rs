@@ -164,6 +164,8 @@ fn bridging_gets_every_robot_across_a_gap_without_loss() {
 
 #[test]
 fn exploring_raises_dispersion() {
+    // Six robots on a ring of radius 0.8 m, facing outwards-ish; one decision interval (40 s).
+    // From the same start flocking ends near 0.5 m, sweeping near 1.0 m, circling near 2.1 m.
     let starts: Vec<Pose> = (0..6)
         .map(|k| {
             let a = k as f64 * std::f64::consts::TAU / 6.0;
@@ -172,7 +174,7 @@ fn exploring_raises_dispersion() {
         .collect();
     let mut sim = swarm(BehaviourKind::Exploring, flat(8.0, 8.0), &starts, 3);
     let before = dispersion(&sim);
-    run(&mut sim, 30.0);
+    run(&mut sim, 40.0);
     let after = dispersion(&sim);
     assert!(after > 2.0 * before, "dispersion {before:.2} → {after:.2}");
     assert_eq!(sim.lost_count(), 0);
