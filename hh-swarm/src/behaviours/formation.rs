@@ -11,22 +11,26 @@
 //! - **Claims**: each free end slot is claimed by the free robot nearest to it (ties to the lower
 //!   id); every robot computes the same claims from what it sees, so two robots rarely race for
 //!   one slot. Unclaimed robots queue `queue_distance_m` from the nearest free slot.
-//! - **Gripping**: the claimant drives to its slot, entering along the axis from outside, turns to
+//! - **Gripping**: the claimant drives to its slot, entering along the axis from outside (on the
+//!   final approach the member it docks to is exempt from its avoidance), turns on the spot to
 //!   the slot's heading, and docks to the end member once within the gripper's range.
+//! - **Complete**: the structure is complete, for a robot in it, when every robot it sees sits
+//!   in a slot where it grips (in range, on the axis, facing the slot's way): by the same test
+//!   the joiner applies to itself, so "complete" means "docked or docking this tick".
 //!
 //! A docked robot is a member. Docking takes real time: that is the cost of choosing a docking
-//! behaviour.
+//! behaviour. The IR ring masks docked partners; links are rigid (the simulation's fixed joints),
+//! which is why members must face their slot's way exactly before they grip.
 
 use nalgebra::Vector2;
-use serde::{Deserialize, Serialize};
-
 use rand::Rng;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 
 use super::BehaviourIo;
 use super::steering::{Driver, Steering};
 use crate::avoidance::{Exemptions, Twist, wrap_angle};
 use crate::controller::{GripperCommand, RobotId, Sensors};
-use std::f64::consts::PI;
 
 /// How structures are formed (shared by sweeping and bridging).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

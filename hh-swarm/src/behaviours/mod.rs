@@ -3,12 +3,22 @@
 //! Each behaviour is an [`hh_core::Heuristic`] over one robot's [`BehaviourIo`]: it reads only
 //! that robot's own [`Sensors`] (no radio, no global state) and writes one [`Motion`] per control
 //! tick. `begin` is called when the behaviour is chosen for a new interval and resets its phase;
-//! `apply` is called every tick. Every behaviour passes its command through the shared avoidance
-//! of [`crate::avoidance`] and the speed limits of Fig. 4.
+//! `apply` is called every tick. [`repository`] builds the five in a fixed order
+//! ([`BehaviourKind::ALL`]); [`FixedBehaviour`] runs one of them as a plain [`Controller`].
+//!
+//! How the pieces fit:
+//! - every command passes through the shared avoidance of [`crate::avoidance`] and the speed
+//!   limits of Fig. 4 ([`Driver`]); free robots steer with [`Steering`] and [`Cruise`];
+//! - the docking behaviours assemble by neighbour sensing alone (`formation`: lowest id anchors,
+//!   nearest free robot claims each free slot, grip when in range and aligned), and move their
+//!   rigid structure back and forth without radio (`shuttle`: a member reverses when its own
+//!   sensors see the way blocked, or when the structure lags its command);
+//! - the free behaviours (exploring, circling, flocking) release every gripper link they find.
 //!
 //! Docking takes real simulated time (a robot must drive to its slot, align and grip), so
-//! switching to a docking behaviour has a real cost; the free behaviours (exploring, circling,
-//! flocking) release every gripper link they find, which costs little.
+//! switching to a docking behaviour has a real cost; releasing links costs little.
+//!
+//! [`Controller`]: crate::controller::Controller
 
 mod bridging;
 mod circling;
