@@ -5,19 +5,23 @@
 //! Every run's summary is written atomically to `runs/<layout>-<arm>-<index>.json` as soon as the
 //! run finishes; a run whose file is already there is read back instead of recomputed. Runs are
 //! pure functions of their configuration, so the results do not depend on `jobs`. When all runs
-//! are in, the report (`rendezvous.json`, `REPORT.md`, `rendezvous-usage.png`) is written.
+//! are in, the report (`rendezvous.json`, `REPORT.md`, `rendezvous-usage.png`) is written. The
+//! run store, the atomic writes and the thread pool are hh-swarm's [`hh_swarm::batch`].
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use hh_swarm::batch::{RunStore, run_parallel};
 use hh_swarm::facade::Layout;
 use hh_swarm::sim::derive_seed;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::files::{create_dir, write_json};
+use crate::files::write_json;
 use crate::report::{CleaningUsage, RendezvousReport};
 use crate::{RendezvousError, RendezvousRunConfig, RendezvousSummary, run_rendezvous};
+
+/// The folder of the run files, inside `out_dir`.
+const RUNS_DIR: &str = "runs";
 
 /// What a batch runs and where it writes.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -29,7 +33,7 @@ pub struct BatchConfig {
     pub runs: usize,
     /// Run `r` gets the seed `derive_seed(seed, r)`.
     pub seed: u64,
-    /// Worker threads (a local rayon pool); does not change the results.
+    /// Worker threads of the batch's own pool (0: one per core); does not change the results.
     pub jobs: usize,
     /// The output folder.
     pub out_dir: PathBuf,
@@ -47,6 +51,18 @@ pub struct RunKey {
     pub learning: bool,
     /// 0-based index of the run's seed.
     pub index: usize,
+}
+
+impl RunKey {
+    /// The run's name in the batch's [`RunStore`]: `<layout>-<arm>-<index>`.
+    fn store_key(self) -> String {
+        let arm = if self.learning {
+            "learning"
+        } else {
+            "no-learning"
+        };
+        format!("{}-{arm}-{:03}", self.layout, self.index)
+    }
 }
 
 /// Reported after each run, computed or resumed.
@@ -99,35 +115,27 @@ impl BatchConfig {
         }
     }
 
-    /// Where one run's summary is written.
+    /// Where one run's summary is written: `runs/<layout>-<arm>-<index>.json`.
     pub fn run_path(&self, key: RunKey) -> PathBuf {
-        let arm = if key.learning {
-            "learning"
-        } else {
-            "no-learning"
-        };
         self.out_dir
-            .join("runs")
-            .join(format!("{}-{arm}-{:03}.json", key.layout, key.index))
+            .join(RUNS_DIR)
+            .join(format!("{}.json", key.store_key()))
     }
 
     /// Checks the batch's own fields and the run template; the error names the first bad one.
     pub fn validate(&self) -> Result<(), RendezvousError> {
-        let field = |field, value: usize, expected| {
+        let field = |field, expected| {
             Err(RendezvousError::Field {
                 field,
-                value: value as f64,
+                value: 0.0,
                 expected,
             })
         };
         if self.layouts.is_empty() {
-            return field("layouts", 0, "at least one layout");
+            return field("layouts", "at least one layout");
         }
         if self.runs == 0 {
-            return field("runs", 0, "at least 1 run per layout and arm");
-        }
-        if self.jobs == 0 {
-            return field("jobs", 0, "at least 1 thread");
+            return field("runs", "at least 1 run per layout and arm");
         }
         self.run.validate()
     }
@@ -140,32 +148,33 @@ pub fn run_batch(
     progress: impl Fn(&BatchProgress<'_>) + Sync,
 ) -> Result<BatchOutcome, RendezvousError> {
     config.validate()?;
-    create_dir(&config.out_dir.join("runs"))?;
+    let runs_dir = config.out_dir.join(RUNS_DIR);
+    let store = RunStore::open(&runs_dir).map_err(RendezvousError::io(&runs_dir))?;
     write_json(&config.out_dir.join("batch.json"), config)?;
     let keys = config.keys();
     let done = AtomicUsize::new(0);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(config.jobs)
-        .build()
-        .map_err(|e| RendezvousError::ThreadPool {
-            jobs: config.jobs,
-            message: e.to_string(),
-        })?;
-    let results = pool.install(|| {
-        keys.par_iter()
-            .map(|&key| {
-                let (summary, resumed) = obtain(config, key)?;
+    let results = run_parallel(
+        &keys,
+        config.jobs,
+        |&key| obtain(config, &store, key),
+        |i, result| {
+            if let Ok((summary, resumed)) = result {
                 progress(&BatchProgress {
                     done: done.fetch_add(1, Ordering::Relaxed) + 1,
                     total: keys.len(),
-                    key,
-                    summary: &summary,
-                    resumed,
+                    key: keys[i],
+                    summary,
+                    resumed: *resumed,
                 });
-                Ok((summary, resumed))
-            })
-            .collect::<Result<Vec<_>, RendezvousError>>()
-    })?;
+            }
+        },
+    )
+    .map_err(|e| RendezvousError::ThreadPool {
+        jobs: config.jobs,
+        message: e.to_string(),
+    })?
+    .into_iter()
+    .collect::<Result<Vec<_>, _>>()?;
     let resumed = results.iter().filter(|(_, r)| *r).count();
     let summaries: Vec<RendezvousSummary> = results.into_iter().map(|(s, _)| s).collect();
     let report = RendezvousReport::from_runs(config, &summaries)?;
@@ -178,48 +187,37 @@ pub fn run_batch(
     })
 }
 
-/// One run's summary: read back if its file is there, else computed and written.
-fn obtain(config: &BatchConfig, key: RunKey) -> Result<(RendezvousSummary, bool), RendezvousError> {
-    let path = config.run_path(key);
+/// One run's summary: read back if the store has it, else computed and stored. A stored run of
+/// another configuration (a different batch wrote into this folder) is an error; a file that
+/// does not parse is recomputed.
+fn obtain(
+    config: &BatchConfig,
+    store: &RunStore,
+    key: RunKey,
+) -> Result<(RendezvousSummary, bool), RendezvousError> {
     let run = config.run_config(key);
-    if let Some(summary) = read_existing(&path, &run)? {
-        return Ok((summary, true));
+    let name = key.store_key();
+    if let Some(summary) = store.load::<RendezvousSummary>(&name) {
+        let matches = summary.layout == run.layout
+            && summary.robots == run.robots
+            && summary.seed == run.seed
+            && summary.learning == run.learning
+            && summary.iterations == run.iterations
+            && summary.interval_s == run.interval_s
+            && summary.gather_threshold_m == run.gather_threshold_m;
+        return if matches {
+            Ok((summary, true))
+        } else {
+            Err(RendezvousError::ForeignRun {
+                path: store.path(&name),
+            })
+        };
     }
     let summary = run_rendezvous(&run)?;
-    write_json(&path, &summary)?;
+    store
+        .save(&name, &summary)
+        .map_err(RendezvousError::io(store.path(&name)))?;
     Ok((summary, false))
-}
-
-/// The summary at `path`, if there is one; an error if it belongs to another configuration
-/// (a different batch wrote into this folder).
-fn read_existing(
-    path: &Path,
-    run: &RendezvousRunConfig,
-) -> Result<Option<RendezvousSummary>, RendezvousError> {
-    let bytes = match std::fs::read(path) {
-        Ok(bytes) => bytes,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(RendezvousError::io(path)(e)),
-    };
-    let summary: RendezvousSummary =
-        serde_json::from_slice(&bytes).map_err(|source| RendezvousError::Json {
-            path: path.to_owned(),
-            source,
-        })?;
-    let matches = summary.layout == run.layout
-        && summary.robots == run.robots
-        && summary.seed == run.seed
-        && summary.learning == run.learning
-        && summary.iterations == run.iterations
-        && summary.interval_s == run.interval_s
-        && summary.gather_threshold_m == run.gather_threshold_m;
-    if matches {
-        Ok(Some(summary))
-    } else {
-        Err(RendezvousError::ForeignRun {
-            path: path.to_owned(),
-        })
-    }
 }
 
 #[cfg(test)]
@@ -258,9 +256,6 @@ mod tests {
         let mut c = config(0);
         assert!(c.validate().unwrap_err().to_string().starts_with("`runs`"));
         c.runs = 1;
-        c.jobs = 0;
-        assert!(c.validate().unwrap_err().to_string().starts_with("`jobs`"));
-        c.jobs = 1;
         c.layouts.clear();
         assert!(
             c.validate()

@@ -42,7 +42,7 @@ pub enum RendezvousError {
     /// A run file in the output folder was written by a batch with another configuration.
     #[error("{path} holds a run of another configuration: use a fresh output folder")]
     ForeignRun { path: PathBuf },
-    #[error("thread pool of `jobs` = {jobs} threads: {message}")]
+    #[error("thread pool of `jobs` = {jobs} threads (0: one per core): {message}")]
     ThreadPool { jobs: usize, message: String },
 }
 

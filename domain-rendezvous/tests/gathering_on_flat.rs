@@ -33,9 +33,10 @@ fn start_and_end(s: &RendezvousSummary) -> (f64, f64) {
 
 /// The acceptance test. It does not hold: with Table 1's weights the bandit term
 /// (γ·M ≈ 0.9) swamps objective values of a few cm/s, so learning chooses nearly at random, and
-/// the diameter at the end depends on the last behaviour. Measured: 6 to 8 of seeds 0–9 end
-/// tighter than they start, at this size and at 50 × 40 s alike, about as often as without
-/// learning. Run with `--ignored` to see which seeds widen.
+/// the diameter at the end depends on the last behaviour. Measured: 6 to 9 of seeds 0–9 end
+/// tighter than they start, depending on the hh-swarm revision (9 at 0be342d: seed 8 widens),
+/// at this size and at 50 × 40 s alike, about as often as without learning. Run with
+/// `--ignored` to see which seeds widen.
 #[test]
 #[ignore = "fails on some of the 10 seeds: learning is swamped by the bandit term (see the doc)"]
 fn with_learning_the_swarm_ends_tighter_than_it_starts_for_each_of_ten_seeds() {

@@ -14,7 +14,7 @@ use hh_swarm::behaviours::BehaviourKind;
 use hh_swarm::facade::Layout;
 use serde::{Deserialize, Serialize};
 
-use crate::files::{write_atomic, write_json};
+use crate::files::{write_json, write_text};
 use crate::{BatchConfig, RendezvousError, RendezvousSummary};
 use stats::{MannWhitney, mann_whitney, mean};
 
@@ -136,7 +136,7 @@ impl RendezvousReport {
     /// Writes `rendezvous.json`, `REPORT.md` and `rendezvous-usage.png` into `dir`.
     pub fn write(&self, dir: &Path) -> Result<(), RendezvousError> {
         write_json(&dir.join(REPORT_JSON), self)?;
-        write_atomic(&dir.join(REPORT_MD), markdown::render(self).as_bytes())?;
+        write_text(&dir.join(REPORT_MD), &markdown::render(self))?;
         plot::usage_plot(self, &dir.join(USAGE_PNG))
     }
 

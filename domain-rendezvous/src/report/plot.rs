@@ -4,7 +4,7 @@
 //!
 //! Text uses DejaVu Sans embedded from `assets/fonts/` and registered with plotters' `ab_glyph`
 //! font table, so no system font library is involved. The PNG is drawn into a temporary file
-//! and renamed over its path.
+//! beside its path and renamed over it.
 
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -15,7 +15,6 @@ use plotters::prelude::*;
 
 use super::{LayoutComparison, RendezvousReport, behaviour_names};
 use crate::RendezvousError;
-use crate::files::{commit, temp_path};
 
 /// DejaVu Sans 2.37, Bitstream Vera licence (`assets/fonts/LICENSE`).
 const FONT_TTF: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
@@ -43,15 +42,19 @@ fn register_font() -> Result<(), RendezvousError> {
 /// Draws the usage plot of `report` to `path`.
 pub(super) fn usage_plot(report: &RendezvousReport, path: &Path) -> Result<(), RendezvousError> {
     register_font()?;
-    let temp = temp_path(path);
-    if let Err(e) = draw(report, &temp) {
-        let _ = std::fs::remove_file(&temp);
-        return Err(RendezvousError::Plot {
+    // The encoder picks the format from the extension, so the temporary file ends in `.png`.
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let temp = path.with_file_name(format!(".{name}.partial.png"));
+    let result = draw(report, &temp)
+        .map_err(|e| RendezvousError::Plot {
             path: path.to_owned(),
             message: e.to_string(),
-        });
+        })
+        .and_then(|()| std::fs::rename(&temp, path).map_err(RendezvousError::io(path)));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temp);
     }
-    commit(&temp, path)
+    result
 }
 
 fn draw(report: &RendezvousReport, path: &Path) -> Result<(), Box<dyn Error>> {
