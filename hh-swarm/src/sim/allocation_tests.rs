@@ -1,6 +1,7 @@
 //! The hot loop allocates nothing per tick once warm. rapier's own step allocates a few small
 //! buffers per step (its solver and change tracking); those are counted apart, so the test
-//! checks everything this crate does around the step.
+//! checks everything this crate does around the step. (Buffers may still grow, amortised, when
+//! a run reaches a new high, e.g. a robot seeing more neighbours than its reserved capacity.)
 
 use std::alloc::{GlobalAlloc, Layout as AllocLayout, System};
 use std::cell::Cell;

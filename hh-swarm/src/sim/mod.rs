@@ -68,6 +68,10 @@ pub(crate) struct RobotState {
     pub(crate) domain_reading: f64,
 }
 
+/// Neighbour-list capacity reserved per robot, so that lists rarely grow during a run (a list
+/// grows, amortised, only when a robot sees more neighbours than ever before).
+const NEIGHBOURS_RESERVED: usize = 16;
+
 /// Support at or above this counts as full (a robot wholly over a surface).
 const FULL_SUPPORT: f64 = 1.0 - 1e-9;
 
@@ -142,7 +146,12 @@ impl<C: Controller> Simulation<C> {
             sensing,
             robots,
             controllers,
-            sensors: vec![Sensors::default(); n],
+            sensors: (0..n)
+                .map(|_| Sensors {
+                    neighbours: Vec::with_capacity(NEIGHBOURS_RESERVED),
+                    ..Sensors::default()
+                })
+                .collect(),
             actuators: (0..n).map(|_| Actuators::default()).collect(),
             commands: starts
                 .iter()
@@ -155,8 +164,8 @@ impl<C: Controller> Simulation<C> {
             radio,
             links: Links::new(n),
             twist: TwistSolver::default(),
-            hops: Vec::new(),
-            falling: Vec::new(),
+            hops: Vec::with_capacity(n),
+            falling: Vec::with_capacity(n),
             tick: 0,
             lost: 0,
             facade,
