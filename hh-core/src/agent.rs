@@ -180,7 +180,7 @@ impl<S: Selector, C: CreditAssignment, D: ChangeDetector> Agent<S, C, D> {
         }
         let ran = self.current;
         self.credit.record(ran, self.previous, value);
-        self.table.count_run(ran);
+        self.table.count_run(ran, value);
         if self.detector.observe(value) {
             self.restarts += 1;
             self.credit.reset();

@@ -37,7 +37,7 @@ pub use engine::{
 pub use error::{ConfigError, ObjectiveError};
 pub use heuristic::Heuristic;
 pub use objective::Objective;
-pub use scoring::{LearningParams, ScoreTable};
+pub use scoring::{LearningParams, RewardScale, ScoreTable};
 pub use select::{
     AnySelector, EpsilonGreedy, Greedy, RouletteWheel, Selector, SimpleRandom, Softmax,
 };

@@ -38,6 +38,28 @@ pub struct LearningParams {
     pub initial_score: f64,
     /// How far above the best explored score an unexplored heuristic is placed (> 0).
     pub unexplored_margin: f64,
+    /// How objective values are put on the bandit term's scale before Eq. 1.
+    pub reward_scale: RewardScale,
+}
+
+/// How the performance term of Eq. 1 is put on the scale of the bandit term.
+///
+/// Eq. 2 is the UCB1 exploration term, calibrated for rewards in [0, 1] (Auer et al.; DaCosta
+/// et al. normalise their rewards for the same reason). The paper gives neither the units of its
+/// objective nor a normalisation, and with Table 1's γ = 0.9 the balance between learning and
+/// exploring depends entirely on them: a cleaning objective in m/s (at most 0.5) is swamped by a
+/// bandit term near 1, and every selector then behaves like simple random. So by default the
+/// performance term is divided by the largest |f| the agent has observed so far, which puts it
+/// in [−(α + β), α + β] whatever the objective's units. For the built-in credit assignments,
+/// which are linear in f, this equals normalising every remembered f by the current maximum.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RewardScale {
+    /// Eq. 1 taken literally, with f in the objective's own units.
+    Raw,
+    /// f divided by the running maximum of |f| (1 until a non-zero value is seen).
+    #[default]
+    RunningMax,
 }
 
 impl LearningParams {
@@ -46,6 +68,7 @@ impl LearningParams {
         gamma: 0.9,
         initial_score: 0.0,
         unexplored_margin: 1.0,
+        reward_scale: RewardScale::RunningMax,
     };
 
     /// Checks every field; the error names the first bad one.
@@ -101,6 +124,8 @@ pub struct ScoreTable {
     total: u64,
     learned: Vec<f64>,
     visible: Vec<f64>,
+    /// The largest |f| observed so far (for [`RewardScale::RunningMax`]).
+    largest_reward: f64,
 }
 
 impl ScoreTable {
@@ -117,6 +142,7 @@ impl ScoreTable {
             total: 0,
             learned: vec![h0; k],
             visible: vec![h0; k],
+            largest_reward: 0.0,
         })
     }
 
@@ -135,9 +161,19 @@ impl ScoreTable {
     }
 
     /// Counts one more run of `heuristic`.
-    pub fn count_run(&mut self, heuristic: usize) {
+    /// Counts one more run of `heuristic`, which earned the finite objective value `value`.
+    pub fn count_run(&mut self, heuristic: usize, value: f64) {
         self.counts[heuristic] += 1;
         self.total += 1;
+        self.largest_reward = self.largest_reward.max(value.abs());
+    }
+
+    /// What the performance term is divided by before Eq. 1 (see [`RewardScale`]).
+    pub fn reward_divisor(&self) -> f64 {
+        match self.params.reward_scale {
+            RewardScale::RunningMax if self.largest_reward > 0.0 => self.largest_reward,
+            _ => 1.0,
+        }
     }
 
     /// End-of-iteration update of all k scores (Eq. 1–3), `just_ran` being the heuristic whose
@@ -145,6 +181,7 @@ impl ScoreTable {
     pub fn update(&mut self, credit: &impl CreditAssignment, just_ran: usize) {
         let LearningParams { theta, gamma, .. } = self.params;
         let two_ln_total = 2.0 * (self.total as f64).ln();
+        let divisor = self.reward_divisor();
         let mut best_explored = f64::NEG_INFINITY;
         for i in 0..self.counts.len() {
             if self.counts[i] == 0 {
@@ -152,7 +189,7 @@ impl ScoreTable {
             }
             if let Some(performance) = credit.credit(i, Some(just_ran)) {
                 let bandit = bandit_term_from(two_ln_total, self.counts[i]);
-                let h = saturate(saturate(performance) + saturate(gamma * bandit));
+                let h = saturate(saturate(performance / divisor) + saturate(gamma * bandit));
                 self.learned[i] = saturate(theta * h + (1.0 - theta) * self.learned[i]);
             }
             if self.learned[i] > best_explored {
@@ -166,6 +203,7 @@ impl ScoreTable {
     pub fn reset(&mut self) {
         self.counts.fill(0);
         self.total = 0;
+        self.largest_reward = 0.0;
         self.learned.fill(self.params.initial_score);
         self.visible.fill(self.params.initial_score);
     }
@@ -201,17 +239,47 @@ mod tests {
 
     fn run(t: &mut ScoreTable, cf: &mut ChoiceFunction, i: usize, prev: Option<usize>, f: f64) {
         cf.record(i, prev, f);
-        t.count_run(i);
+        t.count_run(i, f);
         t.update(cf, i);
     }
 
     #[test]
     fn first_update_follows_eq_1_to_3() {
-        let (mut t, mut cf) = table(3);
+        let raw = LearningParams {
+            reward_scale: RewardScale::Raw,
+            ..LearningParams::PAPER
+        };
+        let mut t = ScoreTable::new(3, raw).unwrap();
+        let mut cf = ChoiceFunction::new(3, 0.99, 0.01).unwrap();
         run(&mut t, &mut cf, 0, None, 2.0);
         // Σn = 1 so M = sqrt(2 ln 1 / 1) = 0; h = 0.99·2 + 0.01·2; ĥ = 0.29 h + 0.71 · 0.
         let expect = 0.29 * (0.99 * 2.0 + 0.01 * 2.0);
         assert!((t.scores()[0] - expect).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_running_max_puts_any_units_on_the_bandit_terms_scale() {
+        // The same run in m/s and in mm/s learns the same scores.
+        let scores = |unit: f64| {
+            let (mut t, mut cf) = table(3);
+            for (i, prev, f) in [
+                (0, None, 0.2),
+                (1, Some(0), 0.05),
+                (2, Some(1), 0.1),
+                (0, Some(2), 0.3),
+            ] {
+                run(&mut t, &mut cf, i, prev, f * unit);
+            }
+            t.scores().to_vec()
+        };
+        let (metres, millimetres) = (scores(1.0), scores(1000.0));
+        for (a, b) in metres.iter().zip(&millimetres) {
+            assert!((a - b).abs() < 1e-12, "{metres:?} vs {millimetres:?}");
+        }
+        // The best heuristic's performance term is α + β = 1 after normalisation.
+        let (mut t, mut cf) = table(2);
+        run(&mut t, &mut cf, 0, None, 0.004);
+        assert!((t.scores()[0] - 0.29).abs() < 1e-12, "{:?}", t.scores());
     }
 
     #[test]

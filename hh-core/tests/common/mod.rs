@@ -1,7 +1,9 @@
 //! Strategies and drivers shared by the property files.
 #![allow(dead_code)] // Each test binary uses its own subset of these helpers.
 
-use hh_core::{AgentConfig, AnyDetector, AnySelector, CreditConfig, LearningParams, agent::Agent};
+use hh_core::{
+    AgentConfig, AnyDetector, AnySelector, CreditConfig, LearningParams, RewardScale, agent::Agent,
+};
 use proptest::prelude::*;
 
 /// Any finite `f64`: both signs, normal, subnormal and zero, from tiny to `f64::MAX`.
@@ -44,21 +46,23 @@ pub fn selector() -> impl Strategy<Value = AnySelector> {
     ]
 }
 
-/// Valid learning parameters: θ in [0, 1], γ ≥ 0 (sometimes 0, sometimes huge), any finite ĥ_0
-/// and any positive margin.
+/// Valid learning parameters: θ in [0, 1], γ ≥ 0 (sometimes 0, sometimes huge), any finite ĥ_0,
+/// any positive margin, raw or normalised rewards.
 pub fn learning() -> impl Strategy<Value = LearningParams> {
     (
         prop_oneof![Just(0.0), Just(1.0), 0.0..=1.0f64],
         prop_oneof![Just(0.0), 0.0..5.0f64, Just(f64::MAX)],
         prop_oneof![3 => -10.0..10.0f64, 1 => any_finite()],
         prop_oneof![3 => 1e-3..10.0f64, 1 => Just(f64::MAX)],
+        prop_oneof![Just(RewardScale::RunningMax), Just(RewardScale::Raw)],
     )
         .prop_map(
-            |(theta, gamma, initial_score, unexplored_margin)| LearningParams {
+            |(theta, gamma, initial_score, unexplored_margin, reward_scale)| LearningParams {
                 theta,
                 gamma,
                 initial_score,
                 unexplored_margin,
+                reward_scale,
             },
         )
 }
