@@ -17,6 +17,7 @@ fn tiny(name: &str, jobs: usize) -> ProtocolConfig {
         jobs,
         layouts: vec![Layout::Flat, Layout::Gaps],
         out_dir: out,
+        ..ProtocolConfig::default()
     }
 }
 
@@ -121,5 +122,12 @@ fn a_folder_of_another_batch_is_refused_not_mixed_in() {
     };
     let err = reproduce(&other, |_| {}).unwrap_err().to_string();
     assert!(err.contains("another batch"), "{err}");
+    let mut other = config.clone();
+    other.swarm.agent.learning.gamma = 0.1;
+    let err = reproduce(&other, |_| {}).unwrap_err().to_string();
+    assert!(
+        err.contains("another batch"),
+        "other hyper-parameters are another batch: {err}"
+    );
     std::fs::remove_dir_all(&config.out_dir).unwrap();
 }

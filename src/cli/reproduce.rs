@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
+use domain_cleaning::experiment::Scenario;
 use domain_cleaning::protocol::{ProtocolConfig, reproduce};
 
 use super::{CliError, progress};
@@ -22,22 +23,37 @@ pub struct ReproduceArgs {
     /// Batch seed; every run's seed derives from it.
     #[arg(long, value_name = "SEED", default_value_t = 0)]
     seed: u64,
-    /// Robots per run (the paper does not give its count).
-    #[arg(long, value_name = "N", default_value_t = 10)]
-    robots: usize,
-    /// Decision intervals of 40 s per run.
-    #[arg(long, value_name = "N", default_value_t = 50)]
-    iterations: u32,
+    /// Robots per run (the paper does not give its count) [default: 10, or the scenario's].
+    #[arg(long, value_name = "N")]
+    robots: Option<usize>,
+    /// Decision intervals of 40 s per run [default: 50, or the scenario's].
+    #[arg(long, value_name = "N")]
+    iterations: Option<u32>,
+    /// A TOML scenario whose hyper-parameters (the [swarm] and [cleaning] tables, robots) every
+    /// run takes; the protocol sets layouts, seeds, selectors and learning itself.
+    #[arg(long, value_name = "FILE.toml")]
+    scenario: Option<PathBuf>,
 }
 
 pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
+    let template = match &args.scenario {
+        Some(path) => super::run::read_scenario(path)?,
+        None => Scenario::default(),
+    };
+    if template.facade.is_some() || template.layout.is_some() {
+        return Err(CliError::Input(
+            "reproduce runs the paper's four layouts: remove `layout` and [facade] from the scenario".into(),
+        ));
+    }
     let config = ProtocolConfig {
         runs_scale: args.runs_scale,
-        robots: args.robots,
-        iterations: args.iterations,
+        robots: args.robots.unwrap_or(template.robots),
+        iterations: args.iterations.unwrap_or(template.swarm.iterations),
         seed: args.seed,
         jobs: args.jobs,
         out_dir: args.out,
+        swarm: template.swarm,
+        cleaning: template.cleaning,
         ..ProtocolConfig::default()
     };
     config.validate().map_err(CliError::input)?;

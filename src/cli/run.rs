@@ -53,12 +53,7 @@ impl RunArgs {
     /// The scenario: the file's (or the defaults), with the flags applied.
     fn scenario(&self) -> Result<Scenario, CliError> {
         let mut scenario = match &self.scenario {
-            Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-                Scenario::from_toml_str(&text)
-                    .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?
-            }
+            Some(path) => read_scenario(path)?,
             None => Scenario::default(),
         };
         if let Some(layout) = self.layout {
@@ -84,6 +79,13 @@ impl RunArgs {
         scenario.build_facade().map_err(CliError::input)?;
         Ok(scenario)
     }
+}
+
+/// Reads a TOML scenario file; a missing or malformed file is bad input naming the file.
+pub fn read_scenario(path: &Path) -> Result<Scenario, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    Scenario::from_toml_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
 }
 
 /// One row of iterations.csv.

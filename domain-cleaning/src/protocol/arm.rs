@@ -3,6 +3,7 @@ use hh_swarm::facade::Layout;
 use hh_swarm::sim::derive_seed;
 use serde::{Deserialize, Serialize};
 
+use super::ProtocolConfig;
 use crate::experiment::Scenario;
 
 /// One arm of the selector comparison.
@@ -57,11 +58,13 @@ impl RunKey {
         derive_seed(derive_seed(batch_seed, layout), u64::from(self.index))
     }
 
-    /// The scenario of this run: the paper's setting with `robots` robots and `iterations`
-    /// intervals, this arm's selector (learning off for random: the paper's baseline).
-    pub fn scenario(&self, batch_seed: u64, robots: usize, iterations: u32) -> Scenario {
-        let mut scenario = Scenario::paper(self.layout, robots, self.seed(batch_seed));
-        scenario.swarm.iterations = iterations;
+    /// The scenario of this run: the batch's robots, intervals and hyper-parameters on this
+    /// layout, with this arm's selector (learning off for random: the paper's baseline).
+    pub fn scenario(&self, config: &ProtocolConfig) -> Scenario {
+        let mut scenario = Scenario::paper(self.layout, config.robots, self.seed(config.seed));
+        scenario.swarm = config.swarm.clone();
+        scenario.cleaning = config.cleaning;
+        scenario.swarm.iterations = config.iterations;
         scenario.swarm.agent.selector = self.arm.selector();
         scenario.swarm.learning = self.arm != Arm::Random;
         scenario.map_iterations.clear();

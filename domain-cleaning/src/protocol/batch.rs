@@ -5,14 +5,15 @@ use std::time::Instant;
 
 use hh_swarm::batch::{RunStore, run_parallel, write_atomic};
 use hh_swarm::facade::Layout;
+use hh_swarm::swarm::SwarmConfig;
 use serde::{Deserialize, Serialize};
 
 use super::{Arm, ProtocolError, RunKey};
 use crate::experiment::{CleaningSummary, run_cleaning};
-use crate::plots;
 use crate::report::{
     Figures, LearningRuns, MapFigure, ReproduceRuns, ReproduceSummary, SelectorRuns, render_report,
 };
+use crate::{CleaningParams, plots};
 
 /// Sect. 5.2: runs per layout with and without learning.
 pub const LEARNING_RUNS: u32 = 50;
@@ -34,6 +35,11 @@ pub struct ProtocolConfig {
     pub jobs: usize,
     pub layouts: Vec<Layout>,
     pub out_dir: PathBuf,
+    /// Every run's swarm hyper-parameters (Table 1, vote, behaviours, robot, radio); each run
+    /// sets its own seed, iterations, selector and learning.
+    pub swarm: SwarmConfig,
+    /// The dirt's parameters.
+    pub cleaning: CleaningParams,
 }
 
 impl Default for ProtocolConfig {
@@ -46,6 +52,8 @@ impl Default for ProtocolConfig {
             jobs: 0,
             layouts: Layout::ALL.to_vec(),
             out_dir: PathBuf::from("out/reproduce"),
+            swarm: SwarmConfig::default(),
+            cleaning: CleaningParams::default(),
         }
     }
 }
@@ -101,7 +109,7 @@ impl ProtocolConfig {
             index: 0,
         };
         probe
-            .scenario(self.seed, self.robots, self.iterations)
+            .scenario(self)
             .validate()
             .map_err(|source| ProtocolError::Run {
                 key: probe.path(),
@@ -154,6 +162,7 @@ pub fn reproduce(
     config.validate()?;
     let started = Instant::now();
     let out = &config.out_dir;
+    refuse_other_batch(config)?;
     let store = RunStore::open(out.join("runs")).map_err(ProtocolError::io(out.join("runs")))?;
     write_json(&out.join("config.json"), config)?;
 
@@ -179,7 +188,7 @@ pub fn reproduce(
         &todo,
         config.jobs,
         |key| {
-            let scenario = key.scenario(config.seed, config.robots, config.iterations);
+            let scenario = key.scenario(config);
             let summary = run_cleaning(&scenario, |_| {}, |_| {})
                 .map_err(|source| ProtocolError::Run {
                     key: key.path(),
@@ -233,6 +242,35 @@ pub fn reproduce(
         wall_seconds: started.elapsed().as_secs_f64(),
         report: report_path,
     })
+}
+
+/// Refuses a folder whose `config.json` describes a batch with other runs (another seed, robots,
+/// intervals or hyper-parameters); the run count, thread count and folder may differ.
+fn refuse_other_batch(config: &ProtocolConfig) -> Result<(), ProtocolError> {
+    let path = config.out_dir.join("config.json");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(());
+    };
+    let same = serde_json::from_str::<ProtocolConfig>(&text).is_ok_and(|old| {
+        (
+            old.seed,
+            old.robots,
+            old.iterations,
+            &old.swarm,
+            old.cleaning,
+        ) == (
+            config.seed,
+            config.robots,
+            config.iterations,
+            &config.swarm,
+            config.cleaning,
+        )
+    });
+    if same {
+        Ok(())
+    } else {
+        Err(ProtocolError::ForeignRun { path })
+    }
 }
 
 /// The stored result of `key`, if any; an error if it was made by another batch's settings.
@@ -312,7 +350,7 @@ fn draw_figures(
             arm: Arm::Roulette,
             index: 0,
         };
-        let mut scenario = key.scenario(config.seed, config.robots, config.iterations);
+        let mut scenario = key.scenario(config);
         scenario.map_iterations = config.map_iterations();
         let outcome =
             run_cleaning(&scenario, |_| {}, |_| {}).map_err(|source| ProtocolError::Run {
@@ -369,7 +407,8 @@ fn provenance(config: &ProtocolConfig, runs: usize, reused: usize, wall_seconds:
         "\n## How this report was made\n\n\
          {runs} distinct runs ({} per layout and selector; the learning comparison uses the first {} of the \
          roulette and random arms), {} robots, {} iterations of 40 s, batch seed {}; {reused} runs were \
-         resumed from an earlier batch. Wall time of this invocation: {wall_seconds:.1} s with {} worker threads.\n",
+         resumed from an earlier batch. Wall time of this invocation: {wall_seconds:.1} s with {} worker threads. \
+         Every parameter of the batch (Table 1's hyper-parameters included) is in `config.json`.\n",
         config.selector_runs(),
         config.learning_runs(),
         config.robots,
