@@ -39,7 +39,10 @@ pub struct Pose {
 
 impl Pose {
     pub fn new(x: f64, y: f64, heading: f64) -> Self {
-        Self { position: Point2::new(x, y), heading }
+        Self {
+            position: Point2::new(x, y),
+            heading,
+        }
     }
 
     /// Unit vector along the heading.
@@ -173,7 +176,12 @@ pub struct Actuators<M> {
 
 impl<M> Default for Actuators<M> {
     fn default() -> Self {
-        Self { linear_mps: 0.0, angular_radps: 0.0, gripper: GripperCommand::Hold, outbox: Vec::new() }
+        Self {
+            linear_mps: 0.0,
+            angular_radps: 0.0,
+            gripper: GripperCommand::Hold,
+            outbox: Vec::new(),
+        }
     }
 }
 
