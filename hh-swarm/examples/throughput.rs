@@ -5,11 +5,10 @@
 //! `cargo run --release -p hh-swarm --example throughput` prints one line per size:
 //! `N=<robots> robot_ticks_per_s=<rate>`.
 //!
-//! The rate is robot-ticks per second of the simulating thread's own CPU time (Linux
-//! `/proc/thread-self/schedstat`), so that other work on a shared machine does not count against
-//! it; set `THROUGHPUT_CLOCK=wall` for wall-clock time (the fallback where schedstat is missing).
+//! The rate is robot-ticks per second of the simulating thread's own CPU time; see `clock`.
 
-use std::time::Instant;
+#[path = "clock/mod.rs"]
+mod clock;
 
 use hh_swarm::facade::{Layout, Placement, place_robots};
 use hh_swarm::robot::RobotParams;
@@ -19,24 +18,7 @@ use hh_swarm::wander::WanderAvoid;
 /// Robot-ticks measured per size (after a warm-up of a tenth as many).
 const ROBOT_TICKS: u64 = 2_000_000;
 
-/// CPU time of this thread, nanoseconds, if the OS reports it.
-fn thread_cpu_ns() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    text.split_whitespace().next()?.parse().ok()
-}
-
-/// Seconds taken by `work`: this thread's CPU time, or wall time when asked or unavailable.
-fn timed(wall: bool, work: impl FnOnce()) -> f64 {
-    let (start_wall, start_cpu) = (Instant::now(), thread_cpu_ns());
-    work();
-    match (wall, start_cpu, thread_cpu_ns()) {
-        (false, Some(a), Some(b)) => (b - a) as f64 * 1e-9,
-        _ => start_wall.elapsed().as_secs_f64(),
-    }
-}
-
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let wall = std::env::var("THROUGHPUT_CLOCK").is_ok_and(|v| v == "wall");
     for robots in [10usize, 100, 1000, 10_000] {
         let facade = Layout::Obstacles
             .params()
@@ -55,7 +37,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut sim = Simulation::new(facade, params, SimConfig::default(), &starts, controllers)?;
         let ticks = (ROBOT_TICKS / robots as u64).max(50);
         sim.run(ticks / 10, &mut ());
-        let seconds = timed(wall, || sim.run(ticks, &mut ()));
+        let seconds = clock::timed(|| sim.run(ticks, &mut ()));
         let rate = (ticks * robots as u64) as f64 / seconds;
         println!("N={robots} robot_ticks_per_s={rate:.0}");
     }

@@ -1,0 +1,22 @@
+//! The clock the throughput examples measure with: the simulating thread's own CPU time (Linux
+//! `/proc/thread-self/schedstat`), so that other work on a shared machine does not count against
+//! it; `THROUGHPUT_CLOCK=wall` (or a system without schedstat) uses wall-clock time.
+
+use std::time::Instant;
+
+/// CPU time of this thread, nanoseconds, if the OS reports it.
+fn thread_cpu_ns() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    text.split_whitespace().next()?.parse().ok()
+}
+
+/// Seconds taken by `work`, on the clock chosen by `THROUGHPUT_CLOCK`.
+pub fn timed(work: impl FnOnce()) -> f64 {
+    let wall = std::env::var("THROUGHPUT_CLOCK").is_ok_and(|v| v == "wall");
+    let (start_wall, start_cpu) = (Instant::now(), thread_cpu_ns());
+    work();
+    match (wall, start_cpu, thread_cpu_ns()) {
+        (false, Some(a), Some(b)) => (b - a) as f64 * 1e-9,
+        _ => start_wall.elapsed().as_secs_f64(),
+    }
+}

@@ -1,0 +1,72 @@
+//! Whole-swarm throughput: robot-ticks per second on one core with everything on — the five
+//! behaviours, each robot's hyper-heuristic and the radio vote at every 40 s boundary, physics
+//! and every sensor — for N = 10 and 1000 robots in an `obstacles` arena scaled with N (10
+//! robots and 50 obstacles per 64 m²).
+//!
+//! `cargo run --release -p hh-swarm --example swarm_throughput` prints one line per size:
+//! `N=<robots> robot_ticks_per_s=<rate>` (see `clock` for how time is measured).
+
+#[path = "clock/mod.rs"]
+mod clock;
+
+use hh_swarm::controller::Sensors;
+use hh_swarm::facade::{Layout, Placement, place_robots};
+use hh_swarm::swarm::{PeerTable, SwarmConfig, SwarmObjective, SwarmRun};
+
+/// Robot-ticks measured per size; the run covers several decision intervals.
+const ROBOT_TICKS: u64 = 4_000_000;
+
+/// Distance travelled per second: a cheap objective, so the figure is the swarm's own cost.
+#[derive(Clone, Default)]
+struct Travel(f64);
+
+impl SwarmObjective for Travel {
+    fn begin(&mut self, _: &Sensors, _: &PeerTable) {
+        self.0 = 0.0;
+    }
+
+    fn record(&mut self, sensors: &Sensors, _: &PeerTable) {
+        self.0 += sensors.odometry_m;
+    }
+
+    fn finish(&mut self, _: &Sensors, _: &PeerTable, interval_s: f64) -> f64 {
+        self.0 / interval_s
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    for robots in [10usize, 1000] {
+        let facade = Layout::Obstacles
+            .params()
+            .scaled_to_robots(robots)
+            .generate(1)?;
+        let mut config = SwarmConfig {
+            interval_s: 8.0,
+            ..SwarmConfig::default()
+        };
+        let ticks_per_interval = config.ticks_per_interval();
+        let intervals = (ROBOT_TICKS / (robots as u64 * ticks_per_interval)).max(2);
+        config.iterations = u32::try_from(intervals)?;
+        config.sim.seed = 1;
+        let starts = place_robots(
+            &facade,
+            robots,
+            config.robot.radius_m,
+            0.1,
+            Placement::Scattered,
+            1,
+        )?;
+        let mut run = SwarmRun::new(facade, &starts, config, Travel::default())?;
+        let mut ticks = 0u64;
+        let seconds = clock::timed(
+            || {
+                while run.run_iteration(&mut (), |_| ticks += 1).is_some() {}
+            },
+        );
+        println!(
+            "N={robots} robot_ticks_per_s={:.0}",
+            (ticks * robots as u64) as f64 / seconds
+        );
+    }
+    Ok(())
+}
