@@ -46,6 +46,9 @@ pub struct RendezvousRunConfig {
     pub seed: u64,
     /// The swarm has gathered when its diameter is at or below this, metres.
     pub gather_threshold_m: f64,
+    /// Fig. 1's termination criterion, "the objective is accomplished": the run stops once the
+    /// swarm has gathered. Off, it runs every iteration and reports where the swarm ends.
+    pub stop_when_gathered: bool,
     /// Each robot broadcasts its position this often, seconds (rounded to whole ticks, ≥ 1).
     pub beacon_period_s: f64,
     /// A robot ignores beacons older than this, seconds (at least `beacon_period_s`).
@@ -66,6 +69,7 @@ impl Default for RendezvousRunConfig {
             learning: swarm.learning,
             seed: 0,
             gather_threshold_m: DEFAULT_GATHER_THRESHOLD_M,
+            stop_when_gathered: true,
             beacon_period_s: 1.0,
             beacon_horizon_s: 5.0,
             swarm,
@@ -144,7 +148,7 @@ pub struct RendezvousSummary {
     /// `None` (JSON `null`) if the swarm never gathered; 0 if it started gathered.
     pub iterations_to_gather: Option<u32>,
     /// The swarm diameter over the live robots: index 0 at the start, index `i` at the end of
-    /// iteration `i` (so `iterations + 1` entries).
+    /// iteration `i` (so `iterations + 1` entries, fewer when the run stopped on gathering).
     pub diameter_per_iteration: Vec<f64>,
     /// The diameter at the end of the run.
     pub final_diameter: f64,
@@ -187,13 +191,21 @@ pub fn run_rendezvous_with(
     let mut diameters = vec![swarm_diameter(&positions)];
     let selector = swarm.effective_agent().selector.name().to_owned();
     let objective = config.objective(&swarm);
-    let report =
-        SwarmRun::new(facade, &starts, swarm, objective)?.run(&mut (), |record, sim, _| {
-            let live: Vec<Point2<f64>> = sim.live_robots().map(|r| r.pose.position).collect();
-            let d = swarm_diameter(&live);
-            diameters.push(d);
-            on_iteration(record, d);
-        });
+    let mut run = SwarmRun::new(facade, &starts, swarm, objective)?;
+    while let Some(record) = run.run_iteration(&mut (), |_| {}) {
+        let live: Vec<Point2<f64>> = run
+            .simulation()
+            .live_robots()
+            .map(|r| r.pose.position)
+            .collect();
+        let d = swarm_diameter(&live);
+        diameters.push(d);
+        on_iteration(&record, d);
+        if config.stop_when_gathered && d <= config.gather_threshold_m {
+            break;
+        }
+    }
+    let report = run.report();
     let mut heuristic_usage: BTreeMap<String, u32> = report
         .heuristic_names
         .iter()

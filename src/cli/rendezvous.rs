@@ -43,6 +43,10 @@ pub struct RendezvousArgs {
     /// The swarm has gathered when its diameter is at or below this, metres.
     #[arg(long, value_name = "M", default_value_t = domain_rendezvous::DEFAULT_GATHER_THRESHOLD_M)]
     gather_threshold: f64,
+    /// Keep running after the swarm has gathered (by default a run stops then: the task is
+    /// accomplished, Fig. 1's termination).
+    #[arg(long)]
+    run_all: bool,
     /// Run a batch of this many seeds per layout, with and without learning, and write REPORT.md
     /// and rendezvous.json (resumable: run again on the same folder).
     #[arg(long, value_name = "N")]
@@ -65,6 +69,7 @@ impl RendezvousArgs {
             learning: !self.no_learning,
             seed: self.seed,
             gather_threshold_m: self.gather_threshold,
+            stop_when_gathered: !self.run_all,
             ..RendezvousRunConfig::default()
         }
     }
