@@ -1,6 +1,6 @@
 //! The protocol of Sect. 5 at a tiny size: the report, and resuming a stopped batch.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use domain_cleaning::protocol::{ProtocolConfig, reproduce};
 use hh_swarm::facade::Layout;
@@ -21,7 +21,7 @@ fn tiny(name: &str, jobs: usize) -> ProtocolConfig {
     }
 }
 
-fn run_files(dir: &PathBuf) -> Vec<PathBuf> {
+fn run_files(dir: &Path) -> Vec<PathBuf> {
     let mut files = Vec::new();
     for layout in std::fs::read_dir(dir.join("runs")).unwrap() {
         for arm in std::fs::read_dir(layout.unwrap().path()).unwrap() {

@@ -96,7 +96,7 @@ mod tests {
             arm: Arm::Random,
             index: 0,
         }
-        .scenario(1, 10, 50);
+        .scenario(&ProtocolConfig::default());
         assert!(!s.swarm.learning);
         assert_eq!(s.swarm.effective_agent().selector, AnySelector::Random);
     }
