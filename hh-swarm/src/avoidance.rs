@@ -41,12 +41,17 @@
 //! - beyond `R_avoid` nothing is changed, so `v_multi` jumps from 1 − e^{−K_rise} (0.63 with
 //!   Table 1) to 1 there: the law as written has no smooth hand-over;
 //! - rays that hit the robot's own docked partners, or a neighbour it is deliberately docking
-//!   with, are not obstacles (see [`Exemptions`]).
+//!   with, are not obstacles (see [`Exemptions`]);
+//! - other robots in contact (within 5 cm) are also read from the range-and-bearing sensor
+//!   (edge-to-edge distance, bearing of the centre): the 8-ray ring alone reads a robot touching
+//!   this one between two rays several centimetres away, and the law would let this robot keep
+//!   pushing it, over an edge if it stands on one.
 //!
 //! **Gaps** — "If a gap is detected, the robot will rotate in a random direction until it orients
 //! away from the gap, and continue to move" ([`GapEscape`]): detected by the cliff probes ahead,
 //! and by the suction cups (support falling below full) for an edge the body drifts over
-//! sideways. A robot inside a bridge does not avoid gaps: the behaviour says so through
+//! sideways; a robot still hanging over the edge once it has turned away drives straight off it.
+//! A robot inside a bridge does not avoid gaps: the behaviour says so through
 //! [`Exemptions::ignore_gaps`].
 //!
 //! [`Avoidance::steer`] is the one call a behaviour or a wander controller makes each tick.
@@ -208,6 +213,10 @@ pub struct Exemptions {
     pub docking_target: Option<RobotId>,
     /// The robot is part of a bridge: gap readings are expected and must not turn it.
     pub ignore_gaps: bool,
+    /// The robot is taking a slot in a structure, among its members and the robots queueing
+    /// for it: robots in contact are read by the IR ring alone (as further out), not by the
+    /// range-and-bearing sensor, whose exact contact would stall it beside them.
+    pub joining: bool,
 }
 
 /// The nearest IR reading in the front half (|θ_obs| < π/2) that does not come from an exempt
@@ -218,16 +227,30 @@ pub struct Exemptions {
 /// Readings within [`TIE_M`] of the nearest are one obstacle, at the mean of their bearings: the
 /// ring is coarse (8 rays), and an obstacle between the rays at 0 and +π/4 taken as dead ahead
 /// would make the law turn into it.
+///
+/// With `robot_contacts`, robots in contact are also read from the range-and-bearing sensor
+/// (see [`robot_readings`]).
 pub fn nearest_obstacle_ahead(
     sensors: &Sensors,
     body_radius_m: f64,
     docking_target: Option<RobotId>,
+    robot_contacts: bool,
 ) -> Option<ObstacleReading> {
+    let exempt = move |n: &Neighbour| n.docked || Some(n.id) == docking_target;
+    let contact_range_m = if robot_contacts {
+        ROBOT_READING_RANGE_M
+    } else {
+        -1.0
+    };
     let ahead = || {
-        obstacle_readings(sensors, body_radius_m, move |n| {
-            n.docked || Some(n.id) == docking_target
-        })
-        .filter(|o| o.bearing.abs() < FRAC_PI_2)
+        obstacle_readings(sensors, body_radius_m, exempt)
+            .chain(robot_readings(
+                sensors,
+                body_radius_m,
+                contact_range_m,
+                exempt,
+            ))
+            .filter(|o| o.bearing.abs() < FRAC_PI_2)
     };
     let distance_m = ahead().map(|o| o.distance_m).min_by(f64::total_cmp)?;
     let (sum, count) = ahead()
@@ -238,6 +261,32 @@ pub fn nearest_obstacle_ahead(
         bearing: sum / count,
     })
 }
+
+/// Other robots as the range-and-bearing sensor places them, as readings like the IR ring's
+/// (edge-to-edge distance, bearing of the centre), for those in contact or nearly. The
+/// ring alone is coarse: a robot touching this one between two rays reads several centimetres
+/// away, and the law would let this robot go on pushing it at a tenth of a metre per second —
+/// over an edge, if it stands on one.
+/// Only robots within `range_m` of this one's edge are read.
+fn robot_readings<'a>(
+    sensors: &'a Sensors,
+    body_radius_m: f64,
+    range_m: f64,
+    exempt: impl Fn(&Neighbour) -> bool + 'a,
+) -> impl Iterator<Item = ObstacleReading> + 'a {
+    sensors.neighbours.iter().filter_map(move |n| {
+        let distance_m = (n.distance_m - 2.0 * body_radius_m).max(0.0);
+        (!exempt(n) && distance_m <= range_m).then_some(ObstacleReading {
+            distance_m,
+            bearing: n.bearing,
+        })
+    })
+}
+
+/// Edge-to-edge distance within which another robot's position counts as an obstacle reading,
+/// metres: contact, or nearly (further out the ring's reading is good enough, and the law as
+/// tuned acts on it).
+const ROBOT_READING_RANGE_M: f64 = 0.05;
 
 /// Half-width of "dead ahead", radians (π/8: half the spacing of an 8-ray ring).
 pub const DEAD_AHEAD_RAD: f64 = std::f64::consts::FRAC_PI_8;
@@ -282,6 +331,12 @@ pub fn obstacle_readings<'a>(
 ///   in a random direction until its probes find the gap (they reach past the body, so a full
 ///   turn always finds an edge the body hangs over), then escapes as above. A scan that finds
 ///   nothing in a full turn gives up.
+/// - **Driving off**: a robot that has turned away but still hangs over the edge (support below
+///   full) drives straight on, away from it, until its support is full again — without the
+///   obstacle law, which would stall it against a robot pressing on it from the surface side
+///   (robots turning on the spot in contact at an edge otherwise rub each other over it). If its
+///   overhang grows meanwhile it turns on, the same way; it gives up after
+///   [`DRIVE_OFF_LIMIT_S`] (a static obstacle in the way).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GapEscape {
     state: Option<Escape>,
@@ -293,6 +348,9 @@ pub struct GapEscape {
 struct Escape {
     /// +1 turns left, −1 right.
     direction: f64,
+    /// Turned away but still hanging over the edge: driving straight off it since this time,
+    /// seconds (see [`GapEscape`]).
+    driving_off_since_s: Option<f64>,
     /// Whether the probes have seen the gap in this escape.
     seen: bool,
     /// Heading when the probes cleared, radians; `None` while they still see the gap.
@@ -304,6 +362,10 @@ struct Escape {
 
 /// Support at or above this is full: the whole footprint is over a surface.
 pub const FULL_SUPPORT: f64 = 1.0 - 1e-9;
+
+/// Longest drive off an edge, seconds (at half the cruising speed, 0.75 m: far more than the
+/// body's radius).
+pub const DRIVE_OFF_LIMIT_S: f64 = 3.0;
 
 impl GapEscape {
     /// Whether an escape is under way.
@@ -339,6 +401,7 @@ impl GapEscape {
             let turned_rad = self.state.map_or(0.0, |e| e.turned_rad);
             self.state = Some(Escape {
                 direction,
+                driving_off_since_s: None,
                 seen,
                 cleared_at_heading: None,
                 turned_rad,
@@ -347,6 +410,20 @@ impl GapEscape {
             return Some(Twist::new(0.0, direction * params.gap_turn_radps));
         }
         let escape = self.state.as_mut()?;
+        if let Some(since_s) = escape.driving_off_since_s {
+            if sensors.support >= FULL_SUPPORT || sensors.time_s - since_s >= DRIVE_OFF_LIMIT_S {
+                self.state = None;
+                return None;
+            }
+            if overhang_grows {
+                // Not away enough: turn on, as far again as after the probes cleared.
+                escape.driving_off_since_s = None;
+                escape.cleared_at_heading = Some(heading);
+                escape.last_heading = heading;
+                return Some(Twist::new(0.0, escape.direction * params.gap_turn_radps));
+            }
+            return Some(Twist::new(0.5 * params.cruise_speed_mps, 0.0));
+        }
         escape.turned_rad += wrap_angle(heading - escape.last_heading).abs();
         escape.last_heading = heading;
         let done = if escape.seen {
@@ -356,6 +433,10 @@ impl GapEscape {
             escape.turned_rad >= 2.0 * PI
         };
         if done {
+            if escape.seen && sensors.support < FULL_SUPPORT {
+                escape.driving_off_since_s = Some(sensors.time_s);
+                return Some(Twist::new(0.5 * params.cruise_speed_mps, 0.0));
+            }
             self.state = None;
             return None;
         }
@@ -412,6 +493,7 @@ impl Avoidance {
             sensors,
             self.params.body_radius_m,
             exemptions.docking_target,
+            !exemptions.joining,
         ) {
             Some(o) if self.params.acts_on(o, desired) => {
                 (self.params.avoid(Some(o), desired), Reaction::Obstacle(o))
@@ -487,7 +569,7 @@ mod tests {
             ir: vec![ray(0.0, 0.164), ray(FRAC_PI_4, 0.165), ray(-FRAC_PI_4, 0.3)],
             ..Sensors::default()
         };
-        let o = nearest_obstacle_ahead(&sensors, 0.3, None).unwrap();
+        let o = nearest_obstacle_ahead(&sensors, 0.3, None, true).unwrap();
         assert_eq!(o.distance_m, 0.164);
         assert!((o.bearing - FRAC_PI_4 / 2.0).abs() < 1e-12);
         assert!(
@@ -557,11 +639,11 @@ mod tests {
             ..Sensors::default()
         };
         assert_eq!(
-            nearest_obstacle_ahead(&sensors, 0.3, None),
+            nearest_obstacle_ahead(&sensors, 0.3, None, false),
             Some(reading(0.05, 0.0))
         );
         assert_eq!(
-            nearest_obstacle_ahead(&sensors, 0.3, Some(RobotId(2))),
+            nearest_obstacle_ahead(&sensors, 0.3, Some(RobotId(2)), false),
             Some(reading(0.4, -FRAC_PI_4))
         );
     }
@@ -577,6 +659,7 @@ mod tests {
                 centre: true,
                 right: false,
             },
+            support: 1.0,
             ..Sensors::default()
         };
         let first = escape
@@ -624,8 +707,66 @@ mod tests {
         sensors.cliff.centre = false;
         sensors.pose.heading = 2.0;
         assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        // Turned away, but still hanging over the edge: it drives straight off it, until its
+        // support is full again.
         sensors.pose.heading = 2.6;
+        let off = escape
+            .update(&params, &sensors, &mut rng)
+            .expect("drives off");
+        assert!(off.linear_mps > 0.0 && off.angular_radps == 0.0, "{off:?}");
+        sensors.support = 1.0;
         assert_eq!(escape.update(&params, &sensors, &mut rng), None);
+    }
+
+    #[test]
+    fn a_robot_driving_off_an_edge_turns_on_if_its_overhang_grows() {
+        let params = AvoidanceParams::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let mut escape = GapEscape::default();
+        let mut sensors = Sensors {
+            cliff: CliffReading {
+                left: true,
+                centre: false,
+                right: false,
+            },
+            support: 0.8,
+            ..Sensors::default()
+        };
+        let turn = escape.update(&params, &sensors, &mut rng).unwrap();
+        assert!(turn.angular_radps < 0.0, "away from the left");
+        sensors.cliff = CliffReading::default();
+        sensors.pose.heading = -1.0;
+        assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        sensors.pose.heading = -1.6;
+        let off = escape.update(&params, &sensors, &mut rng).unwrap();
+        assert!(off.linear_mps > 0.0, "{off:?}");
+        sensors.support = 0.7;
+        let again = escape.update(&params, &sensors, &mut rng).unwrap();
+        assert_eq!(again.linear_mps, 0.0);
+        assert!(again.angular_radps < 0.0, "turns on the same way");
+    }
+
+    #[test]
+    fn a_robot_touching_this_one_between_two_rays_is_in_contact() {
+        // A robot at bearing 22.5° (between the rays at 0 and 45°), touching: the rays read it
+        // a few centimetres off, the range-and-bearing sensor in contact.
+        let bearing = std::f64::consts::FRAC_PI_8;
+        let offset = Vector2::new(bearing.cos(), bearing.sin()) * 0.6;
+        let ray = |bearing: f64, d: f64| IrRay {
+            bearing,
+            distance_m: Some(d),
+        };
+        let sensors = Sensors {
+            ir: vec![ray(0.0, 0.062), ray(FRAC_PI_4, 0.062)],
+            neighbours: vec![neighbour(1, offset, false)],
+            ..Sensors::default()
+        };
+        let o = nearest_obstacle_ahead(&sensors, 0.3, None, true).unwrap();
+        assert!(o.distance_m < 1e-9, "{o:?}");
+        let joining = nearest_obstacle_ahead(&sensors, 0.3, None, false).unwrap();
+        assert_eq!(joining.distance_m, 0.062, "a joiner reads the ring alone");
+        let out = AvoidanceParams::default().avoid(Some(o), Twist::new(0.5, 0.0));
+        assert!(out.linear_mps.abs() < 1e-9, "does not push it: {out:?}");
     }
 
     #[test]

@@ -7,19 +7,26 @@
 //!   stripes along x or z — head on, where it spends least time over them, and away from the
 //!   robots it sees, so that the chain grows back over their surface. The others dock in single
 //!   file behind it, each facing the leader's heading.
-//! - **Crossing**: once every robot in sight is in the chain (or `assembly_timeout_s` after
-//!   `begin`, or as soon as a member feels the chain moving) the chain drives straight ahead. Its
+//! - **Crossing**: once the chain holds at least `min_chain_length` robots that grip — robots
+//!   merely parked near a slot do not count — and every robot in sight is in it (or
+//!   `assembly_timeout_s` after `begin`, or as soon as a member feels the chain moving, which in
+//!   the first [`INHERITED_MOTION_S`] after `begin` is only the previous behaviour's motion: a
+//!   sweeping line switched to bridging is no chain) the chain drives straight ahead. Its
 //!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
 //!   barriers, obstacles and other robots ([`super::shuttle`]), except a partner released in the
 //!   last few seconds, which drives off just ahead.
 //! - **Undocking on the far surface**: a member notes where it regained full support after losing
-//!   some (it has crossed a gap, and the far edge is behind it). It releases a partner once that
+//!   some, travelling the way it entered the gap (it has crossed, and the far edge is behind it;
+//!   regained after the chain reversed, it has only backed off). It releases a partner once that
 //!   partner's centre has passed the same line, so the chain peels off from the front, link by
-//!   link, and never lets go of a robot still over the gap. A member with no links left after
-//!   crossing is free: it drives on, with the full avoidance, for the rest of the interval.
+//!   link, and never lets go of a robot still over the gap. A member with no links left (after
+//!   crossing, or because its chain broke up) is free: it drives on, with the full avoidance,
+//!   for the rest of the interval — a lone robot cannot bridge, and one left in the `Moving`
+//!   phase would set off again with whoever docked to it next.
 //!
-//! A gap is a cliff reading with no IR obstacle ahead, a barrier an IR obstacle. A leader nobody
-//! joins by the time-out drives on alone as a free robot (a lone robot cannot bridge).
+//! A gap is a cliff reading with no IR obstacle ahead, a barrier an IR obstacle. A chain too short
+//! by the time-out disbands: every robot not in a moving chain, joiners and waiters too, drives
+//! on alone as a free robot (a joiner that docked to a member letting go would be dragged along).
 
 use nalgebra::{Point2, Vector2};
 use rand::Rng;
@@ -66,8 +73,9 @@ impl Default for BridgingParams {
 enum Crossing {
     /// Full support since the chain set off.
     Before,
-    /// Part of the footprint has been over a gap.
-    OverGap,
+    /// Part of the footprint has been over a gap since support was lost while travelling
+    /// `entering` (unit, facade frame).
+    OverGap { entering: Vector2<f64> },
     /// Full support regained at `line` while travelling `direction` (unit, facade frame): a
     /// robot whose centre is past that line along `direction` is across.
     Across {
@@ -79,15 +87,16 @@ enum Crossing {
 impl Crossing {
     fn update(&mut self, sensors: &Sensors) {
         let full = sensors.support >= FULL_SUPPORT;
+        let travel = sensors.pose.forward() * sensors.speed_mps.signum();
         *self = match *self {
-            Self::Before | Self::Across { .. } if !full => Self::OverGap,
-            Self::OverGap if full => {
-                let direction = sensors.pose.forward() * sensors.speed_mps.signum();
-                Self::Across {
-                    line: sensors.pose.position,
-                    direction,
-                }
-            }
+            Self::Before | Self::Across { .. } if !full => Self::OverGap { entering: travel },
+            // Full support regained the way the member entered: it is across. Regained after
+            // the chain reversed, it has only backed off onto the surface it came from.
+            Self::OverGap { entering } if full && travel.dot(&entering) > 0.0 => Self::Across {
+                line: sensors.pose.position,
+                direction: travel,
+            },
+            Self::OverGap { .. } if full => Self::Before,
             unchanged => unchanged,
         };
     }
@@ -151,6 +160,11 @@ fn lead_heading(sensors: &Sensors) -> f64 {
     };
     (heading / FRAC_PI_2).round() * FRAC_PI_2
 }
+
+/// For this long after `begin`, seconds, motion of the structure is not taken as a sign that
+/// the chain has set off: it is what the previous behaviour left (a tick or two at most, since
+/// forming members hold still).
+const INHERITED_MOTION_S: f64 = 0.5;
 
 /// How long a released partner is let drive off just ahead of the chain, seconds.
 const RELEASE_GRACE_S: f64 = 3.0;
@@ -257,8 +271,10 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
         let sensors = io.sensors;
         let docked = !sensors.docked_to.is_empty();
-        let across = matches!(self.crossing, Crossing::Across { .. });
-        if matches!(self.phase, Phase::Moving { .. }) && !docked && across {
+        // A member left without links (across and let go, or its chain broke up) is on its own:
+        // a lone robot cannot bridge, and must not be picked up again as the end of a new chain
+        // that would set off at once.
+        if matches!(self.phase, Phase::Moving { .. }) && !docked {
             self.set_free(sensors, rng);
         }
         if self.phase == Phase::Free {
@@ -284,12 +300,16 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         let survey = self
             .formation
             .survey(io.id, sensors, &self.docking, r, behind_anchor);
-        let timed_out = sensors.time_s - self.begun_s >= self.docking.assembly_timeout_s;
-        let long_enough = survey.size >= self.params.min_chain_length;
-        let chain_moves = sensors.speed_mps.abs() > 0.05;
+        let since_begin_s = sensors.time_s - self.begun_s;
+        let timed_out = since_begin_s >= self.docking.assembly_timeout_s;
+        let long_enough = survey.gripped >= self.params.min_chain_length;
+        // Motion felt in the first moments is the previous behaviour's (a sweeping line switched
+        // to bridging is still moving): only later does it mean another member has set off.
+        let chain_moves = since_begin_s >= INHERITED_MOTION_S && sensors.speed_mps.abs() > 0.05;
         if docked
             && self.phase == Phase::Forming
-            && (long_enough && (survey.complete || timed_out) || chain_moves)
+            && long_enough
+            && (survey.complete || timed_out || chain_moves)
         {
             self.phase = Phase::Moving {
                 axis_heading: survey.shape.heading,
@@ -311,6 +331,12 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                 self.drive_on(io, rng);
             }
             (_, Role::Anchor) => hold_while_forming(&self.driver, io, &self.formation, &survey),
+            // Nobody joins a chain that has not formed by the time-out: its members are letting
+            // go, and one that docked again would be dragged along by a free robot.
+            (_, _) if timed_out => {
+                self.set_free(sensors, rng);
+                self.drive_on(io, rng);
+            }
             (_, role) => drive_to_slot(&mut self.driver, io, &self.docking, r, &role, rng),
         }
     }
@@ -337,13 +363,43 @@ mod tests {
         crossing.update(&at(3.3, 1.0, 0.3));
         assert_eq!(crossing, Crossing::Before);
         crossing.update(&at(3.5, 0.6, 0.3));
-        assert_eq!(crossing, Crossing::OverGap);
+        assert!(matches!(crossing, Crossing::OverGap { .. }));
         crossing.update(&at(4.4, 1.0, 0.3));
         assert!(matches!(crossing, Crossing::Across { .. }));
         // A partner 0.61 m behind is still over the gap; once it has moved up it is across.
         let sensors = at(4.5, 1.0, 0.3);
         assert!(!crossing.is_across(&sensors, Vector2::new(-0.61, 0.0)));
         assert!(crossing.is_across(&at(5.1, 1.0, 0.3), Vector2::new(-0.61, 0.0)));
+    }
+
+    #[test]
+    fn a_member_that_backs_off_a_gap_has_not_crossed_it() {
+        let mut crossing = Crossing::Before;
+        crossing.update(&at(3.5, 0.6, 0.3));
+        // The chain reverses: full support again on the side it came from.
+        crossing.update(&at(3.2, 1.0, -0.3));
+        assert_eq!(crossing, Crossing::Before);
+        assert!(!crossing.is_across(&at(3.2, 1.0, -0.3), Vector2::new(-0.61, 0.0)));
+    }
+
+    #[test]
+    fn a_structure_still_moving_from_the_last_behaviour_is_not_a_chain_setting_off() {
+        // Robot 1 docked behind robot 0, the pair still moving at 0.3 m/s as a sweeping line
+        // when bridging begins: two robots are no chain, and the motion is not a set-off.
+        let mut anchor = neighbour(0, Vector2::new(0.61, 0.0), 0.0);
+        anchor.docked = true;
+        let sensors = Sensors {
+            pose: Pose::new(2.0, 1.0, 0.0),
+            neighbours: vec![anchor],
+            docked_to: vec![RobotId(0)],
+            support: 1.0,
+            speed_mps: 0.3,
+            ..Sensors::default()
+        };
+        let mut bridging = Bridging::new(&BehaviourParams::default());
+        let motion = run_once_as(&mut bridging, &sensors, RobotId(1), 0);
+        assert_eq!(motion.linear_mps, 0.0, "{motion:?}");
+        assert_eq!(motion.gripper, GripperCommand::Hold);
     }
 
     #[test]

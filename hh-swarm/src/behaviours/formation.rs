@@ -126,6 +126,10 @@ pub struct Survey {
     pub complete: bool,
     /// Robots in the structure's slots, the anchor included.
     pub size: usize,
+    /// Of those, the robots joined up: the anchor and the unbroken run of occupants out from it
+    /// that grip (this robot counts when docked). A robot merely parked near a slot is in
+    /// `size` but not here, and a structure sets off with these alone.
+    pub gripped: usize,
 }
 
 /// A robot as the survey sees it: its id and its offset from the surveying robot.
@@ -207,6 +211,7 @@ impl Formation {
             wrap_angle(heading - shape.slot_heading(slot)).abs() <= params.grip_heading_rad
         };
         let mut settled = anchor.id == id || facing(anchor_heading, 0);
+        let mut gripped = 1;
         let mut ends: [Option<End>; 2] = [None, None];
         // Set when this robot sits in a slot without having gripped the member before it yet.
         let mut arrived = None;
@@ -214,6 +219,7 @@ impl Formation {
         for (end, &side) in ends.iter_mut().zip(sides) {
             let outward = shape.axis * f64::from(side);
             let (mut slot, mut last) = (0, anchor);
+            let mut unbroken = true;
             loop {
                 let centre = last.offset + outward * spacing_m;
                 let free = End {
@@ -233,14 +239,22 @@ impl Formation {
                 if occupant.id == id && !docked {
                     arrived = Some(free);
                 }
-                if let Some(n) = sensors.neighbours.iter().find(|n| n.id == occupant.id) {
-                    let slot_spot = Spot {
-                        centre,
-                        outward,
-                        member: last.offset,
-                    };
-                    settled &= params.in_grip(&slot_spot, n.offset, body_radius_m)
-                        && facing(n.heading, slot + side);
+                let grips = match sensors.neighbours.iter().find(|n| n.id == occupant.id) {
+                    Some(n) => {
+                        let slot_spot = Spot {
+                            centre,
+                            outward,
+                            member: last.offset,
+                        };
+                        params.in_grip(&slot_spot, n.offset, body_radius_m)
+                            && facing(n.heading, slot + side)
+                    }
+                    None => docked,
+                };
+                settled &= grips || occupant.id == id;
+                unbroken &= grips;
+                if unbroken {
+                    gripped += 1;
                 }
                 self.occupants.push(occupant.id);
                 (slot, last) = (slot + side, occupant);
@@ -264,6 +278,7 @@ impl Formation {
             shape,
             complete,
             size: self.occupants.len(),
+            gripped,
         }
     }
 }
@@ -431,6 +446,7 @@ pub fn drive_to_slot(
     let exemptions = Exemptions {
         docking_target,
         ignore_gaps: false,
+        joining: true,
     };
     driver.drive(io, twist, gripper, exemptions, rng);
 }

@@ -7,9 +7,11 @@
 //! the structure. Each member therefore reverses
 //! 1. at once whenever its own sensors see the way blocked: a barrier within
 //!    `reverse_distance_m`, or a gap, ahead in its direction of travel — seen by the cliff
-//!    probes when it drives forwards, felt as support below full when it backs (after reversing, the
-//!    reading is behind it; if both ways are blocked it keeps reversing, and the structure
-//!    stands); or
+//!    probes when it drives forwards, felt by the suction cups when it backs: support below full
+//!    that the probes do not explain (they see no gap ahead), or that grows as it backs. After
+//!    reversing, the reading is behind it; if both ways are blocked the member stands (wheels
+//!    stopped) rather than reverse every tick, which would shake the structure while the other
+//!    members' commands drag it on, over the edge; or
 //! 2. when the structure has moved slower than `follow_fraction` of the commanded speed in the
 //!    commanded direction for `follow_after_s` (some members have reversed, or the structure is
 //!    stuck) — but not within `refractory_s` of its last reversal or of setting off, the time
@@ -57,6 +59,8 @@ pub struct Shuttle {
     pub direction: f64,
     last_reversal_s: f64,
     slow_since_s: Option<f64>,
+    /// Support at the last tick, to tell a growing overhang.
+    last_support: f64,
 }
 
 impl Default for Shuttle {
@@ -65,6 +69,7 @@ impl Default for Shuttle {
             direction: 1.0,
             last_reversal_s: f64::NEG_INFINITY,
             slow_since_s: None,
+            last_support: 1.0,
         }
     }
 }
@@ -146,32 +151,56 @@ impl Shuttle {
         } else {
             -1.0
         };
-        let forwards = self.direction * facing > 0.0;
-        let travel_bearing = if forwards { 0.0 } else { PI };
-        // Probes look ahead only; a member backing over an edge feels it by its suction cups.
-        let gap_ahead = leg.gaps_block
-            && if forwards {
-                sensors.cliff.any()
-            } else {
-                sensors.support < FULL_SUPPORT
-            };
+        let overhang_grows = sensors.support < self.last_support - 1e-6;
+        self.last_support = sensors.support;
+        // Which ways are blocked, as the member's body faces: probes look ahead only; behind, a
+        // member feels an edge by its suction cups — support below full that the probes do not
+        // explain (they see no gap ahead), or that grows while it backs.
+        let (gap_front, gap_back) = if leg.gaps_block {
+            let hanging = sensors.support < FULL_SUPPORT;
+            let backing = self.direction * facing < 0.0;
+            (
+                sensors.cliff.any(),
+                hanging && (!sensors.cliff.any() || (backing && overhang_grows)),
+            )
+        } else {
+            (false, false)
+        };
         let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing;
-        let barrier_ahead = obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
-            o.distance_m <= params.reverse_distance_m
-                && wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
-        });
+        let barrier_at = |travel_bearing: f64| {
+            obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
+                o.distance_m <= params.reverse_distance_m
+                    && wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
+            })
+        };
+        let front_blocked = gap_front || barrier_at(0.0);
+        let back_blocked = gap_back || barrier_at(PI);
+        let blocked = |direction: f64| {
+            if direction * facing > 0.0 {
+                front_blocked
+            } else {
+                back_blocked
+            }
+        };
         self.update(
             params,
             sensors.time_s,
-            gap_ahead || barrier_ahead,
+            blocked(self.direction),
             sensors.speed_mps * facing,
             leg.speed_mps,
         );
+        // Blocked both ways: stand (reversing every tick would shake the structure, and whatever
+        // the other members command then drags it on, over the edge).
+        let speed_mps = if blocked(self.direction) {
+            0.0
+        } else {
+            leg.speed_mps
+        };
         // Every member steers its own heading back to the axis: a structure turned askew while
         // its members disagreed (during a reversal) straightens out again.
         let facing_heading = leg.axis_heading + if facing > 0.0 { 0.0 } else { PI };
         let turn = leg.heading_gain_per_s * wrap_angle(facing_heading - sensors.pose.heading);
-        Twist::new(self.direction * facing * leg.speed_mps, turn)
+        Twist::new(self.direction * facing * speed_mps, turn)
     }
 }
 
@@ -208,6 +237,58 @@ mod tests {
         assert_eq!(s.direction, 1.0);
         s.update(&p, 0.12, false, 0.17, 0.5);
         assert_eq!(s.direction, -1.0);
+    }
+
+    fn leg() -> Leg {
+        Leg {
+            axis_heading: 0.0,
+            speed_mps: 0.5,
+            gaps_block: true,
+            passing: None,
+            heading_gain_per_s: 2.0,
+        }
+    }
+
+    #[test]
+    fn a_member_blocked_both_ways_stands() {
+        use crate::controller::{CliffReading, IrRay};
+        // A gap ahead, a barrier just behind.
+        let sensors = Sensors {
+            cliff: CliffReading {
+                left: false,
+                centre: true,
+                right: false,
+            },
+            ir: vec![IrRay {
+                bearing: PI,
+                distance_m: Some(0.1),
+            }],
+            support: 1.0,
+            ..Sensors::default()
+        };
+        let mut s = Shuttle::start(0.0);
+        let twist = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg());
+        assert_eq!(twist.linear_mps, 0.0, "{twist:?}");
+    }
+
+    #[test]
+    fn a_member_hanging_over_a_gap_it_sees_ahead_backs_off_it() {
+        use crate::controller::CliffReading;
+        let sensors = Sensors {
+            cliff: CliffReading {
+                left: true,
+                centre: true,
+                right: true,
+            },
+            support: 0.8,
+            ..Sensors::default()
+        };
+        let mut s = Shuttle::start(0.0);
+        let twist = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg());
+        assert_eq!(
+            twist.linear_mps, -0.5,
+            "the overhang is the gap ahead: {twist:?}"
+        );
     }
 
     #[test]
