@@ -14,7 +14,10 @@
 //!   sweeping line switched to bridging is no chain) the chain drives straight ahead. Its
 //!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
 //!   barriers, obstacles and other robots ([`super::shuttle`]), except a partner released in the
-//!   last few seconds, which drives off just ahead.
+//!   last few seconds, which drives off just ahead. A member also reverses when it hangs as far
+//!   into a gap as the chain can hold it (about two links' length, since the robots two links
+//!   behind it stand where it stood that far back): a gap too wide, met askew, or opening onto
+//!   another gap beyond, is not crossed.
 //! - **Undocking on the far surface**: a member notes where it regained full support after losing
 //!   some, travelling the way it entered the gap (it has crossed, and the far edge is behind it;
 //!   regained after the chain reversed, it has only backed off). It releases a partner once that
@@ -51,6 +54,8 @@ pub struct BridgingParams {
     /// gaps up to about 0.61 (n − 2) − 0.6 m + … : 3 robots manage 0.6 m, 4 the widest default
     /// gaps (0.9 m). A shorter chain disbands at the time-out rather than risk its members.
     pub min_chain_length: usize,
+    /// When members reverse (default: the shared defaults but `follow_fraction` 0.75 and
+    /// `refractory_s` 0.5, see `Default`).
     pub shuttle: ShuttleParams,
     /// Shortest and longest time a free robot holds a heading after crossing, seconds
     /// (default 5–15 s).
@@ -62,7 +67,15 @@ impl Default for BridgingParams {
         Self {
             speed_mps: 0.3,
             min_chain_length: 4,
-            shuttle: ShuttleParams::default(),
+            // A member that reverses alone (a barrier, a gap too wide) slows a chain of n to
+            // (n − 2)/n of its speed: at 0.75 the others follow it in chains of up to 7, and
+            // within half a second of their own last reversal (the chain creeps on meanwhile,
+            // less than the hold's margin).
+            shuttle: ShuttleParams {
+                follow_fraction: 0.75,
+                refractory_s: 0.5,
+                ..ShuttleParams::default()
+            },
             free_heading_interval_s: (5.0, 15.0),
         }
     }
@@ -75,7 +88,10 @@ enum Crossing {
     Before,
     /// Part of the footprint has been over a gap since support was lost while travelling
     /// `entering` (unit, facade frame).
-    OverGap { entering: Vector2<f64> },
+    OverGap {
+        entering: Vector2<f64>,
+        from: Point2<f64>,
+    },
     /// Full support regained at `line` while travelling `direction` (unit, facade frame): a
     /// robot whose centre is past that line along `direction` is across.
     Across {
@@ -89,16 +105,37 @@ impl Crossing {
         let full = sensors.support >= FULL_SUPPORT;
         let travel = sensors.pose.forward() * sensors.speed_mps.signum();
         *self = match *self {
-            Self::Before | Self::Across { .. } if !full => Self::OverGap { entering: travel },
+            Self::Before | Self::Across { .. } if !full => Self::OverGap {
+                entering: travel,
+                from: sensors.pose.position,
+            },
             // Full support regained the way the member entered: it is across. Regained after
             // the chain reversed, it has only backed off onto the surface it came from.
-            Self::OverGap { entering } if full && travel.dot(&entering) > 0.0 => Self::Across {
+            Self::OverGap { entering, .. } if full && travel.dot(&entering) > 0.0 => Self::Across {
                 line: sensors.pose.position,
                 direction: travel,
             },
             Self::OverGap { .. } if full => Self::Before,
             unchanged => unchanged,
         };
+    }
+
+    /// Whether driving on into the gap would leave this member hanging beyond the chain's hold:
+    /// it hangs (support below [`HANGING_SUPPORT`]) and has gone [`hold_reach_m`] into the gap
+    /// since it lost full support. The robots behind it are where it was (the chain is rigid and
+    /// straight), so the one `max_unsupported_links` (2) behind stands where it was that far
+    /// back: further on, no robot within two links of it would have full support but the ones
+    /// ahead, over whatever lies beyond, unseen. Returns the way not to go on.
+    fn beyond_hold(&self, sensors: &Sensors, hold_reach_m: f64) -> Option<Vector2<f64>> {
+        match *self {
+            Self::OverGap { entering, from }
+                if sensors.support < HANGING_SUPPORT
+                    && (sensors.pose.position - from).dot(&entering) >= hold_reach_m =>
+            {
+                Some(entering)
+            }
+            _ => None,
+        }
     }
 
     /// Whether a robot at `offset` from this one is across the gap this one crossed.
@@ -165,6 +202,18 @@ fn lead_heading(sensors: &Sensors) -> f64 {
 /// the chain has set off: it is what the previous behaviour left (a tick or two at most, since
 /// forming members hold still).
 const INHERITED_MOTION_S: f64 = 0.5;
+
+/// Below this support a member hangs by its links (Sect. 4: a robot with less than one half
+/// falls unless held), with a margin.
+const HANGING_SUPPORT: f64 = 0.6;
+
+/// The simulation's default hold: a robot hangs safely at most this many links from a robot
+/// with full support (`RobotParams::max_unsupported_links`).
+const HOLD_LINKS: f64 = 2.0;
+
+/// Margin on the hold's reach, metres: the chain moves on a few centimetres while the other
+/// members follow a reversal.
+const HOLD_MARGIN_M: f64 = 0.1;
 
 /// How long a released partner is let drive off just ahead of the chain, seconds.
 const RELEASE_GRACE_S: f64 = 3.0;
@@ -234,10 +283,13 @@ impl Bridging {
             .iter()
             .find(|n| n.docked && self.crossing.is_across(sensors, n.offset))
             .map(|n| n.id);
+        let spacing_m = 2.0 * self.body_radius_m + self.docking.slot_gap_m;
+        let hold_reach_m = HOLD_LINKS * spacing_m - HOLD_MARGIN_M;
         let leg = Leg {
             axis_heading,
             speed_mps: self.params.speed_mps,
             gaps_block: false,
+            unsafe_towards: self.crossing.beyond_hold(sensors, hold_reach_m),
             passing,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
         };
@@ -370,6 +422,24 @@ mod tests {
         let sensors = at(4.5, 1.0, 0.3);
         assert!(!crossing.is_across(&sensors, Vector2::new(-0.61, 0.0)));
         assert!(crossing.is_across(&at(5.1, 1.0, 0.3), Vector2::new(-0.61, 0.0)));
+    }
+
+    #[test]
+    fn a_member_hanging_two_links_into_a_gap_goes_no_further() {
+        let reach = 2.0 * 0.61 - 0.1;
+        let mut crossing = Crossing::Before;
+        crossing.update(&at(3.2, 0.99, 0.3));
+        crossing.update(&at(3.8, 0.0, 0.3));
+        assert_eq!(crossing.beyond_hold(&at(3.8, 0.0, 0.3), reach), None);
+        // 1.15 m in and still hanging: the robot two links behind is about to leave the surface.
+        let deep = at(4.35, 0.0, 0.3);
+        crossing.update(&deep);
+        assert_eq!(
+            crossing.beyond_hold(&deep, reach),
+            Some(Vector2::new(1.0, 0.0))
+        );
+        // As far in, but reaching the far side: held by the robots ahead soon enough.
+        assert_eq!(crossing.beyond_hold(&at(4.35, 0.7, 0.3), reach), None);
     }
 
     #[test]

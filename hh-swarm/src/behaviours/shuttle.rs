@@ -17,6 +17,7 @@
 //!    stuck) — but not within `refractory_s` of its last reversal or of setting off, the time
 //!    the others need to follow.
 
+use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -130,6 +131,9 @@ pub struct Leg {
     /// A robot that does not block the way: a partner just released, driving off just ahead of
     /// the chain. Every other robot does (a structure must not shove free robots into gaps).
     pub passing: Option<RobotId>,
+    /// A direction (facade frame) in which this member judges going on unsafe — a bridging
+    /// member hanging as far over a gap as its chain can hold it: it does not drive that way.
+    pub unsafe_towards: Option<Vector2<f64>>,
     /// Turn rate per radian a member is off the axis, 1/s.
     pub heading_gain_per_s: f64,
 }
@@ -175,12 +179,17 @@ impl Shuttle {
         };
         let front_blocked = gap_front || barrier_at(0.0);
         let back_blocked = gap_back || barrier_at(PI);
+        let forward = sensors.pose.forward();
         let blocked = |direction: f64| {
-            if direction * facing > 0.0 {
-                front_blocked
-            } else {
-                back_blocked
-            }
+            let unsafe_way = leg
+                .unsafe_towards
+                .is_some_and(|u| (forward * (direction * facing)).dot(&u) > 0.0);
+            unsafe_way
+                || if direction * facing > 0.0 {
+                    front_blocked
+                } else {
+                    back_blocked
+                }
         };
         self.update(
             params,
@@ -245,6 +254,7 @@ mod tests {
             speed_mps: 0.5,
             gaps_block: true,
             passing: None,
+            unsafe_towards: None,
             heading_gain_per_s: 2.0,
         }
     }

@@ -141,6 +141,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     speed_mps: self.params.speed_mps,
                     gaps_block: true,
                     passing: None,
+                    unsafe_towards: None,
                     heading_gain_per_s: self.driver.steering.heading_gain_per_s,
                 };
                 let twist = self
