@@ -5,6 +5,10 @@
 //! `t + latency_ticks` and read by the recipient's control step in the following tick. Losses
 //! are drawn per recipient from the radio's own seeded RNG, so runs are deterministic. A message
 //! whose recipient has fallen by delivery time is counted as undeliverable.
+//!
+//! With no latency (the default) each copy goes straight into its recipient's inbox for the next
+//! tick, in send order, so a broadcast costs one push per recipient and nothing else; with a
+//! latency, copies wait in a queue ordered by due tick.
 
 use std::collections::VecDeque;
 
@@ -87,7 +91,11 @@ struct Pending<M> {
 pub struct Radio<M> {
     config: RadioConfig,
     rng: ChaCha8Rng,
+    /// Copies due after a latency, in due-tick order (used when `latency_ticks > 0`).
     in_flight: VecDeque<Pending<M>>,
+    /// With no latency: each robot's copies for the next delivery, in send order. Swapped with
+    /// `inboxes` at delivery, so both keep their capacity from tick to tick.
+    next: Vec<Vec<Envelope<M>>>,
     inboxes: Vec<Vec<Envelope<M>>>,
     stats: RadioStats,
 }
@@ -100,6 +108,7 @@ impl<M: Clone> Radio<M> {
             config,
             rng: ChaCha8Rng::seed_from_u64(seed),
             in_flight: VecDeque::new(),
+            next: (0..robots).map(|_| Vec::new()).collect(),
             inboxes: (0..robots).map(|_| Vec::new()).collect(),
             stats: RadioStats::default(),
         })
@@ -150,6 +159,8 @@ impl<M: Clone> Radio<M> {
                 && radio.rng.random_bool(radio.config.loss_probability)
             {
                 radio.stats.lost += 1;
+            } else if radio.config.latency_ticks == 0 {
+                radio.next[recipient].push(envelope.clone());
             } else {
                 radio.in_flight.push_back(Pending {
                     due_tick,
@@ -170,10 +181,21 @@ impl<M: Clone> Radio<M> {
     }
 
     /// End of tick `tick`: empties every inbox, then moves the copies due by now into them
-    /// (dropping those whose recipient is gone, per `alive`).
+    /// (dropping those whose recipient is gone, per `alive`). Called once a tick, after that
+    /// tick's sends.
     pub fn deliver(&mut self, tick: u64, alive: impl Fn(usize) -> bool) {
-        for inbox in &mut self.inboxes {
+        for (r, (inbox, next)) in self.inboxes.iter_mut().zip(&mut self.next).enumerate() {
             inbox.clear();
+            if next.is_empty() {
+                continue;
+            }
+            if alive(r) {
+                self.stats.delivered += next.len() as u64;
+                std::mem::swap(inbox, next);
+            } else {
+                self.stats.undeliverable += next.len() as u64;
+                next.clear();
+            }
         }
         while self.in_flight.front().is_some_and(|p| p.due_tick <= tick) {
             let Some(p) = self.in_flight.pop_front() else {

@@ -79,15 +79,10 @@ impl RobotGrid {
         self.starts[cells] = count as u32;
     }
 
-    /// The robots in the grid in cell order (row by row): neighbours in space are close in
-    /// this order, so visiting robots in it keeps the queries' memory warm.
-    pub(crate) fn in_cell_order(&self) -> &[u32] {
-        &self.items
-    }
-
-    /// Calls `f(index)` for every robot in a cell within `radius_m` (metres) of `p` along each axis.
-    /// A superset of the robots within `radius_m`: the caller checks the distance.
-    pub(crate) fn for_each_near(&self, p: Point2<f64>, radius_m: f64, mut f: impl FnMut(usize)) {
+    /// Appends to `out` every robot in a cell within `radius_m` (metres) of `p` along each axis,
+    /// a row of cells at a time (each row's cells are contiguous). A superset of the robots
+    /// within `radius_m`: the caller checks the distance.
+    pub(crate) fn extend_near(&self, p: Point2<f64>, radius_m: f64, out: &mut Vec<u32>) {
         let (c0, r0) = self.cell(Point2::new(p.x - radius_m, p.y - radius_m));
         let (c1, r1) = self.cell(Point2::new(p.x + radius_m, p.y + radius_m));
         for row in r0..=r1 {
@@ -96,9 +91,7 @@ impl RobotGrid {
                 self.starts[base + c0] as usize,
                 self.starts[base + c1 + 1] as usize,
             );
-            for &i in &self.items[lo..hi] {
-                f(i as usize);
-            }
+            out.extend_from_slice(&self.items[lo..hi]);
         }
     }
 }
@@ -131,12 +124,13 @@ mod tests {
         grid.rebuild(points.iter().copied());
         for _ in 0..2 {
             for p in points.iter().flatten() {
-                let mut found = Vec::new();
-                grid.for_each_near(*p, 2.0, |i| {
-                    if (points[i].unwrap() - p).norm() <= 2.0 {
-                        found.push(i)
-                    }
-                });
+                let mut near = Vec::new();
+                grid.extend_near(*p, 2.0, &mut near);
+                let mut found: Vec<usize> = near
+                    .iter()
+                    .map(|&i| i as usize)
+                    .filter(|&i| (points[i].unwrap() - p).norm() <= 2.0)
+                    .collect();
                 found.sort();
                 let expected: Vec<usize> = (0..points.len())
                     .filter(|&i| points[i].is_some_and(|q| (q - p).norm() <= 2.0))

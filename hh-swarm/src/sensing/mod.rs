@@ -13,6 +13,7 @@
 //! Candidates come from uniform grids (robots: rebuilt each tick; obstacles and barriers: built
 //! once); ray casts against them are exact.
 
+mod bearing;
 mod cache;
 mod grid;
 mod ray;
@@ -42,6 +43,54 @@ pub(crate) fn wrap_angle(a: f64) -> f64 {
     a
 }
 
+/// Scratch of one robot's neighbour query (reused from robot to robot).
+#[derive(Default)]
+struct NeighbourQuery {
+    /// Robots in the grid cells near the robot, and their offsets and squared distances.
+    candidates: Vec<u32>,
+    offsets: Vec<(Vector2<f64>, f64)>,
+    /// Indices into `candidates` of those in neighbour range and of those the IR ring may see.
+    in_range: Vec<u32>,
+    in_ir: Vec<u32>,
+    /// The neighbours in candidate order, with their offsets in the robot's frame (left,
+    /// ahead) and their bearings.
+    found: Vec<Neighbour>,
+    lefts: Vec<f64>,
+    aheads: Vec<f64>,
+    bearings: Vec<f64>,
+    ranks: Vec<u32>,
+}
+
+/// Lists up to this long are sorted by rank (branch-free); longer ones by comparison sort.
+const RANK_SORT_MAX: usize = 24;
+
+impl NeighbourQuery {
+    /// Writes `found` into `out` nearest first, ties by id (distances are ≥ 0, so their bits
+    /// order as the numbers do, and ids are distinct: the order is total).
+    fn sort_into(&mut self, out: &mut Vec<Neighbour>) {
+        out.clear();
+        let n = self.found.len();
+        if n > RANK_SORT_MAX {
+            out.extend_from_slice(&self.found);
+            out.sort_unstable_by(|a, b| {
+                a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id))
+            });
+            return;
+        }
+        let key = |n: &Neighbour| (u128::from(n.distance_m.to_bits()) << 32) | u128::from(n.id.0);
+        self.ranks.clear();
+        for a in &self.found {
+            let ka = key(a);
+            let rank: u32 = self.found.iter().map(|b| u32::from(key(b) < ka)).sum();
+            self.ranks.push(rank);
+        }
+        out.extend_from_slice(&self.found);
+        for (a, &rank) in self.found.iter().zip(&self.ranks) {
+            out[rank as usize] = *a;
+        }
+    }
+}
+
 /// The sensing pipeline with its grids and scratch buffers (reused from tick to tick).
 pub(crate) struct Sensing {
     robots: RobotGrid,
@@ -55,6 +104,7 @@ pub(crate) struct Sensing {
     caches: StaticCaches,
     /// Compact copy of each robot's position and heading for the neighbour queries.
     bodies: Vec<[f64; 3]>,
+    query: NeighbourQuery,
     params: RobotParams,
 }
 
@@ -84,6 +134,7 @@ impl Sensing {
             ray_scratch: RayScratch::new(params.ir_ray_count),
             caches: StaticCaches::new(),
             bodies: Vec::new(),
+            query: NeighbourQuery::default(),
             params: params.clone(),
         }
     }
@@ -106,7 +157,6 @@ impl Sensing {
         let neighbour_range2 = params.neighbour_range_m * params.neighbour_range_m;
         let robot_ir_range2 = (ir_reach + r) * (ir_reach + r);
         let query_m = params.neighbour_range_m.max(ir_reach + r);
-        let query2 = query_m * query_m;
         self.bodies.clear();
         self.bodies.extend(
             robots
@@ -114,10 +164,13 @@ impl Sensing {
                 .map(|r| [r.pose.position.x, r.pose.position.y, r.pose.heading]),
         );
         let bodies = &self.bodies;
-        // Robots are visited in grid order (only live robots are in the grid).
-        for &i in self.robots.in_cell_order() {
-            let i = i as usize;
-            let (state, s) = (&robots[i], &mut sensors[i]);
+        // Robots are visited in index order, so each robot's own state, sensors and static
+        // list stream through memory; the neighbour queries read only the compact `bodies` and
+        // the grid, which stay in cache.
+        for (i, (state, s)) in robots.iter().zip(sensors.iter_mut()).enumerate() {
+            if !state.alive {
+                continue;
+            }
             let p = state.pose.position;
             let (cos_h, sin_h) = (state.forward.x, state.forward.y);
             s.tick = tick;
@@ -130,48 +183,66 @@ impl Sensing {
             s.docked_to.clear();
             s.docked_to.extend_from_slice(links.partners(i));
 
-            // Range and bearing, and the robots the IR ring may see.
-            s.neighbours.clear();
+            // Range and bearing, and the robots the IR ring may see: the candidates from the
+            // grid, then the ones in range picked without branching on the distances (which
+            // are as good as random), then the neighbours sorted nearest first.
             self.near.clear();
-            let near = &mut self.near;
-            self.robots.for_each_near(p, query_m, |j| {
-                if j == i {
-                    return;
-                }
-                let [x, y, heading] = bodies[j];
+            let q = &mut self.query;
+            q.candidates.clear();
+            self.robots.extend_near(p, query_m, &mut q.candidates);
+            let count = q.candidates.len();
+            q.offsets.clear();
+            q.in_range.resize(count, 0);
+            q.in_ir.resize(count, 0);
+            let partners = links.partners(i);
+            let (mut in_range, mut in_ir) = (0, 0);
+            for (k, &j) in q.candidates.iter().enumerate() {
+                let [x, y, _] = bodies[j as usize];
                 let offset = Vector2::new(x - p.x, y - p.y);
                 let d2 = offset.norm_squared();
-                if d2 > query2 {
-                    return;
-                }
-                let docked = links.linked(i, j);
-                if d2 <= robot_ir_range2 && !docked {
-                    near.disks.push([-offset.x, -offset.y, d2 - r * r]);
-                }
-                if d2 <= neighbour_range2 {
-                    // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
-                    let ahead = cos_h * offset.x + sin_h * offset.y;
-                    let left = cos_h * offset.y - sin_h * offset.x;
-                    let bearing = crate::angle::atan2(left, ahead);
-                    s.neighbours.push(Neighbour {
-                        id: RobotId(j as u32),
-                        offset,
-                        distance_m: d2.sqrt(),
-                        bearing,
-                        heading,
-                        docked,
-                    });
-                }
-            });
-            s.neighbours.sort_unstable_by(|a, b| {
-                a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id))
-            });
+                q.offsets.push((offset, d2));
+                let other = j as usize != i;
+                let docked = !partners.is_empty() && partners.contains(&RobotId(j));
+                q.in_range[in_range] = k as u32;
+                in_range += usize::from(other & (d2 <= neighbour_range2));
+                q.in_ir[in_ir] = k as u32;
+                in_ir += usize::from(other & (d2 <= robot_ir_range2) & !docked);
+            }
+            for &k in &q.in_ir[..in_ir] {
+                let (offset, d2) = q.offsets[k as usize];
+                self.near.disks.push([-offset.x, -offset.y, d2 - r * r]);
+            }
+            q.lefts.clear();
+            q.aheads.clear();
+            q.found.clear();
+            for &k in &q.in_range[..in_range] {
+                let (offset, d2) = q.offsets[k as usize];
+                let j = q.candidates[k as usize];
+                // The offset in the robot's frame; its bearing is filled in below.
+                q.aheads.push(cos_h * offset.x + sin_h * offset.y);
+                q.lefts.push(cos_h * offset.y - sin_h * offset.x);
+                q.found.push(Neighbour {
+                    id: RobotId(j),
+                    offset,
+                    distance_m: d2.sqrt(),
+                    bearing: 0.0,
+                    heading: bodies[j as usize][2],
+                    docked: !partners.is_empty() && partners.contains(&RobotId(j)),
+                });
+            }
+            // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
+            q.bearings.resize(in_range, 0.0);
+            bearing::atan2_batch(&q.lefts, &q.aheads, &mut q.bearings);
+            for (n, &b) in q.found.iter_mut().zip(&q.bearings) {
+                n.bearing = b;
+            }
+            q.sort_into(&mut s.neighbours);
 
             // IR ring.
             let shapes = self
                 .caches
                 .near(&mut self.statics, robots.len(), i, p, ir_reach);
-            self.near.add_statics(p, shapes);
+            self.near.add_statics(p, ir_reach, shapes);
             s.ir.resize(
                 self.rays.len(),
                 IrRay {
@@ -190,15 +261,11 @@ impl Sensing {
             for &mc in &self.near.disks {
                 rays.cast_disk(mc);
             }
+            if !self.near.boxes.is_empty() {
+                rays.invert();
+            }
             for (b, circle) in &self.near.boxes {
-                for k in 0..rays.t.len() {
-                    let dir = Vector2::new(rays.dx[k], rays.dy[k]);
-                    if ray::ray_disk_from(*circle, dir).is_some_and(|enter| enter < rays.t[k])
-                        && let Some(hit) = ray::ray_box(p, dir, b)
-                    {
-                        rays.t[k] = rays.t[k].min(hit);
-                    }
-                }
+                rays.cast_box(p, b, *circle);
             }
             let mut nearest: Option<ObstacleReading> = None;
             for ((ray, &(_, _, bearing)), &t) in s.ir.iter_mut().zip(&self.rays).zip(&rays.t) {

@@ -38,21 +38,30 @@ impl Candidates {
         self.boxes.clear();
     }
 
-    /// Adds each of `shapes` in the ray casts' forms. No distance filter: a ray cast only
-    /// keeps hits within the IR reach, so a shape a little beyond it changes nothing.
-    pub(crate) fn add_statics(&mut self, p: Point2<f64>, shapes: &[StaticShape]) {
+    /// Adds each of `shapes` in the ray casts' forms, leaving out those no ray from `p` can
+    /// meet within `reach_m`: a ray meets a shape no nearer than the shape's distance from `p`,
+    /// so a shape farther than the reach could only give hits the casts drop anyway (the margin
+    /// covers rounding).
+    pub(crate) fn add_statics(&mut self, p: Point2<f64>, reach_m: f64, shapes: &[StaticShape]) {
+        const MARGIN_M: f64 = 1e-6;
         for shape in shapes {
             match *shape {
                 StaticShape::Disk { centre, radius_m } => {
                     let m = p - centre;
-                    self.disks
-                        .push([m.x, m.y, m.norm_squared() - radius_m * radius_m]);
+                    let d2 = m.norm_squared();
+                    let out = reach_m + radius_m + MARGIN_M;
+                    if d2 <= out * out {
+                        self.disks.push([m.x, m.y, d2 - radius_m * radius_m]);
+                    }
                 }
                 StaticShape::Box(r) => {
-                    let m = p - r.centre();
-                    let half_diagonal2 = 0.25 * (r.width_m().powi(2) + r.height_m().powi(2));
-                    self.boxes
-                        .push((r, [m.x, m.y, m.norm_squared() - half_diagonal2]));
+                    let out = reach_m + MARGIN_M;
+                    if r.distance2_to(p) <= out * out {
+                        let m = p - r.centre();
+                        let half_diagonal2 = 0.25 * (r.width_m().powi(2) + r.height_m().powi(2));
+                        self.boxes
+                            .push((r, [m.x, m.y, m.norm_squared() - half_diagonal2]));
+                    }
                 }
             }
         }
