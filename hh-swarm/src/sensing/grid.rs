@@ -79,6 +79,23 @@ impl RobotGrid {
         self.starts[cells] = count as u32;
     }
 
+    /// Calls `f(index)` for every robot in a cell within `radius_m` (metres) of `p` along each
+    /// axis. A superset of the robots within `radius_m`: the caller checks the distance.
+    pub(crate) fn for_each_near(&self, p: Point2<f64>, radius_m: f64, mut f: impl FnMut(usize)) {
+        let (c0, r0) = self.cell(Point2::new(p.x - radius_m, p.y - radius_m));
+        let (c1, r1) = self.cell(Point2::new(p.x + radius_m, p.y + radius_m));
+        for row in r0..=r1 {
+            let base = row * self.columns;
+            let (lo, hi) = (
+                self.starts[base + c0] as usize,
+                self.starts[base + c1 + 1] as usize,
+            );
+            for &i in &self.items[lo..hi] {
+                f(i as usize);
+            }
+        }
+    }
+
     /// Appends to `out` every robot in a cell within `radius_m` (metres) of `p` along each axis,
     /// a row of cells at a time (each row's cells are contiguous). A superset of the robots
     /// within `radius_m`: the caller checks the distance.

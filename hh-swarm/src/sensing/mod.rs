@@ -61,6 +61,10 @@ struct NeighbourQuery {
     ranks: Vec<u32>,
 }
 
+/// Swarms up to this size take the branchy neighbour search (see `Sensing::sense`); larger
+/// ones the branch-free one. Both give the same lists, bit for bit.
+const BRANCHY_MAX_ROBOTS: usize = 200;
+
 /// Lists up to this long are sorted by rank (branch-free); longer ones by comparison sort.
 const RANK_SORT_MAX: usize = 24;
 
@@ -105,6 +109,8 @@ pub(crate) struct Sensing {
     /// Compact copy of each robot's position and heading for the neighbour queries.
     bodies: Vec<[f64; 3]>,
     query: NeighbourQuery,
+    /// [`BRANCHY_MAX_ROBOTS`], a field so tests can take either path.
+    branchy_max_robots: usize,
     params: RobotParams,
 }
 
@@ -135,6 +141,7 @@ impl Sensing {
             caches: StaticCaches::new(),
             bodies: Vec::new(),
             query: NeighbourQuery::default(),
+            branchy_max_robots: BRANCHY_MAX_ROBOTS,
             params: params.clone(),
         }
     }
@@ -183,60 +190,96 @@ impl Sensing {
             s.docked_to.clear();
             s.docked_to.extend_from_slice(links.partners(i));
 
-            // Range and bearing, and the robots the IR ring may see: the candidates from the
-            // grid, then the ones in range picked without branching on the distances (which
-            // are as good as random), then the neighbours sorted nearest first.
+            // Range and bearing, and the robots the IR ring may see, nearest first.
             self.near.clear();
-            let q = &mut self.query;
-            q.candidates.clear();
-            self.robots.extend_near(p, query_m, &mut q.candidates);
-            let count = q.candidates.len();
-            q.offsets.clear();
-            q.in_range.resize(count, 0);
-            q.in_ir.resize(count, 0);
             let partners = links.partners(i);
-            let (mut in_range, mut in_ir) = (0, 0);
-            for (k, &j) in q.candidates.iter().enumerate() {
-                let [x, y, _] = bodies[j as usize];
-                let offset = Vector2::new(x - p.x, y - p.y);
-                let d2 = offset.norm_squared();
-                q.offsets.push((offset, d2));
-                let other = j as usize != i;
-                let docked = !partners.is_empty() && partners.contains(&RobotId(j));
-                q.in_range[in_range] = k as u32;
-                in_range += usize::from(other & (d2 <= neighbour_range2));
-                q.in_ir[in_ir] = k as u32;
-                in_ir += usize::from(other & (d2 <= robot_ir_range2) & !docked);
-            }
-            for &k in &q.in_ir[..in_ir] {
-                let (offset, d2) = q.offsets[k as usize];
-                self.near.disks.push([-offset.x, -offset.y, d2 - r * r]);
-            }
-            q.lefts.clear();
-            q.aheads.clear();
-            q.found.clear();
-            for &k in &q.in_range[..in_range] {
-                let (offset, d2) = q.offsets[k as usize];
-                let j = q.candidates[k as usize];
-                // The offset in the robot's frame; its bearing is filled in below.
-                q.aheads.push(cos_h * offset.x + sin_h * offset.y);
-                q.lefts.push(cos_h * offset.y - sin_h * offset.x);
-                q.found.push(Neighbour {
-                    id: RobotId(j),
-                    offset,
-                    distance_m: d2.sqrt(),
-                    bearing: 0.0,
-                    heading: bodies[j as usize][2],
-                    docked: !partners.is_empty() && partners.contains(&RobotId(j)),
+            if robots.len() <= self.branchy_max_robots {
+                // A few robots: their distances and bearings change little from tick to tick,
+                // so the branches below are predicted well.
+                s.neighbours.clear();
+                let near = &mut self.near;
+                self.robots.for_each_near(p, query_m, |j| {
+                    if j == i {
+                        return;
+                    }
+                    let [x, y, heading] = bodies[j];
+                    let offset = Vector2::new(x - p.x, y - p.y);
+                    let d2 = offset.norm_squared();
+                    let docked = !partners.is_empty() && partners.contains(&RobotId(j as u32));
+                    if d2 <= robot_ir_range2 && !docked {
+                        near.disks.push([-offset.x, -offset.y, d2 - r * r]);
+                    }
+                    if d2 <= neighbour_range2 {
+                        // Bearing in the robot's frame: atan2 of the rotated offset.
+                        let ahead = cos_h * offset.x + sin_h * offset.y;
+                        let left = cos_h * offset.y - sin_h * offset.x;
+                        s.neighbours.push(Neighbour {
+                            id: RobotId(j as u32),
+                            offset,
+                            distance_m: d2.sqrt(),
+                            bearing: crate::angle::atan2(left, ahead),
+                            heading,
+                            docked,
+                        });
+                    }
                 });
+                s.neighbours.sort_unstable_by(|a, b| {
+                    a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id))
+                });
+            } else {
+                // Many robots: the outcomes are as good as random, so the candidates in range
+                // are picked without branching on their distances, bearings come from a
+                // branch-free batch atan2 and short lists are sorted by rank.
+                let q = &mut self.query;
+                q.candidates.clear();
+                self.robots.extend_near(p, query_m, &mut q.candidates);
+                let count = q.candidates.len();
+                q.offsets.clear();
+                q.in_range.resize(count, 0);
+                q.in_ir.resize(count, 0);
+                let (mut in_range, mut in_ir) = (0, 0);
+                for (k, &j) in q.candidates.iter().enumerate() {
+                    let [x, y, _] = bodies[j as usize];
+                    let offset = Vector2::new(x - p.x, y - p.y);
+                    let d2 = offset.norm_squared();
+                    q.offsets.push((offset, d2));
+                    let other = j as usize != i;
+                    let docked = !partners.is_empty() && partners.contains(&RobotId(j));
+                    q.in_range[in_range] = k as u32;
+                    in_range += usize::from(other & (d2 <= neighbour_range2));
+                    q.in_ir[in_ir] = k as u32;
+                    in_ir += usize::from(other & (d2 <= robot_ir_range2) & !docked);
+                }
+                for &k in &q.in_ir[..in_ir] {
+                    let (offset, d2) = q.offsets[k as usize];
+                    self.near.disks.push([-offset.x, -offset.y, d2 - r * r]);
+                }
+                q.lefts.clear();
+                q.aheads.clear();
+                q.found.clear();
+                for &k in &q.in_range[..in_range] {
+                    let (offset, d2) = q.offsets[k as usize];
+                    let j = q.candidates[k as usize];
+                    // The offset in the robot's frame; its bearing is filled in below.
+                    q.aheads.push(cos_h * offset.x + sin_h * offset.y);
+                    q.lefts.push(cos_h * offset.y - sin_h * offset.x);
+                    q.found.push(Neighbour {
+                        id: RobotId(j),
+                        offset,
+                        distance_m: d2.sqrt(),
+                        bearing: 0.0,
+                        heading: bodies[j as usize][2],
+                        docked: !partners.is_empty() && partners.contains(&RobotId(j)),
+                    });
+                }
+                // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
+                q.bearings.resize(in_range, 0.0);
+                bearing::atan2_batch(&q.lefts, &q.aheads, &mut q.bearings);
+                for (n, &b) in q.found.iter_mut().zip(&q.bearings) {
+                    n.bearing = b;
+                }
+                q.sort_into(&mut s.neighbours);
             }
-            // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
-            q.bearings.resize(in_range, 0.0);
-            bearing::atan2_batch(&q.lefts, &q.aheads, &mut q.bearings);
-            for (n, &b) in q.found.iter_mut().zip(&q.bearings) {
-                n.bearing = b;
-            }
-            q.sort_into(&mut s.neighbours);
 
             // IR ring.
             let shapes = self
@@ -338,6 +381,67 @@ mod tests {
             }
         }
         (t < reach).then(|| (t - r).max(0.0))
+    }
+
+    #[test]
+    fn branchy_and_branch_free_neighbour_searches_agree_bit_for_bit() {
+        let facade = crate::facade::Layout::GapsObstacles.generate(3).unwrap();
+        let params = RobotParams::default();
+        let starts = crate::facade::place_robots(
+            &facade,
+            60,
+            0.3,
+            0.0,
+            crate::facade::Placement::Scattered,
+            3,
+        )
+        .unwrap();
+        let mut robots: Vec<RobotState> = starts
+            .iter()
+            .map(|p| RobotState {
+                pose: *p,
+                forward: p.forward(),
+                alive: true,
+                odometry_m: 0.0,
+                speed_mps: 0.0,
+                support: 1.0,
+                domain_reading: 0.0,
+            })
+            .collect();
+        robots[3].alive = false;
+        let mut links = Links::new(robots.len());
+        links.add(10, 11, crate::physics::tests_support::joint_key());
+        let mut branchy = Sensing::new(&facade, &params);
+        branchy.branchy_max_robots = usize::MAX;
+        let mut branch_free = Sensing::new(&facade, &params);
+        branch_free.branchy_max_robots = 0;
+        let mut a = vec![Sensors::default(); robots.len()];
+        let mut b = vec![Sensors::default(); robots.len()];
+        for tick in 0..40u64 {
+            for r in robots.iter_mut() {
+                r.pose.position += r.forward * 0.05;
+                r.pose.heading += 0.02;
+                r.forward = r.pose.forward();
+            }
+            branchy.sense(&facade, &robots, &links, tick, 0.0, &mut a);
+            branch_free.sense(&facade, &robots, &links, tick, 0.0, &mut b);
+            for (sa, sb) in a.iter().zip(&b) {
+                assert_eq!(sa.neighbours.len(), sb.neighbours.len());
+                for (na, nb) in sa.neighbours.iter().zip(&sb.neighbours) {
+                    assert_eq!(na.id, nb.id);
+                    assert_eq!(na.docked, nb.docked);
+                    assert_eq!(na.distance_m.to_bits(), nb.distance_m.to_bits());
+                    assert_eq!(na.bearing.to_bits(), nb.bearing.to_bits());
+                    assert_eq!(na.heading.to_bits(), nb.heading.to_bits());
+                }
+                let bits = |s: &Sensors| -> Vec<Option<u64>> {
+                    s.ir.iter()
+                        .map(|r| r.distance_m.map(f64::to_bits))
+                        .collect()
+                };
+                assert_eq!(bits(sa), bits(sb), "tick {tick}");
+            }
+        }
     }
 
     #[test]
