@@ -74,7 +74,8 @@ pub struct ArmSummary {
     pub mean_initial_diameter_m: f64,
     pub mean_final_diameter_m: f64,
     pub mean_robots_lost: f64,
-    /// Behaviour → share of all the arm's iterations in which the swarm chose it.
+    /// Behaviour → share of the arm's iterations run (a run stops when the swarm has gathered)
+    /// in which the swarm chose it.
     pub usage: BTreeMap<String, f64>,
 }
 
@@ -84,7 +85,10 @@ impl ArmSummary {
             .iter()
             .filter_map(|s| s.iterations_to_gather.map(f64::from))
             .collect();
-        let total_iterations: f64 = runs.iter().map(|s| f64::from(s.iterations)).sum();
+        let total_iterations = runs
+            .iter()
+            .map(|s| s.chosen_per_iteration.len())
+            .sum::<usize>() as f64;
         let mut usage: BTreeMap<String, f64> = BTreeMap::new();
         for (name, &count) in runs.iter().flat_map(|s| &s.heuristic_usage) {
             *usage.entry(name.clone()).or_default() += f64::from(count);
