@@ -45,7 +45,7 @@ mod view;
 pub use config::{SOLVER_ITERATIONS, SimConfig, SimError, derive_seed};
 pub use view::{LoopFunctions, RobotView, WorldView};
 
-use nalgebra::Vector2;
+use nalgebra::{Point2, Vector2};
 
 use crate::assembly::{Command, Links, TwistSolver};
 use crate::controller::{Actuators, Controller, GripperCommand, Pose, RobotId, Sensors};
@@ -92,6 +92,8 @@ pub struct Simulation<C: Controller> {
     twist: TwistSolver,
     hops: Vec<u32>,
     falling: Vec<usize>,
+    /// Each robot's position for the radio this tick (`None`: fallen).
+    radio_positions: Vec<Option<Point2<f64>>>,
     tick: u64,
     lost: usize,
 }
@@ -166,6 +168,7 @@ impl<C: Controller> Simulation<C> {
             twist: TwistSolver::default(),
             hops: Vec::with_capacity(n),
             falling: Vec::with_capacity(n),
+            radio_positions: Vec::with_capacity(n),
             tick: 0,
             lost: 0,
             facade,
@@ -238,6 +241,21 @@ impl<C: Controller> Simulation<C> {
 
     fn gripper_and_radio_out(&mut self) {
         let n = self.robots.len();
+        // Where every robot is (`None`: fallen), compact, for the radio's range checks: a
+        // broadcast reads it once per recipient. Nothing in this phase moves or removes robots.
+        let sending = self
+            .robots
+            .iter()
+            .zip(&self.actuators)
+            .any(|(r, a)| r.alive && !a.outbox.is_empty());
+        if sending {
+            self.radio_positions.clear();
+            self.radio_positions.extend(
+                self.robots
+                    .iter()
+                    .map(|r| r.alive.then_some(r.pose.position)),
+            );
+        }
         for i in 0..n {
             if !self.robots[i].alive {
                 continue;
@@ -248,11 +266,11 @@ impl<C: Controller> Simulation<C> {
                 GripperCommand::Undock(other) => self.undock(i, other.index()),
                 GripperCommand::UndockAll => self.undock_all(i),
             }
-            let robots = &self.robots;
+            let positions = &self.radio_positions;
             for (to, message) in self.actuators[i].outbox.drain(..) {
                 self.radio
                     .send(RobotId(i as u32), to, message, self.tick, n, |j| {
-                        robots[j].alive.then_some(robots[j].pose.position)
+                        positions[j]
                     });
             }
         }
