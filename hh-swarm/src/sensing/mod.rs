@@ -116,9 +116,13 @@ pub(crate) struct Sensing {
 
 impl Sensing {
     pub(crate) fn new(facade: &Facade, params: &RobotParams) -> Self {
-        // Cells as wide as the IR ring's reach for robots: a neighbour query visits a few rows
-        // of contiguous cells, so narrow cells cost little and keep the candidates few.
-        let robot_cell_m = 2.0 * params.radius_m + params.ir_range_m;
+        // Cells as wide as the query (the neighbour range, or the IR ring's reach for robots if
+        // longer): a query then visits at most three rows of three contiguous cells. Narrower
+        // cells give fewer candidates but more rows, and candidates are cheap to reject: at
+        // N = 1000, 3 m cells sense ~8 % faster than 1.13 m ones (2–4 m are alike).
+        let robot_cell_m = params
+            .neighbour_range_m
+            .max(2.0 * params.radius_m + params.ir_range_m);
         let rays = (0..params.ir_ray_count)
             .map(|k| {
                 let b = wrap_angle(std::f64::consts::TAU * k as f64 / params.ir_ray_count as f64);
