@@ -303,14 +303,19 @@ pub fn obstacle_readings<'a>(
     exempt: impl Fn(&Neighbour) -> bool + 'a,
 ) -> impl Iterator<Item = ObstacleReading> + 'a {
     let tolerance_m = 0.05 * body_radius_m.max(0.1);
+    // Most robots have no exempt neighbour: then no ray ends on one, and the hit points (a sine
+    // and a cosine per ray) are not needed.
+    let any_exempt = sensors.neighbours.iter().any(&exempt);
     sensors.ir.iter().filter_map(move |ray| {
         let distance_m = ray.distance_m?;
-        let direction = sensors.pose.heading + ray.bearing;
-        let hit = Vector2::new(direction.cos(), direction.sin()) * (body_radius_m + distance_m);
-        let on_exempt = sensors
-            .neighbours
-            .iter()
-            .any(|n| exempt(n) && (hit - n.offset).norm() <= body_radius_m + tolerance_m);
+        let on_exempt = any_exempt && {
+            let direction = sensors.pose.heading + ray.bearing;
+            let hit = Vector2::new(direction.cos(), direction.sin()) * (body_radius_m + distance_m);
+            sensors
+                .neighbours
+                .iter()
+                .any(|n| exempt(n) && (hit - n.offset).norm() <= body_radius_m + tolerance_m)
+        };
         (!on_exempt).then_some(ObstacleReading {
             distance_m,
             bearing: ray.bearing,
