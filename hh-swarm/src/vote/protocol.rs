@@ -267,6 +267,10 @@ impl GroupDecision {
             Phase::Done => false,
         };
         if answer {
+            if self.is_proposing() {
+                // Withdrawn: stop repeating a proposal nobody should answer.
+                self.repeat = None;
+            }
             let accept = agent.vote(usize::from(candidate));
             send(
                 Some(from),
