@@ -82,17 +82,8 @@ impl RobotGrid {
     /// Calls `f(index)` for every robot in a cell within `radius_m` (metres) of `p` along each
     /// axis. A superset of the robots within `radius_m`: the caller checks the distance.
     pub(crate) fn for_each_near(&self, p: Point2<f64>, radius_m: f64, mut f: impl FnMut(usize)) {
-        let (c0, r0) = self.cell(Point2::new(p.x - radius_m, p.y - radius_m));
-        let (c1, r1) = self.cell(Point2::new(p.x + radius_m, p.y + radius_m));
-        for row in r0..=r1 {
-            let base = row * self.columns;
-            let (lo, hi) = (
-                self.starts[base + c0] as usize,
-                self.starts[base + c1 + 1] as usize,
-            );
-            for &i in &self.items[lo..hi] {
-                f(i as usize);
-            }
+        for row in self.rows_near(p, radius_m) {
+            row.iter().for_each(|&i| f(i as usize));
         }
     }
 
@@ -100,16 +91,20 @@ impl RobotGrid {
     /// a row of cells at a time (each row's cells are contiguous). A superset of the robots
     /// within `radius_m`: the caller checks the distance.
     pub(crate) fn extend_near(&self, p: Point2<f64>, radius_m: f64, out: &mut Vec<u32>) {
+        for row in self.rows_near(p, radius_m) {
+            out.extend_from_slice(row);
+        }
+    }
+
+    /// The robots of each row of cells within `radius_m` of `p` along each axis (a row's cells
+    /// are contiguous in `items`).
+    fn rows_near(&self, p: Point2<f64>, radius_m: f64) -> impl Iterator<Item = &[u32]> + '_ {
         let (c0, r0) = self.cell(Point2::new(p.x - radius_m, p.y - radius_m));
         let (c1, r1) = self.cell(Point2::new(p.x + radius_m, p.y + radius_m));
-        for row in r0..=r1 {
+        (r0..=r1).map(move |row| {
             let base = row * self.columns;
-            let (lo, hi) = (
-                self.starts[base + c0] as usize,
-                self.starts[base + c1 + 1] as usize,
-            );
-            out.extend_from_slice(&self.items[lo..hi]);
-        }
+            &self.items[self.starts[base + c0] as usize..self.starts[base + c1 + 1] as usize]
+        })
     }
 }
 
