@@ -2,6 +2,7 @@
 //! swarm to rendezvous.
 
 mod cli;
+mod tune;
 
 use std::process::ExitCode;
 

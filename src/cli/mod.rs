@@ -6,6 +6,7 @@ mod progress;
 mod rendezvous;
 mod reproduce;
 mod run;
+mod tune;
 
 use clap::{Parser, Subcommand};
 
@@ -32,6 +33,9 @@ enum Command {
     /// One run, or a batch (--runs) comparing learning with none and the heuristic usage with
     /// the cleaning task's.
     Rendezvous(rendezvous::RendezvousArgs),
+    /// Tune the hyper-heuristic, the vote and the controllers with irace (the R package), as
+    /// the paper tuned Table 1; writes tuned.toml, a scenario for run and reproduce. Resumable.
+    Tune(tune::TuneArgs),
 }
 
 /// Runs the parsed command.
@@ -40,5 +44,6 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Run(args) => run::execute(args),
         Command::Reproduce(args) => reproduce::execute(args),
         Command::Rendezvous(args) => rendezvous::execute(args),
+        Command::Tune(args) => tune::execute(args),
     }
 }
