@@ -3,8 +3,9 @@
 //! The solution is a truth assignment; the heuristic repository holds four flip heuristics
 //! (random walk, GSAT, WalkSAT, Novelty); one iteration of the hyper-heuristic lets the chosen
 //! heuristic make a few flips, and the objective is the number of clauses gained over that
-//! iteration (higher is better). The learning hyper-heuristic (roulette wheel over the choice
-//! function, Table 1) is compared with simple random selection over many seeds.
+//! iteration (higher is better). Two learning configurations — `AgentConfig::default()` and the
+//! paper's Table 1 (`AgentConfig::paper()`) — are compared with simple random selection over
+//! many seeds.
 //!
 //! ```text
 //! cargo run --release --example maxsat -- [FILE.cnf] [--seeds N] [--iterations N] [--flips N]
@@ -817,7 +818,7 @@ struct Options {
 }
 
 const USAGE: &str = "\
-MAX-SAT with hh-core: learning (roulette wheel over the choice function) against simple random
+MAX-SAT with hh-core: learning (AgentConfig::default() and Table 1) against simple random
 selection of four flip heuristics (random walk, GSAT, WalkSAT, Novelty).
 
 usage: cargo run --release --example maxsat -- [FILE.cnf] [options]
@@ -986,11 +987,12 @@ fn main() -> ExitCode {
         options.seeds, options.iterations, options.flips
     );
     let strategies = [
+        ("AgentConfig::default()", AgentConfig::default()),
+        ("AgentConfig::paper() (Table 1)", AgentConfig::paper()),
         (
-            "learning (roulette, choice function)",
-            AgentConfig::default(),
+            "simple random",
+            AgentConfig::paper().with_selector(AnySelector::Random),
         ),
-        ("simple random", AgentConfig::paper(AnySelector::Random)),
     ];
     let names: Vec<String> = repository(1).iter().map(|h| h.name().to_string()).collect();
     println!(
@@ -1008,9 +1010,10 @@ fn main() -> ExitCode {
             results
         })
         .collect();
-    // Both strategies start each seed from the same assignment: compare them seed by seed.
+    // Every strategy starts each seed from the same assignment: compare the default with simple
+    // random seed by seed.
     let (mut better, mut equal, mut worse) = (0, 0, 0);
-    for (l, r) in results[0].iter().zip(&results[1]) {
+    for (l, r) in results[0].iter().zip(&results[2]) {
         match l.best_unsat.cmp(&r.best_unsat) {
             std::cmp::Ordering::Less => better += 1,
             std::cmp::Ordering::Equal => equal += 1,
@@ -1018,8 +1021,8 @@ fn main() -> ExitCode {
         }
     }
     println!(
-        "\nseed by seed, learning is better on {better}, equal on {equal}, worse on {worse} \
-         ({:.1} s)",
+        "\nseed by seed, the default is better than simple random on {better}, equal on {equal}, \
+         worse on {worse} ({:.1} s)",
         started.elapsed().as_secs_f64()
     );
     ExitCode::SUCCESS

@@ -45,7 +45,8 @@ fn decision(c: &mut Criterion) {
     group.throughput(Throughput::Elements(1));
     for selector in SELECTORS {
         for k in SIZES {
-            let mut agent = Agent::new(k, &AgentConfig::paper(selector), 42).unwrap();
+            let mut agent =
+                Agent::new(k, &AgentConfig::paper().with_selector(selector), 42).unwrap();
             let mut rewards = Rewards::new(k);
             group.bench_function(BenchmarkId::new(selector.name(), k), |b| {
                 b.iter(|| {

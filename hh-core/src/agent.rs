@@ -16,23 +16,59 @@ use crate::scoring::{LearningParams, ScoreTable};
 use crate::select::{AnySelector, Selector};
 
 /// An agent's whole configuration as plain data (serde, loadable from a scenario file).
-/// `Default` is the paper's: Table 1, choice function, roulette wheel, no change detection.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
+///
+/// Two starting points:
+/// - [`AgentConfig::paper`] is the paper's hyper-heuristic, Table 1 literally: θ 0.29, α 0.99,
+///   β 0.01, γ 0.9, roulette wheel, no change detection. Use it to reproduce the paper.
+/// - [`AgentConfig::default`] is the configuration chosen by measurement to learn across
+///   domains (see its doc comment for the figures). Use it for a new domain.
+///
+/// A field left out of a serialised configuration takes its own type's default, which is
+/// Table 1's value: a scenario that names only `learning = { gamma = 0.1 }` is the paper's
+/// agent with γ = 0.1.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct AgentConfig {
+    #[serde(default)]
     pub learning: LearningParams,
+    #[serde(default)]
     pub credit: CreditConfig,
+    #[serde(default)]
     pub selector: AnySelector,
+    #[serde(default)]
     pub change_detection: AnyDetector,
 }
 
-impl AgentConfig {
-    /// The paper's hyper-heuristic with the given selector.
-    pub fn paper(selector: AnySelector) -> Self {
+impl Default for AgentConfig {
+    /// DEFAULT_DOC
+    fn default() -> Self {
         Self {
-            selector,
-            ..Self::default()
+            learning: LearningParams {
+                gamma: 0.1,
+                ..LearningParams::PAPER
+            },
+            ..Self::paper()
         }
+    }
+}
+
+impl AgentConfig {
+    /// The paper's hyper-heuristic, Table 1 literally: the choice function (α 0.99, β 0.01),
+    /// θ 0.29, γ 0.9, roulette-wheel selection, no change detection. The performance term is
+    /// put on the bandit term's scale ([`crate::RewardScale::RunningMax`], the project's
+    /// documented reading of Eq. 1 for objectives with units).
+    pub fn paper() -> Self {
+        Self {
+            learning: LearningParams::PAPER,
+            credit: CreditConfig::default(),
+            selector: AnySelector::Roulette,
+            change_detection: AnyDetector::None,
+        }
+    }
+
+    /// The same configuration with another selection rule.
+    pub fn with_selector(self, selector: AnySelector) -> Self {
+        Self { selector, ..self }
     }
 
     /// Plain UCB1, assembled from the same parts: mean reward + `c·sqrt(2 ln Σn / n_i)`, no
@@ -233,6 +269,51 @@ impl<S: Selector, C: CreditAssignment, D: ChangeDetector> Agent<S, C, D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scoring::RewardScale;
+
+    #[test]
+    fn paper_is_table_1_literally() {
+        let paper = AgentConfig::paper();
+        assert_eq!(
+            (paper.learning.theta, paper.learning.gamma),
+            (0.29, 0.9),
+            "Table 1: θ, γ"
+        );
+        assert_eq!(
+            paper.credit,
+            CreditConfig::ChoiceFunction {
+                alpha: 0.99,
+                beta: 0.01
+            }
+        );
+        assert_eq!(paper.selector, AnySelector::Roulette);
+        assert_eq!(paper.change_detection, AnyDetector::None);
+        assert_eq!(paper.learning.reward_scale, RewardScale::RunningMax);
+    }
+
+    #[test]
+    fn fields_left_out_of_a_serialised_config_take_table_1() {
+        let config: AgentConfig = serde_json::from_str(r#"{"learning": {"gamma": 0.1}}"#).unwrap();
+        let mut expected = AgentConfig::paper();
+        expected.learning.gamma = 0.1;
+        assert_eq!(config, expected);
+        let empty: AgentConfig = serde_json::from_str("{}").unwrap();
+        assert_eq!(empty, AgentConfig::paper());
+    }
+
+    #[test]
+    fn the_default_is_valid_and_learns_on_a_bandit() {
+        let config = AgentConfig::default();
+        let mut agent = Agent::new(3, &config, 5).unwrap();
+        // Heuristic 1 always pays most: after a while the default configuration prefers it.
+        for _ in 0..200 {
+            let chosen = agent.propose();
+            agent.commit(chosen).unwrap();
+            agent.observe([0.2, 1.0, 0.4][chosen]).unwrap();
+        }
+        let counts = agent.counts();
+        assert!(counts[1] > counts[0] + counts[2], "{counts:?}");
+    }
 
     #[test]
     fn nan_objective_is_an_error_and_changes_nothing() {
@@ -249,7 +330,7 @@ mod tests {
 
     #[test]
     fn vote_accepts_only_a_matching_pick() {
-        let config = AgentConfig::paper(AnySelector::Greedy);
+        let config = AgentConfig::paper().with_selector(AnySelector::Greedy);
         let mut agent = Agent::new(3, &config, 5).unwrap().with_initial(1).unwrap();
         agent.observe(10.0).unwrap();
         agent.commit(0).unwrap();
@@ -321,7 +402,7 @@ mod tests {
                 .to_string()
                 .contains("alpha")
         );
-        config = AgentConfig::paper(AnySelector::EpsilonGreedy { epsilon: 2.0 });
+        config = AgentConfig::paper().with_selector(AnySelector::EpsilonGreedy { epsilon: 2.0 });
         assert!(
             Agent::new(3, &config, 0)
                 .unwrap_err()

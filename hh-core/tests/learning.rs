@@ -104,7 +104,7 @@ proptest! {
 fn an_unexplored_heuristic_stays_above_a_huge_explored_score() {
     let config = AgentConfig {
         credit: CreditConfig::default(),
-        ..AgentConfig::paper(AnySelector::Greedy)
+        ..AgentConfig::paper().with_selector(AnySelector::Greedy)
     };
     let mut agent = Agent::new(3, &config, 0).unwrap().with_initial(0).unwrap();
     agent.observe(1e300).unwrap();

@@ -80,7 +80,7 @@ pub fn credit() -> impl Strategy<Value = CreditConfig> {
 /// Any valid agent configuration: the paper's, UCB1, the dynamic MAB, or a random mixture.
 pub fn config() -> impl Strategy<Value = AgentConfig> {
     prop_oneof![
-        selector().prop_map(AgentConfig::paper),
+        selector().prop_map(|s| AgentConfig::paper().with_selector(s)),
         (0.0..5.0f64).prop_map(AgentConfig::ucb1),
         (0.0..5.0f64, 0.0..1.0f64, 0.0..20.0f64)
             .prop_map(|(c, d, l)| AgentConfig::dynamic_mab(c, d, l).unwrap()),

@@ -23,8 +23,12 @@ impl Bus {
     fn new(n: usize, selector: AnySelector, loss: f64, seed: u64) -> Self {
         let robots = (0..n)
             .map(|i| {
-                let mut agent =
-                    Agent::new(5, &AgentConfig::paper(selector), seed * 100 + i as u64).unwrap();
+                let mut agent = Agent::new(
+                    5,
+                    &AgentConfig::paper().with_selector(selector),
+                    seed * 100 + i as u64,
+                )
+                .unwrap();
                 // Some shared experience, so that selectors lean the same way.
                 for h in [0usize, 1, 2, 3, 4, 2, 2] {
                     agent.commit(h).unwrap();
