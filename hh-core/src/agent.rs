@@ -40,7 +40,26 @@ pub struct AgentConfig {
 }
 
 impl Default for AgentConfig {
-    /// DEFAULT_DOC
+    /// The configuration chosen by measurement to learn across domains: the paper's choice
+    /// function and roulette wheel (θ 0.29, α 0.99, β 0.01) with the bandit weight γ lowered
+    /// from Table 1's 0.9 to 0.1. With rewards on the bandit term's scale
+    /// ([`crate::RewardScale::RunningMax`]), γ = 0.9 lets exploration swamp what was learned
+    /// and every selector behaves nearly like simple random; γ = 0.1 still tries every heuristic
+    /// and keeps revisiting them, but exploits.
+    ///
+    /// Measured (2026-12-15; Table 1 / this default / simple random; the commands print them):
+    /// - MAX-SAT (`cargo run --release --example maxsat`, 30 seeds, mean best unsatisfied
+    ///   clauses, lower is better): 1.13 / 0.93 / 1.70.
+    /// - online bin packing with a mid-run shift (`--example binpacking`, 30 seeds, mean bins,
+    ///   lower is better): 4006 / 3974 / 4073; the best rule alone, best fit, 3930.
+    /// - facade cleaning (`swarm-hh run` with `[swarm.agent] learning = { gamma = 0.1 }`,
+    ///   seeds 101–108 per layout, mean total area over flat, obstacles, gaps, gaps-obstacles,
+    ///   against no learning): +1.5 % / +6.1 %.
+    ///
+    /// Greedy with γ 0.1 gains more on the swarm (+9.3 %) and on bin packing, but gets stuck on
+    /// MAX-SAT (1.87, worse than random); the dynamic bandit of DaCosta et al. (c 0.5, PH 0.1/5)
+    /// gains less on bin packing (4018). Roulette with γ 0.1 is the one measured that learns on
+    /// all three.
     fn default() -> Self {
         Self {
             learning: LearningParams {

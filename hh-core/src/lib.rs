@@ -12,7 +12,7 @@
 //! - [`engine`]: the single-agent loop with termination, observers and checkpoints.
 //!
 //! The paper's choice function, plain UCB1 and DaCosta et al.'s dynamic multi-armed bandit are
-//! three configurations of the same parts ([`AgentConfig::default`], [`AgentConfig::ucb1`],
+//! three configurations of the same parts ([`AgentConfig::paper`], [`AgentConfig::ucb1`],
 //! [`AgentConfig::dynamic_mab`]): no engine code differs between them.
 
 pub mod accept;
