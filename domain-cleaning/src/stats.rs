@@ -141,6 +141,52 @@ pub fn share_above_zero(values: &[f64]) -> Result<f64, CleaningError> {
     Ok(values.iter().filter(|&&v| v > 0.0).count() as f64 / values.len() as f64)
 }
 
+/// Shannon entropy, in bits, of the distribution given by `counts` (how often each outcome
+/// occurred): `−Σ p_i log2 p_i` with `p_i = counts_i / Σ counts`; 0 for a single outcome or no
+/// counts at all. A uniform choice among k outcomes gives `log2 k` (5 behaviours: 2.32 bits).
+pub fn entropy_bits(counts: impl IntoIterator<Item = u32>) -> f64 {
+    let counts: Vec<f64> = counts
+        .into_iter()
+        .filter(|&c| c > 0)
+        .map(f64::from)
+        .collect();
+    let total: f64 = counts.iter().sum();
+    if total == 0.0 {
+        return 0.0;
+    }
+    let h: f64 = counts
+        .iter()
+        .map(|&c| {
+            let p = c / total;
+            -p * p.log2()
+        })
+        .sum();
+    h.max(0.0)
+}
+
+/// Share of decisions accepted, `Σ accepted / Σ decisions` over `(accepted, decisions)` pairs
+/// (one per run), pooled so that every decision weighs the same; `None` without any decision.
+pub fn pooled_share(pairs: impl IntoIterator<Item = (u32, u32)>) -> Option<f64> {
+    let (a, n) = pairs.into_iter().fold((0u64, 0u64), |(a, n), (x, y)| {
+        (a + u64::from(x), n + u64::from(y))
+    });
+    (n > 0).then(|| a as f64 / n as f64)
+}
+
+/// Mean of the last `window` values over the mean of the first `window`, `window` being
+/// `min(10, n / 2)` for a curve of n values: how much less a run cleans at its end than at its
+/// start (1: no saturation; near 0: the dirt is gone). Returns `(window, ratio)`; `None` for
+/// fewer than 2 values or a first window that cleaned nothing.
+pub fn late_to_early_ratio(curve: &[f64]) -> Option<(usize, f64)> {
+    let window = (curve.len() / 2).min(10);
+    if window == 0 {
+        return None;
+    }
+    let early: f64 = curve[..window].iter().sum();
+    let late: f64 = curve[curve.len() - window..].iter().sum();
+    (early > 0.0 && early.is_finite() && late.is_finite()).then(|| (window, late / early))
+}
+
 /// At least `needed` values, all finite.
 fn check(values: &[f64], needed: usize, what: &'static str) -> Result<(), CleaningError> {
     if values.len() < needed {
@@ -167,6 +213,48 @@ mod tests {
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() < 1e-12
+    }
+
+    #[test]
+    fn entropy_of_known_distributions() {
+        assert!(
+            close(entropy_bits([3, 3, 3, 3]), 2.0),
+            "uniform over 4 = 2 bits"
+        );
+        assert!(close(entropy_bits([7, 7, 7, 7, 7]), 5f64.log2()));
+        assert!(close(entropy_bits([12]), 0.0), "a single behaviour");
+        assert!(
+            close(entropy_bits([0, 9, 0, 0, 0]), 0.0),
+            "zeros are no outcome"
+        );
+        assert!(close(entropy_bits([1, 1]), 1.0));
+        assert!(close(entropy_bits([]), 0.0), "no counts");
+        // p = (1/2, 1/4, 1/4): 0.5 + 0.5 + 0.5 = 1.5 bits.
+        assert!(close(entropy_bits([2, 1, 1]), 1.5));
+    }
+
+    #[test]
+    fn pooled_share_weighs_every_decision_alike() {
+        assert_eq!(pooled_share([(1, 2), (3, 6)]), Some(0.5));
+        assert_eq!(pooled_share([(0, 50), (50, 50)]), Some(0.5));
+        assert_eq!(pooled_share([(5, 5)]), Some(1.0));
+        assert_eq!(pooled_share([(0, 0)]), None);
+        assert_eq!(pooled_share([]), None);
+    }
+
+    #[test]
+    fn late_to_early_ratio_compares_the_first_and_last_ten() {
+        let mut curve = vec![2.0; 10];
+        curve.extend([1.0; 30]);
+        curve.extend([0.5; 10]);
+        assert_eq!(late_to_early_ratio(&curve), Some((10, 0.25)));
+        // Short runs use half the curve each side.
+        assert_eq!(
+            late_to_early_ratio(&[4.0, 1.0, 3.0, 1.0, 2.0]),
+            Some((2, 0.6))
+        );
+        assert_eq!(late_to_early_ratio(&[1.0]), None);
+        assert_eq!(late_to_early_ratio(&[0.0, 0.0, 1.0, 1.0]), None);
     }
 
     #[test]

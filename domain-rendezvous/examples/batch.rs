@@ -32,6 +32,7 @@ fn run() -> Result<(), String> {
         out_dir: PathBuf::from("target/rendezvous"),
         run: RendezvousRunConfig::default(),
         cleaning_usage: None,
+        scenario: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {

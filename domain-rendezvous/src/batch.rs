@@ -42,6 +42,10 @@ pub struct BatchConfig {
     pub run: RendezvousRunConfig,
     /// The cleaning task's heuristic usage to show beside the rendezvous usage, if known.
     pub cleaning_usage: Option<CleaningUsage>,
+    /// The scenario file `run.swarm`'s hyper-parameters came from, as given (`None`: the
+    /// built-in defaults). Reports name it; whether two batches match is decided by the values.
+    #[serde(default)]
+    pub scenario: Option<String>,
 }
 
 /// One run of a batch.
@@ -122,6 +126,24 @@ impl BatchConfig {
             .join(format!("{}.json", key.store_key()))
     }
 
+    /// Takes `out_dir` for this batch: refuses a folder whose `batch.json` describes a batch with
+    /// other runs (another seed, or another run template: robots, iterations, interval,
+    /// selector, threshold, beacons, hyper-parameters), else writes `batch.json` (before any run,
+    /// so an interrupted batch's folder is claimed too). The layouts, run count, thread count,
+    /// scenario file name and cleaning usage may differ.
+    pub fn claim(&self) -> Result<(), RendezvousError> {
+        let path = self.out_dir.join("batch.json");
+        if let Ok(text) = std::fs::read_to_string(&path) {
+            let same = serde_json::from_str::<BatchConfig>(&text).is_ok_and(|old| {
+                old.seed == self.seed && template(&old.run) == template(&self.run)
+            });
+            if !same {
+                return Err(RendezvousError::ForeignBatch { path });
+            }
+        }
+        write_json(&path, self)
+    }
+
     /// Checks the batch's own fields and the run template; the error names the first bad one.
     pub fn validate(&self) -> Result<(), RendezvousError> {
         let field = |field, expected| {
@@ -148,9 +170,9 @@ pub fn run_batch(
     progress: impl Fn(&BatchProgress<'_>) + Sync,
 ) -> Result<BatchOutcome, RendezvousError> {
     config.validate()?;
+    config.claim()?;
     let runs_dir = config.out_dir.join(RUNS_DIR);
     let store = RunStore::open(&runs_dir).map_err(RendezvousError::io(&runs_dir))?;
-    write_json(&config.out_dir.join("batch.json"), config)?;
     let keys = config.keys();
     let done = AtomicUsize::new(0);
     let results = run_parallel(
@@ -185,6 +207,16 @@ pub fn run_batch(
         resumed,
         summaries,
     })
+}
+
+/// The run template without the fields each run sets itself.
+fn template(run: &RendezvousRunConfig) -> RendezvousRunConfig {
+    RendezvousRunConfig {
+        layout: Layout::Flat,
+        learning: true,
+        seed: 0,
+        ..run.clone()
+    }
 }
 
 /// One run's summary: read back if the store has it, else computed and stored. A stored run of
@@ -233,6 +265,7 @@ mod tests {
             out_dir: PathBuf::from("unused"),
             run: RendezvousRunConfig::default(),
             cleaning_usage: None,
+            scenario: None,
         }
     }
 
@@ -249,6 +282,30 @@ mod tests {
             c.run_path(keys[1]),
             PathBuf::from("unused/runs/flat-no-learning-000.json")
         );
+    }
+
+    #[test]
+    fn a_folder_of_other_hyper_parameters_is_refused_and_other_layouts_are_not() {
+        let dir = std::env::temp_dir().join(format!("rdv-claim-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut c = config(2);
+        c.out_dir = dir.clone();
+        c.claim().unwrap();
+        let mut more = c.clone();
+        more.runs = 5;
+        more.layouts = vec![Layout::Obstacles];
+        more.run.layout = Layout::Obstacles;
+        more.scenario = Some("same-values.toml".into());
+        more.claim().unwrap();
+        let mut other = c.clone();
+        other.run.swarm.agent.learning.gamma = 0.1;
+        let err = other.claim().unwrap_err();
+        assert!(matches!(err, RendezvousError::ForeignBatch { .. }), "{err}");
+        assert!(err.to_string().contains("hyper-parameters"), "{err}");
+        let mut other = c.clone();
+        other.seed += 1;
+        assert!(other.claim().is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -42,6 +42,11 @@ pub enum RendezvousError {
     /// A run file in the output folder was written by a batch with another configuration.
     #[error("{path} holds a run of another configuration: use a fresh output folder")]
     ForeignRun { path: PathBuf },
+    /// The output folder's `batch.json` describes a batch with other settings.
+    #[error(
+        "{path} describes another batch (different seed, robots, iterations, interval, selector or hyper-parameters): use a fresh output folder"
+    )]
+    ForeignBatch { path: PathBuf },
     #[error("thread pool of `jobs` = {jobs} threads (0: one per core): {message}")]
     ThreadPool { jobs: usize, message: String },
 }

@@ -77,6 +77,7 @@ fn a_bad_batch_is_refused_before_anything_is_written() {
         out_dir: dir.clone(),
         run: RendezvousRunConfig::default(),
         cleaning_usage: None,
+        scenario: None,
     };
     let err = run_batch(&config, |_| {}).unwrap_err();
     assert!(err.to_string().starts_with("`runs` = 0"), "{err}");

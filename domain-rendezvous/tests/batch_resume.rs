@@ -23,6 +23,7 @@ fn tiny(out_dir: PathBuf, jobs: usize) -> BatchConfig {
             ..RendezvousRunConfig::default()
         },
         cleaning_usage: None,
+        scenario: None,
     }
 }
 
@@ -75,7 +76,7 @@ fn a_batch_resumes_recomputing_only_the_missing_run_and_gives_the_same_results()
     };
     assert!(matches!(
         run_batch(&other, |_| {}),
-        Err(RendezvousError::ForeignRun { .. })
+        Err(RendezvousError::ForeignBatch { .. })
     ));
     std::fs::remove_dir_all(&dir).unwrap();
 }

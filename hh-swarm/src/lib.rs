@@ -7,6 +7,7 @@ pub mod batch;
 pub mod behaviours;
 pub mod controller;
 pub mod facade;
+pub mod hyper;
 mod physics;
 pub mod radio;
 pub mod robot;

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use clap::Args;
+use domain_cleaning::CleaningParams;
 use domain_cleaning::experiment::{CleaningSummary, Scenario, run_cleaning};
 use domain_rendezvous::{
     BatchConfig, CleaningUsage, RendezvousRunConfig, run_batch, run_rendezvous,
@@ -25,15 +26,17 @@ pub struct RendezvousArgs {
     /// all four for a batch].
     #[arg(long, value_name = "LAYOUT")]
     layout: Option<Layout>,
-    /// Number of robots (at least 2), scattered over all surfaces at the start.
-    #[arg(long, value_name = "N", default_value_t = 10)]
-    robots: usize,
-    /// Decision intervals of 40 s.
-    #[arg(long, value_name = "N", default_value_t = 50)]
-    iterations: u32,
-    /// Heuristic selection with learning: roulette, greedy or random.
-    #[arg(long, value_name = "SELECTOR", default_value = "roulette")]
-    selector: AnySelector,
+    /// Number of robots (at least 2), scattered over all surfaces at the start [default: 10, or
+    /// the scenario's].
+    #[arg(long, value_name = "N")]
+    robots: Option<usize>,
+    /// Decision intervals of 40 s [default: 50, or the scenario's].
+    #[arg(long, value_name = "N")]
+    iterations: Option<u32>,
+    /// Heuristic selection with learning: roulette, greedy or random [default: roulette, or the
+    /// scenario's `swarm.agent.selector`].
+    #[arg(long, value_name = "SELECTOR")]
+    selector: Option<AnySelector>,
     /// No learning: a random heuristic at each decision (one run only; a batch runs both).
     #[arg(long)]
     no_learning: bool,
@@ -57,21 +60,47 @@ pub struct RendezvousArgs {
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/rendezvous")]
     out: PathBuf,
+    /// A TOML scenario whose hyper-parameters (the [swarm] table: Table 1, vote, behaviours,
+    /// robot, radio; and robots) every run takes, the batch's cleaning runs too ([cleaning]);
+    /// the command sets layouts, seeds and learning itself. A folder made with other
+    /// hyper-parameters is refused.
+    #[arg(long, value_name = "FILE.toml")]
+    scenario: Option<PathBuf>,
 }
 
 impl RendezvousArgs {
-    fn run_config(&self) -> RendezvousRunConfig {
+    /// The scenario file's content, or the defaults.
+    fn template(&self) -> Result<Scenario, CliError> {
+        let template = match &self.scenario {
+            Some(path) => super::run::read_scenario(path)?,
+            None => Scenario::default(),
+        };
+        if template.facade.is_some() {
+            return Err(CliError::Input(
+                "rendezvous runs the paper's layouts: remove [facade] from the scenario (choose the layout with --layout)".into(),
+            ));
+        }
+        Ok(template)
+    }
+
+    fn run_config(&self, template: &Scenario) -> RendezvousRunConfig {
         RendezvousRunConfig {
-            layout: self.layout.unwrap_or(Layout::Flat),
-            robots: self.robots,
-            iterations: self.iterations,
-            selector: self.selector,
+            layout: self.layout.or(template.layout).unwrap_or(Layout::Flat),
+            robots: self.robots.unwrap_or(template.robots),
+            iterations: self.iterations.unwrap_or(template.swarm.iterations),
+            interval_s: template.swarm.interval_s,
+            selector: self.selector.unwrap_or(template.swarm.agent.selector),
             learning: !self.no_learning,
             seed: self.seed,
             gather_threshold_m: self.gather_threshold,
             stop_when_gathered: !self.run_all,
+            swarm: template.swarm.clone(),
             ..RendezvousRunConfig::default()
         }
+    }
+
+    fn scenario_name(&self) -> Option<String> {
+        self.scenario.as_ref().map(|p| p.display().to_string())
     }
 }
 
@@ -85,14 +114,15 @@ struct IterationRow<'a> {
 }
 
 pub fn execute(args: RendezvousArgs) -> Result<(), CliError> {
+    let template = args.template()?;
     match args.runs {
-        None => one_run(&args),
-        Some(runs) => batch(&args, runs),
+        None => one_run(&args, &template),
+        Some(runs) => batch(&args, &template, runs),
     }
 }
 
-fn one_run(args: &RendezvousArgs) -> Result<(), CliError> {
-    let config = args.run_config();
+fn one_run(args: &RendezvousArgs, template: &Scenario) -> Result<(), CliError> {
+    let config = args.run_config(template);
     config.validate().map_err(CliError::input)?;
     let s = run_rendezvous(&config).map_err(CliError::input)?;
     write_json(&args.out.join("summary.json"), &s)?;
@@ -135,7 +165,7 @@ fn one_run(args: &RendezvousArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-fn batch(args: &RendezvousArgs, runs: usize) -> Result<(), CliError> {
+fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), CliError> {
     let jobs = if args.jobs == 0 {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     } else {
@@ -144,18 +174,24 @@ fn batch(args: &RendezvousArgs, runs: usize) -> Result<(), CliError> {
     let mut config = BatchConfig {
         layouts: args
             .layout
+            .or(template.layout)
             .map_or_else(|| Layout::ALL.to_vec(), |l| vec![l]),
         runs,
         seed: args.seed,
         jobs,
         out_dir: args.out.clone(),
-        run: args.run_config(),
+        run: args.run_config(template),
         cleaning_usage: None,
+        scenario: args.scenario_name(),
     };
     config.validate().map_err(CliError::input)?;
+    template.cleaning.validate().map_err(CliError::input)?;
+    config
+        .claim()
+        .map_err(|e| CliError::Failed(e.to_string()))?;
     let total = config.keys().len() + config.layouts.len() * runs;
     let bar = progress::bar(total as u64, "rendezvous vs cleaning", "runs");
-    config.cleaning_usage = Some(cleaning_usage(&config, &bar)?);
+    config.cleaning_usage = Some(cleaning_usage(&config, template.cleaning, &bar)?);
     let outcome = run_batch(&config, |p| {
         bar.set_position((config.layouts.len() * runs + p.done) as u64)
     })
@@ -172,10 +208,13 @@ fn batch(args: &RendezvousArgs, runs: usize) -> Result<(), CliError> {
 }
 
 /// The cleaning task's heuristic usage on the batch's layouts, robots and seeds (learning, the
-/// same selector): what the swarm chooses when only the objective differs. Each cleaning run is
-/// stored under `cleaning/` and reused when the batch is run again.
+/// same selector and hyper-parameters): what the swarm chooses when only the objective differs.
+/// Each cleaning run is stored under `cleaning/` and reused when the batch is run again (the
+/// folder's `batch.json`, claimed before, vouches for the hyper-parameters; a stored run of
+/// another seed, robots, iterations or selector is refused).
 fn cleaning_usage(
     config: &BatchConfig,
+    cleaning: CleaningParams,
     bar: &indicatif::ProgressBar,
 ) -> Result<CleaningUsage, CliError> {
     let store_dir = config.out_dir.join("cleaning");
@@ -190,17 +229,33 @@ fn cleaning_usage(
         config.jobs,
         |&(layout, index)| {
             let key = format!("{layout}-{index:03}");
-            if let Some(done) = store.load::<CleaningSummary>(&key) {
-                return Ok(done);
-            }
             let mut scenario = Scenario::paper(
                 layout,
                 config.run.robots,
                 derive_seed(config.seed, index as u64),
             );
+            scenario.swarm = config.run.swarm.clone();
+            scenario.cleaning = cleaning;
             scenario.swarm.iterations = config.run.iterations;
+            scenario.swarm.interval_s = config.run.interval_s;
+            scenario.swarm.learning = true;
             scenario.swarm.agent.selector = config.run.selector;
             scenario.map_iterations.clear();
+            if let Some(done) = store.load::<CleaningSummary>(&key) {
+                let own = done.seed == scenario.seed
+                    && done.robots == scenario.robots
+                    && done.iterations == scenario.swarm.iterations
+                    && done.selector == scenario.swarm.agent.selector.name()
+                    && done.layout == layout.to_string();
+                return if own {
+                    Ok(done)
+                } else {
+                    Err(CliError::Failed(format!(
+                        "{} holds a cleaning run of another configuration: use a fresh output folder",
+                        store.path(&key).display()
+                    )))
+                };
+            }
             let summary = run_cleaning(&scenario, |_| {}, |_| {})
                 .map_err(|e| CliError::Failed(format!("cleaning run {key}: {e}")))?
                 .summary;

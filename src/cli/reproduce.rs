@@ -54,6 +54,7 @@ pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
         out_dir: args.out,
         swarm: template.swarm,
         cleaning: template.cleaning,
+        scenario: args.scenario.as_ref().map(|p| p.display().to_string()),
         ..ProtocolConfig::default()
     };
     config.validate().map_err(CliError::input)?;

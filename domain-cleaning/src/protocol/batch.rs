@@ -8,10 +8,15 @@ use hh_swarm::facade::Layout;
 use hh_swarm::swarm::SwarmConfig;
 use serde::{Deserialize, Serialize};
 
+use hh_core::AnySelector;
+use hh_swarm::hyper::HyperParameters;
+
+use super::record::{ProtocolRun, STORE_FORMAT};
 use super::{Arm, ProtocolError, RunKey};
 use crate::experiment::{CleaningSummary, run_cleaning};
 use crate::report::{
-    Figures, LearningRuns, MapFigure, ReproduceRuns, ReproduceSummary, SelectorRuns, render_report,
+    ArmChoices, ExploitationRuns, Figures, LearningRuns, MapFigure, ReproduceRuns,
+    ReproduceSummary, RunChoices, SelectorRuns, render_report,
 };
 use crate::{CleaningParams, plots};
 
@@ -40,6 +45,17 @@ pub struct ProtocolConfig {
     pub swarm: SwarmConfig,
     /// The dirt's parameters.
     pub cleaning: CleaningParams,
+    /// The scenario file the hyper-parameters came from, as given (`None`: the built-in defaults).
+    /// Reports name it; whether two batches match is decided by the values, not the name.
+    #[serde(default)]
+    pub scenario: Option<String>,
+    /// The run files' format ([`STORE_FORMAT`]; 1 for a folder written before the field existed).
+    #[serde(default = "legacy_format")]
+    pub format: u32,
+}
+
+fn legacy_format() -> u32 {
+    1
 }
 
 impl Default for ProtocolConfig {
@@ -54,6 +70,8 @@ impl Default for ProtocolConfig {
             out_dir: PathBuf::from("out/reproduce"),
             swarm: SwarmConfig::default(),
             cleaning: CleaningParams::default(),
+            scenario: None,
+            format: STORE_FORMAT,
         }
     }
 }
@@ -115,6 +133,11 @@ impl ProtocolConfig {
                 key: probe.path(),
                 source,
             })
+    }
+
+    /// The hyper-parameters every run takes, its learning arm being the roulette wheel.
+    pub fn hyper_parameters(&self) -> HyperParameters {
+        HyperParameters::of(&self.swarm, AnySelector::Roulette)
     }
 
     fn map_iterations(&self) -> Vec<u32> {
@@ -189,18 +212,18 @@ pub fn reproduce(
         config.jobs,
         |key| {
             let scenario = key.scenario(config);
-            let summary = run_cleaning(&scenario, |_| {}, |_| {})
-                .map_err(|source| ProtocolError::Run {
+            let outcome =
+                run_cleaning(&scenario, |_| {}, |_| {}).map_err(|source| ProtocolError::Run {
                     key: key.path(),
                     source,
-                })?
-                .summary;
+                })?;
+            let run = ProtocolRun::from_outcome(&outcome);
             store
-                .save(&key.path(), &summary)
+                .save(&key.path(), &run)
                 .map_err(ProtocolError::io(store.path(&key.path())))?;
-            Ok(summary)
+            Ok(run)
         },
-        |_, _: &Result<CleaningSummary, ProtocolError>| {
+        |_, _: &Result<ProtocolRun, ProtocolError>| {
             let done = done.fetch_add(1, Ordering::Relaxed) + 1;
             on_progress(ProtocolProgress {
                 done,
@@ -223,7 +246,9 @@ pub fn reproduce(
 
     write_runs_csv(&out.join("runs.csv"), &results)?;
     let runs = collect_runs(config, &results);
-    let summary = ReproduceSummary::from_runs(&runs)?;
+    let mut summary = ReproduceSummary::from_runs(&runs)?;
+    summary.hyper_parameters = Some(config.hyper_parameters());
+    summary.scenario = config.scenario.clone();
     write_json(&out.join("reproduce.json"), &summary)?;
     let figures = draw_figures(config, &runs, &summary)?;
     let mut report = render_report(&summary, &figures);
@@ -245,12 +270,23 @@ pub fn reproduce(
 }
 
 /// Refuses a folder whose `config.json` describes a batch with other runs (another seed, robots,
-/// intervals or hyper-parameters); the run count, thread count and folder may differ.
+/// intervals or hyper-parameters) or was written by a build with another run-file format; the
+/// run count, thread count, folder and scenario file name may differ.
 fn refuse_other_batch(config: &ProtocolConfig) -> Result<(), ProtocolError> {
     let path = config.out_dir.join("config.json");
     let Ok(text) = std::fs::read_to_string(&path) else {
         return Ok(());
     };
+    let format = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .map(|v| v.get("format").and_then(|f| f.as_u64()).unwrap_or(1) as u32);
+    if let Some(found) = format.filter(|&f| f != STORE_FORMAT) {
+        return Err(ProtocolError::OldStore {
+            path,
+            found,
+            expected: STORE_FORMAT,
+        });
+    }
     let same = serde_json::from_str::<ProtocolConfig>(&text).is_ok_and(|old| {
         (
             old.seed,
@@ -273,22 +309,32 @@ fn refuse_other_batch(config: &ProtocolConfig) -> Result<(), ProtocolError> {
     }
 }
 
-/// The stored result of `key`, if any; an error if it was made by another batch's settings.
+/// The stored result of `key`, if any; an error if it was made by another batch's settings, or
+/// is a file this build cannot read (an older build's format: a run without the vote's record).
 fn load_own(
     store: &RunStore,
     config: &ProtocolConfig,
     key: &RunKey,
-) -> Result<Option<CleaningSummary>, ProtocolError> {
-    let Some(s) = store.load::<CleaningSummary>(&key.path()) else {
+) -> Result<Option<ProtocolRun>, ProtocolError> {
+    let path = store.path(&key.path());
+    if !path.exists() {
         return Ok(None);
+    }
+    let Some(run) = store.load::<ProtocolRun>(&key.path()) else {
+        return Err(ProtocolError::OldStore {
+            path,
+            found: 1,
+            expected: STORE_FORMAT,
+        });
     };
+    let s = &run.summary;
     let own = s.seed == key.seed(config.seed)
         && s.robots == config.robots
         && s.iterations == config.iterations
         && s.selector == key.arm.name()
         && s.layout == key.layout.to_string();
     if own {
-        Ok(Some(s))
+        Ok(Some(run))
     } else {
         Err(ProtocolError::ForeignRun {
             path: store.path(&key.path()),
@@ -322,8 +368,27 @@ fn collect_runs(config: &ProtocolConfig, results: &Results) -> ReproduceRuns {
             })
             .collect();
         runs.selectors.push(SelectorRuns { layout, totals });
+        let arms = Arm::ALL
+            .into_iter()
+            .map(|arm| {
+                let choices = arm_runs(layout, arm, config.selector_runs())
+                    .map(|k| choices(results.run(&k)))
+                    .collect();
+                (arm.name().to_owned(), choices)
+            })
+            .collect::<ArmChoices>();
+        runs.exploitation.push(ExploitationRuns { layout, arms });
     }
+    runs.behaviours = hh_swarm::behaviours::BehaviourKind::ALL.len();
     runs
+}
+
+fn choices(run: &ProtocolRun) -> RunChoices {
+    RunChoices {
+        usage: run.summary.heuristic_usage.clone(),
+        vote_decisions: run.vote_decisions,
+        vote_accepted: run.vote_accepted,
+    }
 }
 
 fn draw_figures(
@@ -378,7 +443,11 @@ fn write_runs_csv(path: &Path, results: &Results) -> Result<(), ProtocolError> {
     let mut text = String::from(
         "layout,selector,learning,run,seed,total_area_cleaned,robots_lost,surfaces_reached,mean_agreement,wall_seconds\n",
     );
-    for (key, s) in results.keys.iter().zip(&results.summaries) {
+    for (key, s) in results
+        .keys
+        .iter()
+        .zip(results.runs.iter().map(|r| &r.summary))
+    {
         text.push_str(&format!(
             "{},{},{},{},{},{:.6},{},{},{:.4},{:.3}\n",
             key.layout,
@@ -425,7 +494,7 @@ fn provenance(config: &ProtocolConfig, runs: usize, reused: usize, wall_seconds:
 /// Every run's summary, in protocol order, found by key.
 struct Results {
     keys: Vec<RunKey>,
-    summaries: Vec<CleaningSummary>,
+    runs: Vec<ProtocolRun>,
     index: HashMap<RunKey, usize>,
 }
 
@@ -433,19 +502,24 @@ impl Results {
     fn with_capacity(n: usize) -> Self {
         Self {
             keys: Vec::with_capacity(n),
-            summaries: Vec::with_capacity(n),
+            runs: Vec::with_capacity(n),
             index: HashMap::with_capacity(n),
         }
     }
 
-    fn push(&mut self, key: RunKey, summary: CleaningSummary) {
+    fn push(&mut self, key: RunKey, run: ProtocolRun) {
         self.index.insert(key, self.keys.len());
         self.keys.push(key);
-        self.summaries.push(summary);
+        self.runs.push(run);
     }
 
     /// The summary of a run of the protocol (every key of `ProtocolConfig::keys` is present).
     fn get(&self, key: &RunKey) -> &CleaningSummary {
-        &self.summaries[self.index[key]]
+        &self.run(key).summary
+    }
+
+    /// The stored run, vote record included.
+    fn run(&self, key: &RunKey) -> &ProtocolRun {
+        &self.runs[self.index[key]]
     }
 }

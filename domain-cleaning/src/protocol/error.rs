@@ -18,6 +18,14 @@ pub enum ProtocolError {
         "{path} belongs to another batch (different seed, robots, iterations or hyper-parameters): use another --out folder"
     )]
     ForeignRun { path: PathBuf },
+    #[error(
+        "{path} was written by an older swarm-hh (store format {found}; this build reads format {expected}, which adds the vote's record to every run): use another --out folder, or delete this one to recompute it"
+    )]
+    OldStore {
+        path: PathBuf,
+        found: u32,
+        expected: u32,
+    },
     #[error(transparent)]
     Report(#[from] CleaningError),
     #[error("{path}: {source}")]

@@ -14,7 +14,9 @@
 mod arm;
 mod batch;
 mod error;
+mod record;
 
 pub use arm::{Arm, RunKey};
 pub use batch::{ProtocolConfig, ProtocolOutcome, ProtocolProgress, reproduce};
 pub use error::ProtocolError;
+pub use record::{ProtocolRun, STORE_FORMAT, decision_accepted};

@@ -41,8 +41,11 @@ pub struct MapFigure {
 pub fn render_report(summary: &ReproduceSummary, figures: &Figures) -> String {
     let mut differences = Vec::new();
     let mut body = String::new();
+    hyper_parameter_section(&mut body, summary);
     learning_section(&mut body, &mut differences, summary, figures);
+    saturation_section(&mut body, summary);
     selector_section(&mut body, &mut differences, summary, figures);
+    exploitation_section(&mut body, summary);
     maps_section(&mut body, figures);
 
     let mut out = String::new();
@@ -304,6 +307,152 @@ fn selector_section(
             "The variance comparison needs at least 2 runs of both roulette and greedy; there were fewer.\n\n",
         ),
     }
+}
+
+/// The vote acceptance the issue asks of a swarm that exploits (issue 9's target, not the paper's).
+pub const ACCEPTED_SHARE_TARGET: f64 = 0.7;
+
+fn hyper_parameter_section(out: &mut String, summary: &ReproduceSummary) {
+    let Some(hyper) = &summary.hyper_parameters else {
+        return;
+    };
+    out.push_str(
+        "## Hyper-parameters of this batch
+
+",
+    );
+    let _ = writeln!(
+        out,
+        "{} The protocol sets each arm's selector itself (roulette wheel, greedy, simple random); \
+         the learning arm of Sect. 5.2 is the roulette wheel.
+",
+        hh_swarm::hyper::source_sentence(summary.scenario.as_deref(), hyper)
+    );
+    out.push_str(&hyper.markdown_table());
+    out.push('\n');
+}
+
+fn saturation_section(out: &mut String, summary: &ReproduceSummary) {
+    if summary.late_to_early_area_ratio.is_empty() {
+        return;
+    }
+    let w = summary.saturation_window;
+    out.push_str(
+        "### Dirt saturation
+
+",
+    );
+    let _ = writeln!(
+        out,
+        "Mean area cleaned per iteration in the last {w} iterations over that in the first {w} \
+         (the two arms of Sect. 5.2 together). Near 1 the robots still find as much dirt late in a \
+         run as early; well below 1 there is little dirt left, every arm cleans about the same \
+         leftovers, and saturation flattens the differences between them.
+"
+    );
+    out.push_str("| Layout | last / first |\n|---|---:|\n");
+    for layout in Layout::ALL {
+        if let Some(r) = summary.late_to_early_area_ratio.get(&layout.to_string()) {
+            let _ = writeln!(out, "| {layout} | {r:.2} |");
+        }
+    }
+    out.push('\n');
+}
+
+fn exploitation_section(out: &mut String, summary: &ReproduceSummary) {
+    if summary.exploitation_by_arm.is_empty() {
+        return;
+    }
+    out.push_str(
+        "## Does the swarm exploit what it learns?
+
+",
+    );
+    let uniform = summary.max_selection_entropy;
+    let uniform_text = uniform.map_or_else(String::new, |u| {
+        format!(
+            " A uniform choice over the repository's {} behaviours gives {u:.2} bits; a swarm that \
+             always runs one behaviour, 0.",
+            2f64.powf(u).round()
+        )
+    });
+    let _ = writeln!(
+        out,
+        "**Vote accepted**: the share of group decisions accepted by the group rule before the \
+         vote's binding last round (the rest ended in its fallback: the last proposal, taken \
+         whatever the tally). **Selection entropy**: the entropy, in bits, of the distribution of \
+         the chosen behaviours over a run's iterations, averaged over the runs.{uniform_text} \
+         The headline columns are the learning arm ({}); issue 9 asks for an accepted share of at \
+         least {ACCEPTED_SHARE_TARGET}.
+",
+        summary.learning_arm
+    );
+    out.push_str(
+        "| Layout | vote accepted (roulette) | entropy, bits (roulette) | vote accepted (greedy) | entropy (greedy) | vote accepted (random) | entropy (random) |\n|---|---:|---:|---:|---:|---:|---:|\n",
+    );
+    for layout in Layout::ALL {
+        let name = layout.to_string();
+        let Some(arms) = summary.exploitation_by_arm.get(&name) else {
+            continue;
+        };
+        let cells: Vec<String> = [paper::ROULETTE, paper::GREEDY, paper::RANDOM]
+            .iter()
+            .flat_map(|arm| match arms.get(*arm) {
+                Some(a) => [
+                    a.vote_accepted_share
+                        .map_or("–".into(), |s| format!("{:.1} %", s * 100.0)),
+                    format!("{:.2}", a.selection_entropy),
+                ],
+                None => ["–".into(), "–".into()],
+            })
+            .collect();
+        let _ = writeln!(out, "| {name} | {} |", cells.join(" | "));
+    }
+    out.push('\n');
+    out.push_str(&exploitation_reading(summary));
+    out.push('\n');
+}
+
+/// What the learning arm's numbers say, plainly.
+fn exploitation_reading(summary: &ReproduceSummary) -> String {
+    let mean = |m: &std::collections::BTreeMap<String, f64>| {
+        (!m.is_empty()).then(|| m.values().sum::<f64>() / m.len() as f64)
+    };
+    let (Some(accepted), Some(entropy)) = (
+        mean(&summary.vote_accepted_share),
+        mean(&summary.selection_entropy),
+    ) else {
+        return String::new();
+    };
+    let mut text = format!(
+        "Reading: over the layouts the learning arm's votes were accepted before the last round in \
+         {:.1} % of decisions, and its choices carried {entropy:.2} bits",
+        accepted * 100.0
+    );
+    if let Some(max) = summary.max_selection_entropy {
+        let _ = write!(text, " of a possible {max:.2}");
+        if max > 0.0 && entropy >= 0.9 * max {
+            text.push_str(
+                ": near uniform, so the swarm spreads its choices over the behaviours rather than \
+                 exploiting the ones that clean best",
+            );
+        } else if max > 0.0 && entropy <= 0.5 * max {
+            text.push_str(": concentrated on a few behaviours, so the swarm exploits");
+        } else {
+            text.push_str(": partly concentrated");
+        }
+    }
+    text.push('.');
+    if accepted < ACCEPTED_SHARE_TARGET {
+        text.push_str(
+            " Most decisions falling to the fallback means the robots' own picks rarely matched \
+             a proposal: their selectors disagree, as near-uniform choices do.",
+        );
+    } else {
+        text.push_str(" Most proposals were accepted: the robots' selectors agree.");
+    }
+    text.push('\n');
+    text
 }
 
 fn maps_section(out: &mut String, figures: &Figures) {

@@ -10,7 +10,8 @@ pub use markdown::{
     ALPHA, Figures, IMPROVEMENT_TOLERANCE_POINTS, MapFigure, SHARE_TOLERANCE, render_report,
 };
 pub use summary::{
-    LearningRuns, LearningSummary, MannWhitneyRow, ReproduceRuns, ReproduceSummary, SelectorRuns,
+    ArmChoices, ArmExploitation, ExploitationRuns, LearningRuns, LearningSummary, MannWhitneyRow,
+    ReproduceRuns, ReproduceSummary, RunChoices, SelectorRuns,
 };
 
 #[cfg(test)]

@@ -3,6 +3,7 @@
 use std::collections::BTreeMap;
 
 use hh_swarm::facade::Layout;
+use hh_swarm::hyper::HyperParameters;
 use serde::{Deserialize, Serialize};
 
 use super::paper::{COMPARISONS, GREEDY, RANDOM, ROULETTE};
@@ -27,11 +28,38 @@ pub struct SelectorRuns {
     pub totals: BTreeMap<String, Vec<f64>>,
 }
 
+/// What one run chose and how its votes ended: the evidence of whether the swarm exploits.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RunChoices {
+    /// Behaviour → iterations in which the swarm chose it.
+    pub usage: BTreeMap<String, u32>,
+    /// Group decisions taken, and those accepted before the vote's binding last round.
+    pub vote_decisions: u32,
+    pub vote_accepted: u32,
+}
+
+/// Selector name → its runs' choices.
+pub type ArmChoices = BTreeMap<String, Vec<RunChoices>>;
+
+/// The choices of every run of one layout, by arm.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ExploitationRuns {
+    pub layout: Layout,
+    pub arms: ArmChoices,
+}
+
 /// Everything the protocol of Sect. 5 measured, layouts in the order to report them.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ReproduceRuns {
     pub learning: Vec<LearningRuns>,
     pub selectors: Vec<SelectorRuns>,
+    /// Per layout, what each run chose and how its votes ended (empty: not reported).
+    #[serde(default)]
+    pub exploitation: Vec<ExploitationRuns>,
+    /// Behaviours in the repository the runs chose from (the entropy's maximum is log2 of it;
+    /// 0: unknown).
+    #[serde(default)]
+    pub behaviours: usize,
 }
 
 impl ReproduceRuns {
@@ -87,6 +115,16 @@ pub struct MannWhitneyRow {
     pub p: f64,
 }
 
+/// How one arm of one layout chose (`reproduce.json`'s `exploitation_by_arm`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ArmExploitation {
+    pub runs: usize,
+    /// Σ decisions accepted before the binding last round / Σ decisions, over the runs.
+    pub vote_accepted_share: Option<f64>,
+    /// Mean over the runs of the entropy of the chosen behaviours over a run's iterations, bits.
+    pub selection_entropy: f64,
+}
+
 /// The content of `reproduce.json`. The first five fields are the ones the issue fixes; maps are
 /// keyed by layout name (`flat`, `obstacles`, `gaps`, `gaps-obstacles`) and selector name.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -109,6 +147,37 @@ pub struct ReproduceSummary {
     pub roulette_variance_reduction_percent: Option<f64>,
     /// Sect. 5.2 per layout, in report order.
     pub learning: Vec<LearningSummary>,
+    /// The arm the next two maps describe: the learning arm of Sect. 5.2 (the roulette wheel).
+    #[serde(default)]
+    pub learning_arm: String,
+    /// Per layout, the learning arm's share of group decisions accepted before the vote's
+    /// binding last round (the rest ended in its fallback), pooled over its runs.
+    #[serde(default)]
+    pub vote_accepted_share: BTreeMap<String, f64>,
+    /// Per layout, the learning arm's mean over runs of the entropy (bits) of the distribution
+    /// of chosen behaviours over a run's iterations.
+    #[serde(default)]
+    pub selection_entropy: BTreeMap<String, f64>,
+    /// log2 of the repository's size: the entropy of a uniform choice (5 behaviours: 2.32).
+    #[serde(default)]
+    pub max_selection_entropy: Option<f64>,
+    /// Both measures for every arm, layout → selector.
+    #[serde(default)]
+    pub exploitation_by_arm: BTreeMap<String, BTreeMap<String, ArmExploitation>>,
+    /// Dirt saturation per layout: mean area cleaned in the last `saturation_window` iterations
+    /// over that in the first, on the mean curve of Sect. 5.2's two arms together (1: no
+    /// saturation; near 0: little dirt left to clean late in a run).
+    #[serde(default)]
+    pub late_to_early_area_ratio: BTreeMap<String, f64>,
+    /// Iterations at each end: min(10, iterations / 2).
+    #[serde(default)]
+    pub saturation_window: usize,
+    /// The hyper-parameters every run took (set by the protocol; `None` when not known).
+    #[serde(default)]
+    pub hyper_parameters: Option<HyperParameters>,
+    /// The scenario file they came from (`None`: the built-in defaults).
+    #[serde(default)]
+    pub scenario: Option<String>,
 }
 
 impl ReproduceSummary {
@@ -168,6 +237,41 @@ impl ReproduceSummary {
             mann_whitney.extend(one.tests);
         }
         let roulette_variance_reduction_percent = variance_reduction(&variance);
+        let exploitation_by_arm: BTreeMap<String, BTreeMap<String, ArmExploitation>> = runs
+            .exploitation
+            .iter()
+            .map(|e| {
+                let arms = e
+                    .arms
+                    .iter()
+                    .map(|(arm, choices)| (arm.clone(), summarise_choices(choices)))
+                    .collect();
+                (e.layout.to_string(), arms)
+            })
+            .collect();
+        let headline = |f: fn(&ArmExploitation) -> Option<f64>| -> BTreeMap<String, f64> {
+            exploitation_by_arm
+                .iter()
+                .filter_map(|(layout, arms)| Some((layout.clone(), f(arms.get(ROULETTE)?)?)))
+                .collect()
+        };
+        let vote_accepted_share = headline(|a| a.vote_accepted_share);
+        let selection_entropy = headline(|a| (a.runs > 0).then_some(a.selection_entropy));
+        let mut saturation_window = 0;
+        let late_to_early_area_ratio = learning
+            .iter()
+            .filter_map(|l| {
+                let pooled: Vec<f64> = l
+                    .learning_mean
+                    .iter()
+                    .zip(&l.no_learning_mean)
+                    .map(|(a, b)| (a + b) / 2.0)
+                    .collect();
+                let (window, ratio) = stats::late_to_early_ratio(&pooled)?;
+                saturation_window = window;
+                Some((l.layout.to_string(), ratio))
+            })
+            .collect();
         Ok(Self {
             improvement_percent,
             e_positive_share,
@@ -178,6 +282,15 @@ impl ReproduceSummary {
             selector_runs,
             roulette_variance_reduction_percent,
             learning,
+            learning_arm: ROULETTE.to_owned(),
+            vote_accepted_share,
+            selection_entropy,
+            max_selection_entropy: (runs.behaviours > 0).then(|| (runs.behaviours as f64).log2()),
+            exploitation_by_arm,
+            late_to_early_area_ratio,
+            saturation_window,
+            hyper_parameters: None,
+            scenario: None,
         })
     }
 
@@ -203,6 +316,24 @@ impl ReproduceSummary {
                 trend: l.trend,
             })
             .collect()
+    }
+}
+
+fn summarise_choices(runs: &[RunChoices]) -> ArmExploitation {
+    let entropies: Vec<f64> = runs
+        .iter()
+        .map(|r| stats::entropy_bits(r.usage.values().copied()))
+        .collect();
+    ArmExploitation {
+        runs: runs.len(),
+        vote_accepted_share: stats::pooled_share(
+            runs.iter().map(|r| (r.vote_accepted, r.vote_decisions)),
+        ),
+        selection_entropy: if entropies.is_empty() {
+            0.0
+        } else {
+            entropies.iter().sum::<f64>() / entropies.len() as f64
+        },
     }
 }
 

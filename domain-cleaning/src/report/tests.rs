@@ -48,9 +48,49 @@ fn synthetic() -> ReproduceRuns {
             SelectorRuns { layout, totals }
         })
         .collect();
+    let exploitation = Layout::ALL
+        .iter()
+        .map(|&layout| {
+            // roulette: uniform over 4 of the 5 behaviours (2 bits), 3 of 4 decisions accepted;
+            // greedy: one behaviour only (0 bits), every decision accepted; random: 1 bit.
+            let run = |usage: &[(&str, u32)], accepted| RunChoices {
+                usage: usage.iter().map(|&(n, c)| (n.to_owned(), c)).collect(),
+                vote_decisions: 4,
+                vote_accepted: accepted,
+            };
+            let arms = ArmChoices::from([
+                (
+                    paper::ROULETTE.to_string(),
+                    vec![
+                        run(
+                            &[
+                                ("sweeping", 1),
+                                ("bridging", 1),
+                                ("exploring", 1),
+                                ("circling", 1)
+                            ],
+                            3
+                        );
+                        2
+                    ],
+                ),
+                (paper::GREEDY.to_string(), vec![run(&[("sweeping", 4)], 4)]),
+                (
+                    paper::RANDOM.to_string(),
+                    vec![
+                        run(&[("sweeping", 2), ("flocking", 2)], 0),
+                        run(&[("circling", 4)], 1),
+                    ],
+                ),
+            ]);
+            ExploitationRuns { layout, arms }
+        })
+        .collect();
     ReproduceRuns {
         learning,
         selectors,
+        exploitation,
+        behaviours: 5,
     }
 }
 
@@ -97,6 +137,7 @@ fn summary_numbers_by_hand() {
                 ("random".to_string(), vec![4.0, 5.0, 6.0]),
             ]),
         }],
+        ..ReproduceRuns::default()
     };
     let s = ReproduceSummary::from_runs(&runs).unwrap();
     // Σ L = 6, Σ NL = 5 → 20 %; e(t) = [1, 0, 0.2], two of three above 0.
@@ -126,6 +167,7 @@ fn runs_of_unequal_length_are_an_error() {
             no_learning: vec![vec![1.0, 2.0]],
         }],
         selectors: vec![],
+        ..ReproduceRuns::default()
     };
     let err = ReproduceSummary::from_runs(&runs).unwrap_err();
     assert!(err.to_string().contains("learning runs"), "{err}");
@@ -179,4 +221,68 @@ fn report_shows_ours_beside_the_papers_and_names_each_difference() {
     );
     // e(t) is above 0 everywhere here: 100 % against 95 % is within the tolerance.
     assert!(!differences.contains("e(t) is above 0"), "{differences}");
+}
+
+#[test]
+fn vote_acceptance_entropy_and_saturation_by_hand() {
+    let summary = ReproduceSummary::from_runs(&synthetic()).unwrap();
+    assert_eq!(summary.learning_arm, "roulette");
+    assert!((summary.max_selection_entropy.unwrap() - 5f64.log2()).abs() < 1e-12);
+    for layout in Layout::ALL {
+        let name = layout.to_string();
+        assert_eq!(summary.vote_accepted_share[&name], 0.75, "{name}");
+        assert!(
+            (summary.selection_entropy[&name] - 2.0).abs() < 1e-12,
+            "{name}"
+        );
+        let arms = &summary.exploitation_by_arm[&name];
+        assert_eq!(arms["greedy"].vote_accepted_share, Some(1.0));
+        assert_eq!(arms["greedy"].selection_entropy, 0.0);
+        // (1 bit + 0 bits) / 2 runs; 1 of 8 decisions accepted.
+        assert!((arms["random"].selection_entropy - 0.5).abs() < 1e-12);
+        assert_eq!(arms["random"].vote_accepted_share, Some(0.125));
+        assert_eq!(arms["roulette"].runs, 2);
+        // The synthetic curves rise by 0.01 per iteration: the last 10 clean a little more.
+        let r = summary.late_to_early_area_ratio[&name];
+        assert!((1.0..1.2).contains(&r), "{name}: {r}");
+    }
+    assert_eq!(summary.saturation_window, 10);
+    let json = serde_json::to_value(&summary).unwrap();
+    assert_eq!(json["vote_accepted_share"]["gaps"].as_f64(), Some(0.75));
+    assert_eq!(json["selection_entropy"]["flat"].as_f64(), Some(2.0));
+    assert!(json["late_to_early_area_ratio"]["obstacles"].is_number());
+    assert!(json["exploitation_by_arm"]["flat"]["random"]["selection_entropy"].is_number());
+}
+
+#[test]
+fn report_shows_the_hyper_parameters_the_vote_the_entropy_and_saturation() {
+    let mut summary = ReproduceSummary::from_runs(&synthetic()).unwrap();
+    let mut swarm = hh_swarm::swarm::SwarmConfig::default();
+    swarm.agent.learning.gamma = 0.1;
+    summary.hyper_parameters = Some(hh_swarm::hyper::HyperParameters::of(
+        &swarm,
+        hh_core::AnySelector::Roulette,
+    ));
+    summary.scenario = Some("examples/scenarios/tuned.toml".into());
+    let text = render_report(&summary, &Figures::default());
+    for needle in [
+        "## Hyper-parameters of this batch",
+        "scenario file `examples/scenarios/tuned.toml`",
+        "| γ (Eq. 1) | **0.1** | 0.9 |",
+        "| R_avoid (m) | 0.46 | 0.46 |",
+        "| vote max_rounds | 5 | 5 |",
+        "## Does the swarm exploit what it learns?",
+        "gives 2.32 bits",
+        "the learning arm (roulette)",
+        "| gaps | 75.0 % | 2.00 | 100.0 % | 0.00 | 12.5 % | 0.50 |",
+        "### Dirt saturation",
+        "last 10 iterations",
+        "| gaps-obstacles | 1.",
+        "Reading: over the layouts the learning arm's votes were accepted before the last round in 75.0 % of decisions, and its choices carried 2.00 bits of a possible 2.32: partly concentrated.",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+    // Without the protocol's hyper-parameters the section is left out, not invented.
+    summary.hyper_parameters = None;
+    assert!(!render_report(&summary, &Figures::default()).contains("## Hyper-parameters"));
 }

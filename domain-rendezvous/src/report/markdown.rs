@@ -23,6 +23,8 @@ pub(super) fn render(r: &RendezvousReport) -> String {
          between two live robots, measured from the simulation) is at most {} m.\n",
         r.runs, r.seed, r.robots, r.iterations, r.interval_s, r.selector, r.gather_threshold_m
     );
+    hyper_parameters(&mut md, r);
+    distance_table(&mut md, r);
     outcome_table(&mut md, r);
     tests_table(&mut md, r);
     let _ = writeln!(md, "## Findings\n");
@@ -32,6 +34,53 @@ pub(super) fn render(r: &RendezvousReport) -> String {
     let _ = writeln!(md);
     usage_section(&mut md, r);
     md
+}
+
+fn hyper_parameters(md: &mut String, r: &RendezvousReport) {
+    let _ = writeln!(md, "## Hyper-parameters of this batch\n");
+    let _ = writeln!(
+        md,
+        "{} The cleaning runs of the usage contrast take the same values.\n",
+        hh_swarm::hyper::source_sentence(r.scenario.as_deref(), &r.hyper_parameters)
+    );
+    let _ = writeln!(md, "{}", r.hyper_parameters.markdown_table());
+}
+
+/// The retargeting in one number per layout: how far rendezvous usage is from cleaning usage.
+fn distance_table(md: &mut String, r: &RendezvousReport) {
+    let Some(distance) = &r.usage_distance else {
+        return;
+    };
+    let source = r
+        .scenario
+        .as_deref()
+        .map_or_else(|| "the built-in defaults".to_owned(), |s| format!("`{s}`"));
+    let _ = writeln!(md, "## Does the objective change what the swarm chooses?\n");
+    let _ = writeln!(
+        md,
+        "Total-variation distance between the heuristic usage of rendezvous (learning arm, \
+         `{}`) and of cleaning (same layouts, robots, seeds and selector), with the \
+         hyper-parameters of {source}: ½ Σ |p_i − q_i| over the behaviours, 0 when the two tasks \
+         choose alike, 1 when they never choose the same behaviour. Below 0.1 the two usages \
+         barely differ.\n",
+        r.selector
+    );
+    let _ = writeln!(
+        md,
+        "| layout | total-variation distance | reading |\n|---|---:|---|"
+    );
+    for c in &r.layouts {
+        let Some(d) = distance.get(&c.layout.to_string()) else {
+            continue;
+        };
+        let reading = if *d < 0.1 {
+            "barely differs"
+        } else {
+            "the objective changed the usage"
+        };
+        let _ = writeln!(md, "| {} | {d:.2} | {reading} |", c.layout);
+    }
+    let _ = writeln!(md);
 }
 
 fn outcome_table(md: &mut String, r: &RendezvousReport) {
@@ -175,13 +224,7 @@ fn contrast(c: &LayoutComparison, cleaning: Option<&BTreeMap<String, f64>>) -> S
     let Some(cleaning) = cleaning else {
         return rendezvous;
     };
-    let distance = 0.5
-        * behaviour_names()
-            .map(|n| {
-                let share = |u: &BTreeMap<String, f64>| u.get(n).copied().unwrap_or(0.0);
-                (share(&c.learning.usage) - share(cleaning)).abs()
-            })
-            .sum::<f64>();
+    let distance = super::total_variation(&c.learning.usage, cleaning);
     let verdict = if distance < 0.1 {
         "the two tasks' usage barely differs"
     } else {

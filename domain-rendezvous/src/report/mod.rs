@@ -12,6 +12,7 @@ use std::path::Path;
 
 use hh_swarm::behaviours::BehaviourKind;
 use hh_swarm::facade::Layout;
+use hh_swarm::hyper::HyperParameters;
 use serde::{Deserialize, Serialize};
 
 use crate::files::{write_json, write_text};
@@ -43,6 +44,16 @@ pub struct RendezvousReport {
     pub seed: u64,
     pub layouts: Vec<LayoutComparison>,
     pub cleaning_usage: Option<CleaningUsage>,
+    /// Per layout, the total-variation distance between the learning arm's usage and the
+    /// cleaning task's, `½ Σ |p_i − q_i|` over the behaviours (0 identical, 1 disjoint); `None`
+    /// without the cleaning usage.
+    #[serde(default)]
+    pub usage_distance: Option<BTreeMap<String, f64>>,
+    /// The hyper-parameters every run took, the learning arm's selector included.
+    pub hyper_parameters: HyperParameters,
+    /// The scenario file they came from (`None`: the built-in defaults).
+    #[serde(default)]
+    pub scenario: Option<String>,
 }
 
 /// Learning against no learning on one layout.
@@ -119,7 +130,7 @@ impl RendezvousReport {
         config: &BatchConfig,
         summaries: &[RendezvousSummary],
     ) -> Result<Self, RendezvousError> {
-        let layouts = config
+        let layouts: Vec<LayoutComparison> = config
             .layouts
             .iter()
             .map(|&layout| compare(layout, summaries))
@@ -132,8 +143,14 @@ impl RendezvousReport {
             gather_threshold_m: config.run.gather_threshold_m,
             selector: config.run.selector.name().to_owned(),
             seed: config.seed,
+            usage_distance: config
+                .cleaning_usage
+                .as_ref()
+                .map(|cleaning| layouts_distance(&layouts, cleaning)),
             layouts,
             cleaning_usage: config.cleaning_usage.clone(),
+            hyper_parameters: HyperParameters::of(&config.run.swarm, config.run.selector),
+            scenario: config.scenario.clone(),
         })
     }
 
@@ -148,6 +165,32 @@ impl RendezvousReport {
     pub fn markdown(&self) -> String {
         markdown::render(self)
     }
+}
+
+/// Total-variation distance between two usages (behaviour → share), `½ Σ |p_i − q_i|` over every
+/// behaviour either names.
+pub fn total_variation(p: &BTreeMap<String, f64>, q: &BTreeMap<String, f64>) -> f64 {
+    let share = |u: &BTreeMap<String, f64>, n: &str| u.get(n).copied().unwrap_or(0.0);
+    let names: std::collections::BTreeSet<&String> = p.keys().chain(q.keys()).collect();
+    0.5 * names
+        .into_iter()
+        .map(|n| (share(p, n) - share(q, n)).abs())
+        .sum::<f64>()
+}
+
+/// Per layout with a cleaning usage, the distance of the learning arm's usage to it.
+fn layouts_distance(
+    layouts: &[LayoutComparison],
+    cleaning: &CleaningUsage,
+) -> BTreeMap<String, f64> {
+    layouts
+        .iter()
+        .filter_map(|c| {
+            let name = c.layout.to_string();
+            let q = cleaning.get(&name)?;
+            Some((name, total_variation(&c.learning.usage, q)))
+        })
+        .collect()
 }
 
 /// The behaviours in repository order, the order of every table and plot.

@@ -48,6 +48,7 @@ fn batch(cleaning_usage: Option<CleaningUsage>) -> BatchConfig {
             ..RendezvousRunConfig::default()
         },
         cleaning_usage,
+        scenario: None,
     }
 }
 
@@ -162,4 +163,56 @@ fn a_significant_difference_is_called_so_with_its_direction() {
         "{}",
         c.finding
     );
+}
+
+#[test]
+fn the_usage_distance_and_the_hyper_parameters_are_reported_up_front() {
+    let cleaning: CleaningUsage = BTreeMap::from([(
+        "flat".to_owned(),
+        BTreeMap::from([("sweeping".to_owned(), 0.2), ("exploring".to_owned(), 0.8)]),
+    )]);
+    let mut config = batch(Some(cleaning));
+    config.run.swarm.agent.learning.gamma = 0.1;
+    config.scenario = Some("tuned.toml".into());
+    let r = RendezvousReport::from_runs(&config, &runs()).unwrap();
+    // Learning chose sweeping always: ½ (|1 − 0.2| + |0 − 0.8|) = 0.8.
+    let d = r.usage_distance.as_ref().unwrap()["flat"];
+    assert!((d - 0.8).abs() < 1e-12, "{d}");
+    assert_eq!(r.hyper_parameters.gamma, 0.1);
+    let json = serde_json::to_value(&r).unwrap();
+    assert!((json["usage_distance"]["flat"].as_f64().unwrap() - 0.8).abs() < 1e-12);
+    assert_eq!(json["scenario"], "tuned.toml");
+    let md = r.markdown();
+    let distance = md
+        .find("## Does the objective change what the swarm chooses?")
+        .unwrap();
+    assert!(
+        distance < md.find("## Time to gather").unwrap(),
+        "the distance comes first"
+    );
+    for needle in [
+        "Hyper-parameters from the scenario file `tuned.toml` (differing from Table 1: γ (Eq. 1))",
+        "| γ (Eq. 1) | **0.1** | 0.9 |",
+        "with the hyper-parameters of `tuned.toml`",
+        "| flat | 0.80 | the objective changed the usage |",
+    ] {
+        assert!(md.contains(needle), "missing {needle:?} in\n{md}");
+    }
+    assert!(
+        RendezvousReport::from_runs(&batch(None), &runs())
+            .unwrap()
+            .usage_distance
+            .is_none()
+    );
+}
+
+#[test]
+fn total_variation_of_known_pairs() {
+    let u = |pairs: &[(&str, f64)]| -> BTreeMap<String, f64> {
+        pairs.iter().map(|&(n, s)| (n.to_owned(), s)).collect()
+    };
+    let a = u(&[("sweeping", 0.5), ("bridging", 0.5)]);
+    assert_eq!(total_variation(&a, &a), 0.0);
+    assert_eq!(total_variation(&a, &u(&[("flocking", 1.0)])), 1.0);
+    assert!((total_variation(&a, &u(&[("sweeping", 1.0)])) - 0.5).abs() < 1e-12);
 }
