@@ -220,3 +220,73 @@ fn rendezvous_runs_once_or_as_a_batch_with_the_cleaning_contrast() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn behaviours_pick_the_repository_and_one_is_the_fixed_baseline() {
+    let out = fresh_dir("behaviours");
+    let o = swarm_hh(&[
+        "run",
+        "--behaviours",
+        "bridging",
+        "--robots",
+        "3",
+        "--iterations",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["behaviours"], serde_json::json!(["bridging"]));
+    assert_eq!(s["heuristic_usage"], serde_json::json!({ "bridging": 3 }));
+    let o = swarm_hh(&[
+        "run",
+        "--behaviours",
+        "circling, sweeping",
+        "--robots",
+        "3",
+        "--iterations",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = read_json(&out.join("summary.json"));
+    assert_eq!(s["behaviours"], serde_json::json!(["circling", "sweeping"]));
+    for (name, _) in s["heuristic_usage"].as_object().unwrap() {
+        assert!(name == "circling" || name == "sweeping", "{name}");
+    }
+    std::fs::remove_dir_all(out).unwrap();
+}
+
+#[test]
+fn an_unknown_behaviour_is_exit_2_naming_it_and_the_valid_ones() {
+    for list in ["sweeping,mopping", "mopping", "sweeping,,bridging", ""] {
+        let out = fresh_dir("bad-behaviours");
+        let o = swarm_hh(&["run", "--behaviours", list, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{list:?}");
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(stderr.starts_with("error"), "{list:?}: {stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+        assert!(stderr.contains("--behaviours"), "{stderr}");
+        if list.contains("mopping") {
+            assert!(stderr.contains("`mopping`"), "{stderr}");
+        }
+        for valid in ["sweeping", "bridging", "exploring", "circling", "flocking"] {
+            assert!(stderr.contains(valid), "{list:?}: {stderr}");
+        }
+        assert!(!out.exists());
+    }
+    let dir = fresh_dir("bad-repository");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("bad.toml");
+    std::fs::write(&file, "[swarm]\nrepository = [\"sweeping\", \"mopping\"]\n").unwrap();
+    let o = swarm_hh(&["run", "--scenario", file.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("mopping") && stderr.contains("flocking"),
+        "{stderr}"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

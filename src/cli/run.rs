@@ -6,6 +6,7 @@ use clap::Args;
 use domain_cleaning::experiment::{CleaningOutcome, Scenario, run_cleaning};
 use domain_cleaning::plots;
 use hh_core::AnySelector;
+use hh_swarm::behaviours::Repository;
 use hh_swarm::facade::Layout;
 use hh_swarm::trace::TraceRecorder;
 use serde::Serialize;
@@ -35,6 +36,12 @@ pub struct RunArgs {
     /// No learning: a random heuristic at each decision (the paper's baseline).
     #[arg(long)]
     no_learning: bool,
+    /// The behaviour repository, a comma-separated subset of sweeping, bridging, exploring,
+    /// circling, flocking (e.g. `sweeping,bridging`); a single one is the fixed-behaviour
+    /// baseline, that behaviour every iteration [default: all five, or the scenario's
+    /// `[swarm] repository`].
+    #[arg(long, value_name = "LIST")]
+    behaviours: Option<String>,
     /// Seed of the run (facade, start, robots, radio) [default: 0].
     #[arg(long, value_name = "SEED")]
     seed: Option<u64>,
@@ -71,6 +78,10 @@ impl RunArgs {
         }
         if self.no_learning {
             scenario.swarm.learning = false;
+        }
+        if let Some(list) = &self.behaviours {
+            scenario.swarm.repository = Repository::parse_list(list)
+                .map_err(|e| CliError::Input(format!("--behaviours: {e}")))?;
         }
         if let Some(seed) = self.seed {
             scenario.seed = seed;

@@ -26,6 +26,9 @@ pub struct CleaningSummary {
     /// The selector the robots ran (`random` without learning).
     pub selector: String,
     pub learning: bool,
+    /// The behaviour repository the swarm chose from, in order.
+    #[serde(default)]
+    pub behaviours: Vec<String>,
     pub iterations: u32,
     /// Area cleaned in each iteration, unit areas (2.98 m²).
     pub area_cleaned_per_iteration: Vec<f64>,
@@ -118,6 +121,7 @@ pub fn run_cleaning(
         seed: scenario.seed,
         selector,
         learning: scenario.swarm.learning,
+        behaviours: report.heuristic_names.clone(),
         iterations: scenario.swarm.iterations,
         total_area_cleaned: scenario.cleaning.unit_areas(tally.total_area_m2),
         area_cleaned_per_iteration: area_per_iteration,

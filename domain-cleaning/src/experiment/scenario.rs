@@ -19,6 +19,7 @@ use crate::CleaningParams;
 /// iterations = 50
 /// interval_s = 40.0
 /// learning = true
+/// repository = ["sweeping", "bridging", "exploring", "circling", "flocking"]  # or a subset
 /// agent.selector = { kind = "roulette" }
 /// agent.learning = { theta = 0.29, gamma = 0.9 }
 /// vote = { delta = 0.5 }

@@ -6,6 +6,11 @@
 //! `apply` is called every tick. [`repository`] builds the five in a fixed order
 //! ([`BehaviourKind::ALL`]); [`FixedBehaviour`] runs one of them as a plain [`Controller`].
 //!
+//! A swarm run is handed a [`Repository`] (`SwarmConfig::repository`): by default the five, or
+//! any subset of them by name, or behaviours from another crate added with [`Repository::push`]
+//! (see the root package's `examples/sixth_behaviour.rs`). Its order and names are the ones
+//! agents, votes, records and traces use.
+//!
 //! How the pieces fit:
 //! - every command passes through the shared avoidance of [`crate::avoidance`] and the speed
 //!   limits of Fig. 4 ([`Driver`]); free robots steer with [`Steering`] and [`Cruise`];
@@ -26,6 +31,7 @@ mod exploring;
 mod fixed;
 mod flocking;
 mod formation;
+mod repository;
 mod shuttle;
 mod steering;
 mod sweeping;
@@ -38,6 +44,7 @@ pub use exploring::{Exploring, ExploringParams};
 pub use fixed::FixedBehaviour;
 pub use flocking::{Flocking, FlockingParams};
 pub use formation::DockingParams;
+pub use repository::{BehaviourFactory, Repository, RepositoryError};
 pub use shuttle::ShuttleParams;
 pub use steering::{Cruise, Driver, Steering};
 pub use sweeping::{Sweeping, SweepingParams};

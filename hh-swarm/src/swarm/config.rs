@@ -1,7 +1,7 @@
 use hh_core::{AgentConfig, AnySelector, ConfigError};
 use serde::{Deserialize, Serialize};
 
-use crate::behaviours::BehaviourParams;
+use crate::behaviours::{BehaviourParams, Repository, RepositoryError};
 use crate::robot::RobotParams;
 use crate::sim::{SimConfig, SimError};
 use crate::swarm::FaultConfig;
@@ -22,6 +22,13 @@ pub struct SwarmConfig {
     /// Each robot's hyper-heuristic (Eq. 1–3 parameters, credit, selector).
     pub agent: AgentConfig,
     pub vote: VoteParams,
+    /// The behaviour repository the agents choose from, in order (default: the five of
+    /// Sect. 4.3). In a scenario a list of names, a subset of the five:
+    /// `repository = ["sweeping", "bridging"]`; a single name is the fixed-behaviour baseline
+    /// (that behaviour every iteration). Code may add behaviours of its own
+    /// ([`Repository::push`]). k, the names in records and votes, and validation follow it.
+    pub repository: Repository,
+    /// The behaviours' parameters.
     pub behaviours: BehaviourParams,
     pub robot: RobotParams,
     /// Tick, radio (range, loss, latency) and seed of the simulation.
@@ -37,8 +44,9 @@ impl Default for SwarmConfig {
             iterations: 50,
             interval_s: 40.0,
             learning: true,
-            agent: AgentConfig::default(),
+            agent: AgentConfig::paper(),
             vote: VoteParams::default(),
+            repository: Repository::default(),
             behaviours: BehaviourParams::default(),
             robot: RobotParams::default(),
             sim: SimConfig::default(),
@@ -99,11 +107,8 @@ impl SwarmConfig {
                 expected: "at least 1 tick",
             });
         }
-        hh_core::Agent::new(
-            crate::behaviours::BehaviourKind::ALL.len(),
-            &self.effective_agent(),
-            0,
-        )?;
+        self.repository.validate()?;
+        hh_core::Agent::new(self.repository.len(), &self.effective_agent(), 0)?;
         self.vote.validate()?;
         self.faults.validate()?;
         Ok(())
@@ -119,6 +124,8 @@ pub enum SwarmError {
         value: f64,
         expected: &'static str,
     },
+    #[error("repository: {0}")]
+    Repository(#[from] RepositoryError),
     #[error(transparent)]
     Engine(#[from] ConfigError),
     #[error(transparent)]
@@ -161,6 +168,28 @@ mod tests {
                 .unwrap_err()
                 .to_string()
                 .contains("faults.kill_share")
+        );
+    }
+
+    #[test]
+    fn the_repository_is_data_and_k_follows_it() {
+        use crate::behaviours::BehaviourKind;
+        let c: SwarmConfig = toml::from_str("repository = [\"bridging\"]").unwrap();
+        assert_eq!(c.repository, Repository::of(&[BehaviourKind::Bridging]));
+        c.validate().unwrap();
+        let err = toml::from_str::<SwarmConfig>("repository = [\"sweeping\", \"mop\"]")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("`mop`") && err.contains("circling"), "{err}");
+        let c = SwarmConfig {
+            repository: Repository::empty(),
+            ..SwarmConfig::default()
+        };
+        assert!(c.validate().unwrap_err().to_string().contains("repository"));
+        let text = toml::to_string(&SwarmConfig::default()).unwrap();
+        assert_eq!(
+            toml::from_str::<SwarmConfig>(&text).unwrap(),
+            SwarmConfig::default()
         );
     }
 

@@ -3,7 +3,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::behaviours::{
-    Behaviour, BehaviourIo, BehaviourKind, BehaviourParams, Motion, repository,
+    Behaviour, BehaviourIo, BehaviourKind, BehaviourParams, Motion, Repository,
 };
 use crate::controller::{Actuators, Controller, Envelope, RobotId, Sensors};
 use crate::sim::derive_seed;
@@ -48,6 +48,7 @@ pub struct HyperHeuristicRobot<O> {
 struct RobotSettings {
     agent: AgentConfig,
     vote: VoteParams,
+    repository: Repository,
     behaviours: BehaviourParams,
     learning: bool,
     iterations: u32,
@@ -73,6 +74,7 @@ impl<O: SwarmObjective> HyperHeuristicRobot<O> {
         let settings = RobotSettings {
             agent: config.effective_agent(),
             vote: config.vote,
+            repository: config.repository.clone(),
             behaviours: config.behaviours,
             learning: config.learning,
             iterations: config.iterations,
@@ -81,7 +83,7 @@ impl<O: SwarmObjective> HyperHeuristicRobot<O> {
             beacon_period_ticks: config.beacon_period_ticks,
         };
         Ok(Self {
-            behaviours: repository(&settings.behaviours),
+            behaviours: settings.repository.build(&settings.behaviours),
             settings,
             identity: None,
             objective,
@@ -104,9 +106,26 @@ impl<O: SwarmObjective> HyperHeuristicRobot<O> {
         self.brain.as_ref().map(|b| &b.agent)
     }
 
-    /// The behaviour running now.
+    /// The repository's index of the behaviour running now.
+    pub fn running_index(&self) -> Option<usize> {
+        self.brain.as_ref().map(|b| b.running)
+    }
+
+    /// The behaviour running now, if it is one of the five.
     pub fn running(&self) -> Option<BehaviourKind> {
-        self.brain.as_ref().map(|b| BehaviourKind::ALL[b.running])
+        self.running_index()
+            .and_then(|i| self.settings.repository.kind(i))
+    }
+
+    /// The name of the behaviour running now.
+    pub fn running_name(&self) -> Option<&str> {
+        self.running_index()
+            .and_then(|i| self.settings.repository.name(i))
+    }
+
+    /// The repository this robot chooses from.
+    pub fn repository(&self) -> &Repository {
+        &self.settings.repository
     }
 
     /// Whether this robot is proposing in a vote right now.
@@ -250,7 +269,7 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
     }
 
     fn reset(&mut self) {
-        self.behaviours = repository(&self.settings.behaviours);
+        self.behaviours = self.settings.repository.build(&self.settings.behaviours);
         self.peers.clear();
         self.outcomes.clear();
         self.pending_commit = None;
@@ -261,6 +280,6 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
     }
 
     fn tag(&self) -> &str {
-        self.running().map_or("", BehaviourKind::name)
+        self.running_name().unwrap_or("")
     }
 }

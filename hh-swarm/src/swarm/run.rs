@@ -2,7 +2,6 @@ use rand::SeedableRng;
 use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 
-use crate::behaviours::BehaviourKind;
 use crate::controller::{Pose, RobotId};
 use crate::facade::Facade;
 use crate::radio::RadioStats;
@@ -51,10 +50,7 @@ impl<O: SwarmObjective> SwarmRun<O> {
             robots,
         )?;
         let report = SwarmReport {
-            heuristic_names: BehaviourKind::ALL
-                .iter()
-                .map(|k| k.name().to_owned())
-                .collect(),
+            heuristic_names: config.repository.names().map(str::to_owned).collect(),
             ..SwarmReport::default()
         };
         Ok(Self {
@@ -158,7 +154,7 @@ impl<O: SwarmObjective> SwarmRun<O> {
     }
 
     fn record(&mut self, iteration: u32) -> IterationRecord {
-        let k = BehaviourKind::ALL.len();
+        let k = self.config.repository.len();
         let mut committed = vec![0u32; k];
         let mut values = Vec::with_capacity(self.sim.robot_count());
         let (mut rounds, mut fallbacks, mut vote_ticks, mut uncommitted, mut rejected, mut alive) =
@@ -197,7 +193,9 @@ impl<O: SwarmObjective> SwarmRun<O> {
         let radio = self.sim.radio_stats();
         let record = IterationRecord {
             iteration,
-            chosen: chosen.map(|i| BehaviourKind::ALL[i].name().to_owned()),
+            chosen: chosen
+                .and_then(|i| self.config.repository.name(i))
+                .map(str::to_owned),
             agreement: if alive == 0 {
                 0.0
             } else {
