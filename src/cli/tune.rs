@@ -7,25 +7,44 @@ use clap::{Args, Subcommand};
 use super::{CliError, progress};
 use crate::tune::eval::{self, Fixed};
 use crate::tune::instances::Instance;
-use crate::tune::space::Configuration;
+use crate::tune::space::{Configuration, SPACE};
 use crate::tune::{Tune, TuneError, TuneSettings};
 
-/// Tunes θ, α, β, γ (Eq. 1–3), the reward scale, the selector, the vote's δ and round limit,
-/// and the controller gains of Table 1 (S_x, S_z, K_rise, K_ω, R_avoid) with irace (the R
-/// package: `apt-get install r-cran-irace`), racing candidates on the four layouts over
-/// training seeds that no report uses (9000000000 and up).
-///
-/// Writes into --out: irace's parameter, instance, initial-configuration and scenario files and
-/// its target runner (which calls `swarm-hh tune eval`); irace.Rdata and irace.log (irace's own
-/// results and console log); race-*.csv (the race exported from irace.Rdata); elites.csv (the
-/// final elites with their mean costs); tuned.toml (the best as a scenario for `run --scenario`
-/// and `reproduce --scenario`); race.png (the race per layout). Run it again on the same folder
-/// and it resumes an interrupted race (irace's recovery file), or rewrites the results of a
-/// finished one.
-///
-/// Size: one experiment at the defaults (10 robots, 50 × 40 s) takes about 0.7 s of one core.
+/// What `tune --help` adds below the flags: the space, from [`SPACE`] itself, and the rest.
+fn after_help() -> String {
+    let space: String = SPACE
+        .iter()
+        .map(|p| {
+            let condition = p
+                .condition
+                .map(|(on, when)| format!(" (when {on} is {when})"))
+                .unwrap_or_default();
+            format!("  {:<13}{}{condition}: {}\n", p.name, p.expected(), p.doc)
+        })
+        .collect();
+    format!(
+        "Tuned parameters (irace starts from Table 1):\n{space}\n\
+Instances: the four layouts on training seeds 9000000000 + i (i < --instances-per-layout), \
+disjoint from every seed run, reproduce and rendezvous use. The cost of one experiment is \
+minus the total area cleaned (unit areas).
+
+Needs R and its irace package (Debian/Ubuntu: apt-get install r-cran-irace).
+
+Writes into --out: parameters.txt, instances.txt, configurations.txt, scenario.txt and \
+target-runner (irace's inputs; the runner calls `swarm-hh tune eval`); irace.Rdata and irace.log \
+(irace's results and console log); race-*.csv (the race, exported from irace.Rdata); elites.csv \
+(the final elites, best first, with their mean costs); tuned.toml (the best, a scenario for \
+`run --scenario` and `reproduce --scenario`); race.png (per layout, every experiment and each \
+iteration's best elite). Run it again on the same folder and it resumes an interrupted race \
+(irace's recovery file) or, when the race is complete, rewrites its results.
+
+Size: one experiment at 10 robots and 50 intervals of 40 s takes about 0.7 s on one core; irace \
+needs a budget of at least about 300 for this space."
+    )
+}
+
 #[derive(Debug, Args)]
-#[command(args_conflicts_with_subcommands = true)]
+#[command(args_conflicts_with_subcommands = true, after_help = after_help())]
 pub struct TuneArgs {
     #[command(subcommand)]
     eval: Option<TuneCommand>,

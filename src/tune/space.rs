@@ -601,7 +601,7 @@ pub(crate) mod tests {
     fn value_of(p: &'static Parameter) -> BoxedStrategy<Value> {
         match p.domain {
             Domain::Real { lo, hi, .. } => (lo..=hi)
-                .prop_map(|x| Value::Real(((x * 1e4).round() / 1e4).clamp(lo, hi)))
+                .prop_map(move |x| Value::Real(((x * 1e4).round() / 1e4).clamp(lo, hi)))
                 .boxed(),
             Domain::Integer { lo, hi, .. } => (lo..=hi).prop_map(Value::Integer).boxed(),
             Domain::Choice { options, .. } => prop::sample::select(options)
