@@ -167,15 +167,28 @@ fn last_error(stderr: &str) -> String {
         .to_owned()
 }
 
-/// The number of experiments done so far, from a line of irace's race table (its
-/// "Exp so far" column), if the line is one.
-pub fn experiments_so_far(line: &str) -> Option<u64> {
-    let cells: Vec<&str> = line.split('|').map(str::trim).collect();
-    // |x|  Instance|  Alive|  Best|  Mean best| Exp so far|  W time| ...
-    if cells.len() < 8 || !cells[0].is_empty() {
-        return None;
+/// Follows irace's console output to count the experiments done: each iteration's header
+/// states `experimentsUsedSoFar`, and its race table's "Exp so far" column counts within it.
+#[derive(Debug, Default)]
+pub struct ExperimentCounter {
+    before_this_race: u64,
+}
+
+impl ExperimentCounter {
+    /// The experiments done so far, if `line` tells.
+    pub fn line(&mut self, line: &str) -> Option<u64> {
+        if let Some(n) = line.strip_prefix("# experimentsUsedSoFar:") {
+            self.before_this_race = n.trim().parse().ok()?;
+            return Some(self.before_this_race);
+        }
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        // |x|  Instance|  Alive|  Best|  Mean best| Exp so far|  W time| ...
+        if cells.len() < 8 || !cells[0].is_empty() {
+            return None;
+        }
+        let in_race: u64 = cells[6].parse().ok()?;
+        Some(self.before_this_race + in_race)
     }
-    cells[6].parse().ok()
 }
 
 fn io(path: &Path) -> impl Fn(std::io::Error) -> TuneError + '_ {
@@ -190,10 +203,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_race_table_gives_the_experiments_so_far() {
+    fn the_console_output_counts_the_experiments() {
+        let mut count = ExperimentCounter::default();
         let row = "|x|          7|          5|          3|   -12.3456|         38|00:00:02|+0.20|0.40|0.1234|";
-        assert_eq!(experiments_so_far(row), Some(38));
-        assert_eq!(experiments_so_far("# Iteration: 1"), None);
-        assert_eq!(experiments_so_far("+-+-----+"), None);
+        assert_eq!(count.line(row), Some(38));
+        assert_eq!(count.line("# experimentsUsedSoFar: 60"), Some(60));
+        assert_eq!(count.line(row), Some(98));
+        assert_eq!(count.line("# Iteration: 1"), None);
+        assert_eq!(count.line("+-+-----+"), None);
     }
 }

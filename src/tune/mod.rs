@@ -150,8 +150,9 @@ impl Tune {
         self.write_inputs()?;
         let state = irace::state(&self.out)?;
         if state != RaceState::Complete {
+            let mut counter = irace::ExperimentCounter::default();
             irace::race(&self.out, state == RaceState::Interrupted, |line| {
-                if let Some(n) = irace::experiments_so_far(line) {
+                if let Some(n) = counter.line(line) {
                     on_experiments(n);
                 }
             })?;
