@@ -2,9 +2,12 @@
 //! structures they make, and how a structure moves.
 //!
 //! **Links.** A link is a rapier fixed joint made at the two robots' relative pose when the
-//! gripper closes (see `physics`); each robot holds at most `max_links` (2: lines and chains).
+//! gripper closes, or a pin (a revolute joint at the gripper's reach, on the line between the
+//! two centres) when the gripper is told to pin (see `physics`); each robot holds at most
+//! `max_links` (2: lines and chains). Both kinds count for the fall rule.
 //!
-//! **Driving a structure.** Every member's wheels push toward that member's commanded velocity.
+//! **Driving a structure.** A structure is what rigid links join; pinned robots each drive
+//! themselves, the pin only holding them together. Every member's wheels push toward that member's commanded velocity.
 //! Modelling each wheel pair as a stiff viscous drive (force ∝ commanded − actual velocity at the
 //! robot, torque ∝ commanded − actual turn rate, weighted by the half track squared), the rigid
 //! structure settles at the twist that balances those forces: the least-squares fit
@@ -22,6 +25,8 @@ use crate::physics::JointKey;
 pub(crate) struct Links {
     partners: Vec<Vec<RobotId>>,
     joints: Vec<Vec<JointKey>>,
+    /// Whether each link (parallel to `partners`) is a pin.
+    pinned: Vec<Vec<bool>>,
     /// Structure label of each robot (the smallest member index); valid after `relabel`.
     structure: Vec<u32>,
     dirty: bool,
@@ -34,6 +39,7 @@ impl Links {
         Self {
             partners: vec![Vec::new(); robots],
             joints: vec![Vec::new(); robots],
+            pinned: vec![Vec::new(); robots],
             structure: (0..robots as u32).collect(),
             dirty: false,
             queue: Vec::new(),
@@ -58,11 +64,24 @@ impl Links {
         !self.partners[a].is_empty() && self.partners[a].contains(&RobotId(b as u32))
     }
 
+    /// Records a rigid link (a fixed joint).
     pub(crate) fn add(&mut self, a: usize, b: usize, joint: JointKey) {
+        self.add_link(a, b, joint, false);
+    }
+
+    /// Records a pin (a revolute joint): the two robots stay linked (the fall rule counts the
+    /// link) but each drives itself, so the pin does not join them into one rigid structure.
+    pub(crate) fn add_pinned(&mut self, a: usize, b: usize, joint: JointKey) {
+        self.add_link(a, b, joint, true);
+    }
+
+    fn add_link(&mut self, a: usize, b: usize, joint: JointKey, pinned: bool) {
         self.partners[a].push(RobotId(b as u32));
         self.joints[a].push(joint);
+        self.pinned[a].push(pinned);
         self.partners[b].push(RobotId(a as u32));
         self.joints[b].push(joint);
+        self.pinned[b].push(pinned);
         self.total += 1;
         self.dirty = true;
     }
@@ -72,9 +91,11 @@ impl Links {
         let k = self.partners[a].iter().position(|p| p.index() == b)?;
         self.partners[a].remove(k);
         let joint = self.joints[a].remove(k);
+        self.pinned[a].remove(k);
         if let Some(k) = self.partners[b].iter().position(|p| p.index() == a) {
             self.partners[b].remove(k);
             self.joints[b].remove(k);
+            self.pinned[b].remove(k);
         }
         self.total -= 1;
         self.dirty = true;
@@ -90,7 +111,8 @@ impl Links {
         })
     }
 
-    /// Recomputes structure labels if links changed since the last call.
+    /// Recomputes structure labels if links changed since the last call. A structure is what
+    /// rigid links join (pins do not: pinned robots each drive themselves).
     pub(crate) fn relabel(&mut self) {
         if !self.dirty {
             return;
@@ -107,6 +129,9 @@ impl Links {
             self.queue.push(start as u32);
             while let Some(i) = self.queue.pop() {
                 for k in 0..self.partners[i as usize].len() {
+                    if self.pinned[i as usize][k] {
+                        continue;
+                    }
                     let j = self.partners[i as usize][k].index();
                     if self.structure[j] == u32::MAX {
                         self.structure[j] = start as u32;

@@ -156,11 +156,21 @@ pub enum GripperCommand {
     /// Dock to this neighbour; takes effect only if it is within docking range and both robots
     /// have a free gripper slot.
     Dock(RobotId),
+    /// Dock to this neighbour with a pin: a revolute link holding the bodies' edges 0.8 ×
+    /// `RobotParams::dock_range_m` apart (within the gripper's reach), on the line between the
+    /// two centres, about which the two robots may turn relative to each other — within
+    /// [`PIN_LIMIT_RAD`] of the relative heading they docked at. The bridging chain uses pins,
+    /// so that it can turn; conditions as for `Dock`.
+    Pin(RobotId),
     /// Release the link to this neighbour.
     Undock(RobotId),
     /// Release every link this robot holds.
     UndockAll,
 }
+
+/// How far two pinned robots may turn relative to each other, either way from the relative
+/// heading at which they docked, radians (60°: a chain bends, but does not fold on itself).
+pub const PIN_LIMIT_RAD: f64 = std::f64::consts::FRAC_PI_3;
 
 /// What a controller sets in one control step.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,5 +1,5 @@
 //! The rigid-body world (rapier2d 0.36): robots are dynamic disks, obstacles and barriers are
-//! static colliders, gripper links are fixed joints. This is the only module that speaks
+//! static colliders, gripper links are fixed joints or pins (revolute joints). This is the only module that speaks
 //! rapier's (glam, f32) types; everything it exposes is nalgebra and f64.
 //!
 //! Robots are driven by velocity: each tick the simulation sets every robot's linear and angular
@@ -9,8 +9,8 @@
 use nalgebra::{Point2, Vector2};
 use rapier2d::math::{Pose as RapierPose, Vector};
 use rapier2d::prelude::{
-    ColliderBuilder, FixedJointBuilder, ImpulseJointHandle, PhysicsWorld, RigidBodyBuilder,
-    RigidBodyHandle,
+    ColliderBuilder, FixedJointBuilder, ImpulseJointHandle, PhysicsWorld, RevoluteJointBuilder,
+    RigidBodyBuilder, RigidBodyHandle,
 };
 
 use crate::controller::Pose;
@@ -131,6 +131,42 @@ impl Physics {
         let joint = FixedJointBuilder::new()
             .local_frame1(pa.inv_mul(&middle))
             .local_frame2(pb.inv_mul(&middle))
+            .contacts_enabled(false);
+        Some(JointKey(self.world.insert_impulse_joint(ha, hb, joint)))
+    }
+
+    /// Joins two robots by a pin (a revolute joint) on the line between their centres, `gap_m`
+    /// from each body's edge... halfway: the bodies are held `2 r + gap_m` apart, may turn
+    /// relative to each other within `limit_rad` of their present relative heading, and do not
+    /// collide with each other.
+    pub(crate) fn pin(
+        &mut self,
+        a: usize,
+        b: usize,
+        radius_m: f64,
+        gap_m: f64,
+        limit_rad: f64,
+    ) -> Option<JointKey> {
+        let (ha, hb) = (self.robots[a]?, self.robots[b]?);
+        let pa = *self.world.bodies[ha].position();
+        let pb = *self.world.bodies[hb].position();
+        let d = pb.translation - pa.translation;
+        if d.length() < 1e-6 {
+            return None;
+        }
+        let reach = (radius_m + 0.5 * gap_m) as f32;
+        let anchor = |from: &RapierPose, towards: Vector| {
+            let world = from.translation + towards.normalize() * reach;
+            from.inv_mul(&RapierPose::new(world, 0.0)).translation
+        };
+        let relative =
+            crate::avoidance::wrap_angle(f64::from(pb.rotation.angle() - pa.rotation.angle()))
+                as f32;
+        let limit = limit_rad as f32;
+        let joint = RevoluteJointBuilder::new()
+            .local_anchor1(anchor(&pa, d))
+            .local_anchor2(anchor(&pb, -d))
+            .limits([relative - limit, relative + limit])
             .contacts_enabled(false);
         Some(JointKey(self.world.insert_impulse_joint(ha, hb, joint)))
     }

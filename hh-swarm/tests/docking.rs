@@ -197,3 +197,50 @@ fn docked_chain_of_five_keeps_its_shape_while_turning() {
         "the chain stayed straight: {end_to_end}"
     );
 }
+
+#[test]
+fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
+    use hh_swarm::controller::{Actuators, Controller, Envelope, GripperCommand, Sensors};
+    /// Robot 1 pins to robot 0 at once; robot 0 then drives ahead while turning left.
+    #[derive(Clone, Debug, Default)]
+    struct PinScript(u32);
+    impl Controller for PinScript {
+        type Message = ();
+        fn init(&mut self, id: RobotId, _seed: u64) {
+            self.0 = id.0;
+        }
+        fn control_step(&mut self, s: &Sensors, _: &[Envelope<()>], a: &mut Actuators<()>) {
+            if self.0 == 1 && s.tick == 0 {
+                a.gripper = GripperCommand::Pin(RobotId(0));
+            }
+            if self.0 == 0 && s.tick > 0 {
+                a.set_velocity(0.2, 0.4);
+            }
+        }
+        fn reset(&mut self) {}
+    }
+    let starts = [Pose::new(3.64, 3.0, 0.0), Pose::new(3.0, 3.0, 0.0)];
+    let mut s = hh_swarm::sim::Simulation::new(
+        flat_facade(8.0, 8.0, vec![]),
+        hh_swarm::robot::RobotParams::default(),
+        hh_swarm::sim::SimConfig::default(),
+        &starts,
+        vec![PinScript::default(), PinScript::default()],
+    )
+    .unwrap();
+    s.step();
+    assert_eq!(s.docked_to(RobotId(0)), &[RobotId(1)]);
+    s.run(ticks(2.0), &mut ());
+    let (a, b) = (
+        s.robot(RobotId(0)).unwrap().pose,
+        s.robot(RobotId(1)).unwrap().pose,
+    );
+    let spacing = (a.position - b.position).norm();
+    assert!((spacing - 0.64).abs() < 0.02, "pinned spacing {spacing}");
+    let bend = hh_swarm::avoidance::wrap_angle(a.heading - b.heading);
+    assert!(
+        bend > 0.3,
+        "the leader turned relative to its partner: {bend}"
+    );
+    assert!(s.docked_to(RobotId(1)).contains(&RobotId(0)));
+}

@@ -262,7 +262,8 @@ impl<C: Controller> Simulation<C> {
             }
             match self.actuators[i].gripper {
                 GripperCommand::Hold => {}
-                GripperCommand::Dock(other) => self.dock(i, other.index()),
+                GripperCommand::Dock(other) => self.dock(i, other.index(), false),
+                GripperCommand::Pin(other) => self.dock(i, other.index(), true),
                 GripperCommand::Undock(other) => self.undock(i, other.index()),
                 GripperCommand::UndockAll => self.undock_all(i),
             }
@@ -277,8 +278,8 @@ impl<C: Controller> Simulation<C> {
     }
 
     /// Docks `a` to `b` if `b` is a live robot within `dock_range_m` edge to edge, the two are
-    /// not yet linked, and both have a free gripper slot.
-    fn dock(&mut self, a: usize, b: usize) {
+    /// not yet linked, and both have a free gripper slot: by a fixed joint, or a pin if `pinned`.
+    fn dock(&mut self, a: usize, b: usize, pinned: bool) {
         if a == b || b >= self.robots.len() || !self.robots[b].alive || self.links.linked(a, b) {
             return;
         }
@@ -291,7 +292,12 @@ impl<C: Controller> Simulation<C> {
         if gap > self.params.dock_range_m {
             return;
         }
-        if let Some(joint) = self.physics.dock(a, b) {
+        if pinned {
+            let (r, gap) = (self.params.radius_m, 0.8 * self.params.dock_range_m);
+            if let Some(joint) = self.physics.pin(a, b, r, gap, crate::controller::PIN_LIMIT_RAD) {
+                self.links.add_pinned(a, b, joint);
+            }
+        } else if let Some(joint) = self.physics.dock(a, b) {
             self.links.add(a, b, joint);
         }
     }
