@@ -180,7 +180,7 @@ fn irace_reads_the_parameter_file_as_the_space_states_it() {
 
 #[test]
 #[ignore = "needs R + irace: apt-get install r-cran-irace"]
-fn a_tiny_real_race_ships_a_scenario_that_run_accepts_resumes_and_shows_runner_errors() {
+fn a_tiny_real_race_ships_a_scenario_run_and_reproduce_accept_resumes_and_shows_runner_errors() {
     let out = fresh_dir("race");
     let o = tiny_race(&out);
     assert!(o.status.success(), "{}", text(&o.stderr));
@@ -227,6 +227,18 @@ fn a_tiny_real_race_ships_a_scenario_that_run_accepts_resumes_and_shows_runner_e
         "2",
         "--out",
         run_out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let o = swarm_hh(&[
+        "reproduce",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--runs-scale",
+        "0.01",
+        "--iterations",
+        "2",
+        "--out",
+        out.join("reproduce").to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", text(&o.stderr));
 

@@ -38,8 +38,10 @@ target-runner (irace's inputs; the runner calls `swarm-hh tune eval`); irace.Rda
 iteration's best elite). Run it again on the same folder and it resumes an interrupted race \
 (irace's recovery file) or, when the race is complete, rewrites its results.
 
-Size: one experiment at 10 robots and 50 intervals of 40 s takes about 0.7 s on one core; irace \
-needs a budget of at least about 300 for this space."
+Size (release build): one experiment at 10 robots and 50 intervals of 40 s takes 0.75-1.3 s of \
+one core by layout (0.9 s on average), so two free cores race about 125 experiments a minute and \
+the default budget of 4000 takes about 35 minutes. irace needs a budget of at least 300 for this \
+space."
     )
 }
 
@@ -49,7 +51,7 @@ pub struct TuneArgs {
     #[command(subcommand)]
     eval: Option<TuneCommand>,
     /// irace's budget (maxExperiments): cleaning runs in the whole race.
-    #[arg(long, value_name = "N", default_value_t = 3000, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, value_name = "N", default_value_t = 4000, value_parser = clap::value_parser!(u32).range(1..))]
     budget: u32,
     /// Decision intervals per run (Sect. 5.1: 50).
     #[arg(long, value_name = "N", default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..))]
