@@ -38,8 +38,8 @@ fn run_files(dir: &Path) -> Vec<PathBuf> {
 fn a_tiny_protocol_writes_the_report_the_json_and_the_figures() {
     let config = tiny("report", 2);
     let outcome = reproduce(&config, |_| {}).unwrap();
-    // At least 2 runs per arm: 2 layouts × 3 arms × 2.
-    assert_eq!((outcome.runs, outcome.reused), (12, 0));
+    // At least 2 runs per arm: 2 layouts × (3 selector arms + 5 behaviours alone) × 2.
+    assert_eq!((outcome.runs, outcome.reused), (32, 0));
     let out = &config.out_dir;
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
     assert!(
@@ -59,6 +59,47 @@ fn a_tiny_protocol_writes_the_report_the_json_and_the_figures() {
         assert!(!json[key].is_null(), "reproduce.json lacks {key}");
     }
     assert!(json["improvement_percent"]["overall"].is_number());
+    // Whether the swarm exploits, dirt saturation and the hyper-parameters, per layout.
+    for layout in ["flat", "gaps"] {
+        let accepted = json["vote_accepted_share"][layout].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&accepted), "{layout}: {accepted}");
+        let entropy = json["selection_entropy"][layout].as_f64().unwrap();
+        // Two iterations: at most 1 bit.
+        assert!(
+            (0.0..=1.0 + 1e-12).contains(&entropy),
+            "{layout}: {entropy}"
+        );
+        assert!(
+            json["late_to_early_area_ratio"][layout].is_number(),
+            "{layout}"
+        );
+        for arm in ["roulette", "greedy", "random"] {
+            assert!(
+                json["exploitation_by_arm"][layout][arm]["selection_entropy"].is_number(),
+                "{layout} {arm}"
+            );
+        }
+    }
+    assert_eq!(json["learning_arm"], "roulette");
+    assert_eq!(json["hyper_parameters"]["gamma"].as_f64(), Some(0.9));
+    for section in [
+        "## Hyper-parameters of this batch",
+        "no `--scenario`",
+        "| K_ω | 10 | 10 |",
+        "### Dirt saturation",
+        "## Does the swarm exploit what it learns?",
+        "| gaps | ",
+    ] {
+        assert!(report.contains(section), "REPORT.md lacks {section:?}");
+    }
+    // Every run file keeps the vote's record and the chosen behaviours.
+    let run: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("runs/gaps/roulette/000.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(run["vote_decisions"].as_u64(), Some(2));
+    assert!(run["vote_accepted"].as_u64().unwrap() <= 2);
+    assert_eq!(run["chosen_per_iteration"].as_array().unwrap().len(), 2);
     for figure in [
         "area-per-iteration.png",
         "efficiency-gain.png",
@@ -71,7 +112,20 @@ fn a_tiny_protocol_writes_the_report_the_json_and_the_figures() {
             "{figure}"
         );
     }
-    assert_eq!(run_files(out).len(), 12);
+    assert_eq!(run_files(out).len(), 32);
+    // The fixed-behaviour baseline: every behaviour alone, per layout.
+    for layout in ["flat", "gaps"] {
+        for behaviour in ["sweeping", "bridging", "exploring", "circling", "flocking"] {
+            let area = json["single_behaviour"][layout][behaviour].as_f64();
+            assert!(
+                area.is_some_and(|a| a > 0.0),
+                "{layout} {behaviour}: {area:?}"
+            );
+        }
+        assert!(json["single_behaviour_detail"][layout]["learning_over_best_percent"].is_number());
+    }
+    assert!(report.contains("## Each behaviour alone (the fixed-behaviour baseline)"));
+    assert!(report.contains("| bridging alone | 2 |"), "{report}");
     std::fs::remove_dir_all(out).unwrap();
 }
 
@@ -91,7 +145,7 @@ fn a_stopped_batch_resumes_with_nothing_lost_or_duplicated_and_jobs_do_not_matte
         ..config.clone()
     };
     let second = reproduce(&again, |_| {}).unwrap();
-    assert_eq!((second.runs, second.reused), (12, 11));
+    assert_eq!((second.runs, second.reused), (32, 31));
     assert_eq!(run_files(&config.out_dir), files);
     assert_eq!(
         std::fs::read_to_string(&files[0]).unwrap(),
@@ -130,4 +184,110 @@ fn a_folder_of_another_batch_is_refused_not_mixed_in() {
         "other hyper-parameters are another batch: {err}"
     );
     std::fs::remove_dir_all(&config.out_dir).unwrap();
+}
+
+#[test]
+fn a_folder_of_an_older_build_is_refused_not_misread() {
+    let config = tiny("old-store", 2);
+    reproduce(&config, |_| {}).unwrap();
+    let out = &config.out_dir;
+    // A run file of the first format: the bare summary, without the vote's record.
+    let file = out.join("runs/flat/greedy/001.json");
+    let mut run: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let fields = run.as_object_mut().unwrap();
+    for field in ["vote_decisions", "vote_accepted", "chosen_per_iteration"] {
+        fields.remove(field);
+    }
+    std::fs::write(&file, serde_json::to_string(&run).unwrap()).unwrap();
+    let err = reproduce(&config, |_| {}).unwrap_err().to_string();
+    assert!(
+        err.contains("older swarm-hh") && err.contains("flat/greedy/001.json"),
+        "{err}"
+    );
+    // A config.json of the first format (no `format` field) is refused before any run.
+    let path = out.join("config.json");
+    let mut old: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    old.as_object_mut().unwrap().remove("format");
+    std::fs::write(&path, serde_json::to_string(&old).unwrap()).unwrap();
+    let err = reproduce(&config, |_| {}).unwrap_err().to_string();
+    assert!(
+        err.contains("config.json") && err.contains("store format 1"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(out).unwrap();
+}
+
+fn swarm_hh(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_swarm-hh"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn behaviours_restrict_every_arm_and_a_bad_list_is_refused_naming_the_name() {
+    let out = std::env::temp_dir().join(format!("swarm-hh-reproduce-cli-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let dir = out.to_str().unwrap();
+    let tiny = [
+        "reproduce",
+        "--runs-scale",
+        "0.01",
+        "--robots",
+        "3",
+        "--iterations",
+        "2",
+        "--out",
+        dir,
+    ];
+    for (list, named) in [
+        ("sweeping,mop", "`mop`"),
+        ("Bridging", "`Bridging`"),
+        ("", "``"),
+    ] {
+        let o = swarm_hh(&[&tiny[..], &["--behaviours", list]].concat());
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{list}: {stderr}");
+        assert!(
+            stderr.contains(named)
+                && stderr.contains("sweeping, bridging, exploring, circling or flocking"),
+            "{list}: {stderr}"
+        );
+        assert!(!out.exists(), "nothing written for {list:?}");
+    }
+    let o = swarm_hh(&[&tiny[..], &["--behaviours", "sweeping, bridging"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("reproduce.json")).unwrap())
+            .unwrap();
+    // log2 of a repository of two.
+    assert_eq!(json["max_selection_entropy"].as_f64(), Some(1.0));
+    assert_eq!(
+        json["repository"],
+        serde_json::json!(["sweeping", "bridging"])
+    );
+    for layout in ["flat", "obstacles", "gaps", "gaps-obstacles"] {
+        let alone = json["single_behaviour"][layout].as_object().unwrap();
+        assert_eq!(alone.len(), 2, "{layout}: {alone:?}");
+        assert!(json["vote_accepted_share"][layout].is_number(), "{layout}");
+    }
+    let run: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("runs/gaps/greedy/000.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        run["behaviours"],
+        serde_json::json!(["sweeping", "bridging"])
+    );
+    // Another subset is another batch: refused, not mixed in.
+    let o = swarm_hh(&[&tiny[..], &["--behaviours", "sweeping"]].concat());
+    assert!(!o.status.success());
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("another batch"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    std::fs::remove_dir_all(&out).unwrap();
 }

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use domain_cleaning::experiment::Scenario;
 use domain_cleaning::protocol::{ProtocolConfig, reproduce};
+use hh_swarm::behaviours::Repository;
 
 use super::{CliError, progress};
 
@@ -33,13 +34,22 @@ pub struct ReproduceArgs {
     /// run takes; the protocol sets layouts, seeds, selectors and learning itself.
     #[arg(long, value_name = "FILE.toml")]
     scenario: Option<PathBuf>,
+    /// The behaviour repository of every arm, a comma-separated subset of sweeping, bridging,
+    /// exploring, circling, flocking (e.g. `sweeping,bridging`); each of them also runs alone
+    /// as the fixed-behaviour baseline [default: all five, or the scenario's `[swarm] repository`].
+    #[arg(long, value_name = "LIST")]
+    behaviours: Option<String>,
 }
 
 pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
-    let template = match &args.scenario {
+    let mut template = match &args.scenario {
         Some(path) => super::run::read_scenario(path)?,
         None => Scenario::default(),
     };
+    if let Some(list) = &args.behaviours {
+        template.swarm.repository = Repository::parse_list(list)
+            .map_err(|e| CliError::Input(format!("--behaviours: {e}")))?;
+    }
     if template.facade.is_some() || template.layout.is_some() {
         return Err(CliError::Input(
             "reproduce runs the paper's four layouts: remove `layout` and [facade] from the scenario".into(),

@@ -1,4 +1,5 @@
 use hh_core::AnySelector;
+use hh_swarm::behaviours::{BehaviourKind, Repository};
 use hh_swarm::facade::Layout;
 use hh_swarm::sim::derive_seed;
 use serde::{Deserialize, Serialize};
@@ -6,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use super::ProtocolConfig;
 use crate::experiment::Scenario;
 
-/// One arm of the selector comparison.
+/// One arm of the protocol: a selector of the comparison, or one behaviour alone.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Arm {
@@ -14,22 +15,36 @@ pub enum Arm {
     Greedy,
     /// Simple random selection: also the no-learning baseline.
     Random,
+    /// The classic single-heuristic baseline: a repository of this behaviour alone, so the
+    /// swarm runs it every iteration (no learning; every selector picks the only one).
+    Single(BehaviourKind),
 }
 
 impl Arm {
+    /// The three selectors of Sect. 5.3.
     pub const ALL: [Arm; 3] = [Arm::Roulette, Arm::Greedy, Arm::Random];
 
+    /// The selector the robots run (simple random for a single behaviour, which has no choice).
     pub fn selector(self) -> AnySelector {
         match self {
             Arm::Roulette => AnySelector::Roulette,
             Arm::Greedy => AnySelector::Greedy,
-            Arm::Random => AnySelector::Random,
+            Arm::Random | Arm::Single(_) => AnySelector::Random,
         }
     }
 
-    /// The selector's name, as in reports (`roulette`, `greedy`, `random`).
-    pub fn name(self) -> &'static str {
-        self.selector().name()
+    /// The arm's name, as in reports and paths: the selector's (`roulette`, `greedy`,
+    /// `random`), or `single-<behaviour>`.
+    pub fn name(self) -> String {
+        match self {
+            Arm::Single(kind) => format!("single-{}", kind.name()),
+            _ => self.selector().name().to_owned(),
+        }
+    }
+
+    /// Learning on: the roulette and greedy arms.
+    pub fn learns(self) -> bool {
+        matches!(self, Arm::Roulette | Arm::Greedy)
     }
 }
 
@@ -59,14 +74,18 @@ impl RunKey {
     }
 
     /// The scenario of this run: the batch's robots, intervals and hyper-parameters on this
-    /// layout, with this arm's selector (learning off for random: the paper's baseline).
+    /// layout, with this arm's selector (learning off for random: the paper's baseline), and
+    /// for a single-behaviour arm a repository of that behaviour alone.
     pub fn scenario(&self, config: &ProtocolConfig) -> Scenario {
         let mut scenario = Scenario::paper(self.layout, config.robots, self.seed(config.seed));
         scenario.swarm = config.swarm.clone();
         scenario.cleaning = config.cleaning;
         scenario.swarm.iterations = config.iterations;
         scenario.swarm.agent.selector = self.arm.selector();
-        scenario.swarm.learning = self.arm != Arm::Random;
+        scenario.swarm.learning = self.arm.learns();
+        if let Arm::Single(kind) = self.arm {
+            scenario.swarm.repository = Repository::of(&[kind]);
+        }
         scenario.map_iterations.clear();
         scenario
     }
@@ -99,5 +118,27 @@ mod tests {
         .scenario(&ProtocolConfig::default());
         assert!(!s.swarm.learning);
         assert_eq!(s.swarm.effective_agent().selector, AnySelector::Random);
+    }
+
+    #[test]
+    fn a_single_behaviour_arm_runs_that_behaviour_alone_on_the_paired_seed() {
+        let key = RunKey {
+            layout: Layout::Gaps,
+            arm: Arm::Single(BehaviourKind::Bridging),
+            index: 2,
+        };
+        let s = key.scenario(&ProtocolConfig::default());
+        assert_eq!(
+            s.swarm.repository,
+            Repository::of(&[BehaviourKind::Bridging])
+        );
+        assert!(!s.swarm.learning);
+        assert_eq!(key.path(), "gaps/single-bridging/002");
+        let paired = RunKey {
+            arm: Arm::Roulette,
+            ..key
+        };
+        assert_eq!(key.seed(5), paired.seed(5));
+        assert_eq!(s.seed, paired.scenario(&ProtocolConfig::default()).seed);
     }
 }

@@ -4,6 +4,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use hh_swarm::batch::{RunStore, run_parallel, write_atomic};
+use hh_swarm::behaviours::BehaviourKind;
 use hh_swarm::facade::Layout;
 use hh_swarm::swarm::SwarmConfig;
 use serde::{Deserialize, Serialize};
@@ -16,7 +17,7 @@ use super::{Arm, ProtocolError, RunKey};
 use crate::experiment::{CleaningSummary, run_cleaning};
 use crate::report::{
     ArmChoices, ExploitationRuns, Figures, LearningRuns, MapFigure, ReproduceRuns,
-    ReproduceSummary, RunChoices, SelectorRuns, render_report,
+    ReproduceSummary, RunChoices, RunOutcome, SelectorRuns, SingleBehaviourRuns, render_report,
 };
 use crate::{CleaningParams, plots};
 
@@ -87,15 +88,39 @@ impl ProtocolConfig {
         scaled(SELECTOR_RUNS, self.runs_scale).max(self.learning_runs())
     }
 
+    /// Runs per layout of each single-behaviour baseline: as many as each arm of the learning
+    /// comparison, on the same seeds (run `i` meets the facade and start of run `i` of every arm).
+    pub fn single_runs(&self) -> u32 {
+        self.learning_runs()
+    }
+
+    /// The behaviours of the repository every arm chooses from, each also run alone.
+    pub fn behaviours(&self) -> Vec<BehaviourKind> {
+        let repository = &self.swarm.repository;
+        (0..repository.len())
+            .filter_map(|i| repository.kind(i))
+            .collect()
+    }
+
+    /// The arms of the protocol: the three selectors, then each behaviour alone.
+    pub fn arms(&self) -> Vec<(Arm, u32)> {
+        let selectors = Arm::ALL.map(|arm| (arm, self.selector_runs()));
+        let singles = self
+            .behaviours()
+            .into_iter()
+            .map(|kind| (Arm::Single(kind), self.single_runs()));
+        selectors.into_iter().chain(singles).collect()
+    }
+
     /// Every run of the protocol.
     pub fn keys(&self) -> Vec<RunKey> {
-        let n = self.selector_runs();
+        let arms = self.arms();
         self.layouts
             .iter()
             .flat_map(|&layout| {
-                Arm::ALL
-                    .into_iter()
-                    .flat_map(move |arm| (0..n).map(move |index| RunKey { layout, arm, index }))
+                arms.iter().flat_map(move |&(arm, n)| {
+                    (0..n).map(move |index| RunKey { layout, arm, index })
+                })
             })
             .collect()
     }
@@ -249,6 +274,7 @@ pub fn reproduce(
     let mut summary = ReproduceSummary::from_runs(&runs)?;
     summary.hyper_parameters = Some(config.hyper_parameters());
     summary.scenario = config.scenario.clone();
+    summary.repository = config.swarm.repository.names().map(str::to_owned).collect();
     write_json(&out.join("reproduce.json"), &summary)?;
     let figures = draw_figures(config, &runs, &summary)?;
     let mut report = render_report(&summary, &figures);
@@ -328,10 +354,16 @@ fn load_own(
         });
     };
     let s = &run.summary;
+    let behaviours: Vec<String> = match key.arm {
+        Arm::Single(kind) => vec![kind.name().to_owned()],
+        _ => config.swarm.repository.names().map(str::to_owned).collect(),
+    };
     let own = s.seed == key.seed(config.seed)
         && s.robots == config.robots
         && s.iterations == config.iterations
-        && s.selector == key.arm.name()
+        && s.selector == key.arm.selector().name()
+        && s.learning == key.arm.learns()
+        && s.behaviours == behaviours
         && s.layout == key.layout.to_string();
     if own {
         Ok(Some(run))
@@ -360,7 +392,7 @@ fn collect_runs(config: &ProtocolConfig, results: &Results) -> ReproduceRuns {
             .into_iter()
             .map(|arm| {
                 (
-                    arm.name().to_owned(),
+                    arm.name(),
                     arm_runs(layout, arm, config.selector_runs())
                         .map(|k| results.get(&k).total_area_cleaned)
                         .collect(),
@@ -374,13 +406,38 @@ fn collect_runs(config: &ProtocolConfig, results: &Results) -> ReproduceRuns {
                 let choices = arm_runs(layout, arm, config.selector_runs())
                     .map(|k| choices(results.run(&k)))
                     .collect();
-                (arm.name().to_owned(), choices)
+                (arm.name(), choices)
             })
             .collect::<ArmChoices>();
         runs.exploitation.push(ExploitationRuns { layout, arms });
+        let outcomes = |arm, n| -> Vec<RunOutcome> {
+            arm_runs(layout, arm, n)
+                .map(|k| outcome(results.get(&k)))
+                .collect()
+        };
+        let n = config.single_runs();
+        runs.single_behaviour.push(SingleBehaviourRuns {
+            layout,
+            behaviours: config
+                .behaviours()
+                .into_iter()
+                .map(|kind| (kind.name().to_owned(), outcomes(Arm::Single(kind), n)))
+                .collect(),
+            learning: outcomes(Arm::Roulette, n),
+            no_learning: outcomes(Arm::Random, n),
+        });
     }
-    runs.behaviours = hh_swarm::behaviours::BehaviourKind::ALL.len();
+    runs.behaviours = config.swarm.repository.len();
     runs
+}
+
+fn outcome(s: &CleaningSummary) -> RunOutcome {
+    RunOutcome {
+        total_area: s.total_area_cleaned,
+        surfaces_reached: s.surfaces_reached,
+        surfaces: s.surfaces,
+        robots_lost: s.robots_lost,
+    }
 }
 
 fn choices(run: &ProtocolRun) -> RunChoices {
@@ -441,7 +498,7 @@ fn draw_figures(
 
 fn write_runs_csv(path: &Path, results: &Results) -> Result<(), ProtocolError> {
     let mut text = String::from(
-        "layout,selector,learning,run,seed,total_area_cleaned,robots_lost,surfaces_reached,mean_agreement,wall_seconds\n",
+        "layout,selector,learning,run,seed,total_area_cleaned,robots_lost,surfaces_reached,mean_agreement,wall_seconds,arm\n",
     );
     for (key, s) in results
         .keys
@@ -449,7 +506,7 @@ fn write_runs_csv(path: &Path, results: &Results) -> Result<(), ProtocolError> {
         .zip(results.runs.iter().map(|r| &r.summary))
     {
         text.push_str(&format!(
-            "{},{},{},{},{},{:.6},{},{},{:.4},{:.3}\n",
+            "{},{},{},{},{},{:.6},{},{},{:.4},{:.3},{}\n",
             key.layout,
             s.selector,
             s.learning,
@@ -459,7 +516,8 @@ fn write_runs_csv(path: &Path, results: &Results) -> Result<(), ProtocolError> {
             s.robots_lost,
             s.surfaces_reached,
             s.mean_agreement,
-            s.wall_seconds
+            s.wall_seconds,
+            key.arm.name()
         ));
     }
     write_atomic(path, text.as_bytes()).map_err(ProtocolError::io(path))
@@ -472,16 +530,21 @@ fn write_json(path: &Path, value: &impl Serialize) -> Result<(), ProtocolError> 
 }
 
 fn provenance(config: &ProtocolConfig, runs: usize, reused: usize, wall_seconds: f64) -> String {
+    let behaviours: Vec<&str> = config.behaviours().iter().map(|k| k.name()).collect();
     format!(
         "\n## How this report was made\n\n\
          {runs} distinct runs ({} per layout and selector; the learning comparison uses the first {} of the \
-         roulette and random arms), {} robots, {} iterations of 40 s, batch seed {}; {reused} runs were \
+         roulette and random arms; {} per layout for each behaviour alone, on the same seeds), behaviour \
+         repository {}, {} robots, {} iterations of {} s, batch seed {}; {reused} runs were \
          resumed from an earlier batch. Wall time of this invocation: {wall_seconds:.1} s with {} worker threads. \
          Every parameter of the batch (Table 1's hyper-parameters included) is in `config.json`.\n",
         config.selector_runs(),
         config.learning_runs(),
+        config.single_runs(),
+        behaviours.join(", "),
         config.robots,
         config.iterations,
+        config.swarm.interval_s,
         config.seed,
         if config.jobs == 0 {
             rayon::current_num_threads()

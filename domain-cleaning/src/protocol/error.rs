@@ -15,7 +15,7 @@ pub enum ProtocolError {
     #[error("run {key}: {source}")]
     Run { key: String, source: RunError },
     #[error(
-        "{path} belongs to another batch (different seed, robots, iterations or hyper-parameters): use another --out folder"
+        "{path} belongs to another batch (different seed, robots, iterations, behaviours or hyper-parameters): use another --out folder"
     )]
     ForeignRun { path: PathBuf },
     #[error(

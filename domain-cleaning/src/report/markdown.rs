@@ -46,6 +46,7 @@ pub fn render_report(summary: &ReproduceSummary, figures: &Figures) -> String {
     saturation_section(&mut body, summary);
     selector_section(&mut body, &mut differences, summary, figures);
     exploitation_section(&mut body, summary);
+    baseline_section(&mut body, &mut differences, summary);
     maps_section(&mut body, figures);
 
     let mut out = String::new();
@@ -330,6 +331,13 @@ fn hyper_parameter_section(out: &mut String, summary: &ReproduceSummary) {
     );
     out.push_str(&hyper.markdown_table());
     out.push('\n');
+    if !summary.repository.is_empty() {
+        let _ = writeln!(
+            out,
+            "Behaviour repository of every arm: {}.\n",
+            summary.repository.join(", ")
+        );
+    }
 }
 
 fn saturation_section(out: &mut String, summary: &ReproduceSummary) {
@@ -453,6 +461,62 @@ fn exploitation_reading(summary: &ReproduceSummary) -> String {
     }
     text.push('\n');
     text
+}
+
+fn baseline_section(out: &mut String, differences: &mut Vec<String>, summary: &ReproduceSummary) {
+    if summary.single_behaviour_detail.is_empty() {
+        return;
+    }
+    out.push_str("## Each behaviour alone (the fixed-behaviour baseline)\n\n");
+    out.push_str(
+        "The classic single-heuristic baseline: a repository of one behaviour, which the swarm runs \
+         for the whole run, on the same seeds as the first runs of every arm (paired). Beside it, \
+         learning (roulette) and no learning (random) on those seeds. Means per run; area in unit \
+         areas.\n\n",
+    );
+    for layout in Layout::ALL {
+        let name = layout.to_string();
+        let Some(b) = summary.single_behaviour_detail.get(&name) else {
+            continue;
+        };
+        let _ = writeln!(out, "### {name}\n");
+        out.push_str(
+            "| arm | runs | mean total area | surfaces reached | robots lost |\n|---|---:|---:|---:|---:|\n",
+        );
+        let row = |out: &mut String, label: &str, r: &super::BaselineRow| {
+            let _ = writeln!(
+                out,
+                "| {label} | {} | {:.2} | {:.2} of {} | {:.2} |",
+                r.runs, r.mean_total_area, r.mean_surfaces_reached, r.surfaces, r.mean_robots_lost
+            );
+        };
+        let order = hh_swarm::behaviours::BehaviourKind::ALL.map(|k| k.name());
+        let mut names: Vec<&String> = b.behaviours.keys().collect();
+        names.sort_by_key(|n| order.iter().position(|o| o == n).unwrap_or(usize::MAX));
+        for n in names {
+            row(out, &format!("{n} alone"), &b.behaviours[n]);
+        }
+        if let Some(l) = &b.learning {
+            row(out, "learning (roulette)", l);
+        }
+        if let Some(nl) = &b.no_learning {
+            row(out, "no learning (random)", nl);
+        }
+        out.push('\n');
+        if let (Some(best), Some(gain)) = (&b.best_behaviour, b.learning_over_best_percent) {
+            let verb = if gain > 0.0 { "beats" } else { "does not beat" };
+            let _ = writeln!(
+                out,
+                "Learning {verb} the best behaviour alone, {best}: {gain:+.1} % on the mean area.\n"
+            );
+            if gain <= 0.0 && matches!(layout, Layout::Gaps | Layout::GapsObstacles) {
+                differences.push(format!(
+                    "In {name}, learning does not beat the best behaviour alone ({best}, {gain:+.1} %); \
+                     the paper's point is that no single behaviour cleans several surfaces."
+                ));
+            }
+        }
+    }
 }
 
 fn maps_section(out: &mut String, figures: &Figures) {

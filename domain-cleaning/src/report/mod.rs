@@ -10,8 +10,9 @@ pub use markdown::{
     ALPHA, Figures, IMPROVEMENT_TOLERANCE_POINTS, MapFigure, SHARE_TOLERANCE, render_report,
 };
 pub use summary::{
-    ArmChoices, ArmExploitation, ExploitationRuns, LearningRuns, LearningSummary, MannWhitneyRow,
-    ReproduceRuns, ReproduceSummary, RunChoices, SelectorRuns,
+    ArmChoices, ArmExploitation, BaselineRow, BaselineSummary, ExploitationRuns, LearningRuns,
+    LearningSummary, MannWhitneyRow, ReproduceRuns, ReproduceSummary, RunChoices, RunOutcome,
+    SelectorRuns, SingleBehaviourRuns,
 };
 
 #[cfg(test)]

@@ -48,6 +48,28 @@ pub struct ExploitationRuns {
     pub arms: ArmChoices,
 }
 
+/// What one run achieved, for the baseline table.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RunOutcome {
+    /// Unit areas.
+    pub total_area: f64,
+    pub surfaces_reached: usize,
+    pub surfaces: usize,
+    pub robots_lost: usize,
+}
+
+/// The fixed-behaviour baselines of one layout: each behaviour alone, beside the learning and
+/// no-learning arms on the same seeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SingleBehaviourRuns {
+    pub layout: Layout,
+    /// Behaviour → its runs, in repository order of the names.
+    pub behaviours: BTreeMap<String, Vec<RunOutcome>>,
+    /// The learning arm's (roulette) and the no-learning arm's runs on the same seeds.
+    pub learning: Vec<RunOutcome>,
+    pub no_learning: Vec<RunOutcome>,
+}
+
 /// Everything the protocol of Sect. 5 measured, layouts in the order to report them.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ReproduceRuns {
@@ -60,6 +82,9 @@ pub struct ReproduceRuns {
     /// 0: unknown).
     #[serde(default)]
     pub behaviours: usize,
+    /// Per layout, each behaviour alone (empty: not run).
+    #[serde(default)]
+    pub single_behaviour: Vec<SingleBehaviourRuns>,
 }
 
 impl ReproduceRuns {
@@ -125,6 +150,44 @@ pub struct ArmExploitation {
     pub selection_entropy: f64,
 }
 
+/// One row of the fixed-behaviour baseline table: means over the runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BaselineRow {
+    pub runs: usize,
+    pub mean_total_area: f64,
+    pub mean_surfaces_reached: f64,
+    pub surfaces: usize,
+    pub mean_robots_lost: f64,
+}
+
+impl BaselineRow {
+    fn of(runs: &[RunOutcome]) -> Option<Self> {
+        let n = runs.len();
+        let mean = |f: fn(&RunOutcome) -> f64| runs.iter().map(f).sum::<f64>() / n as f64;
+        (n > 0).then(|| Self {
+            runs: n,
+            mean_total_area: mean(|r| r.total_area),
+            mean_surfaces_reached: mean(|r| r.surfaces_reached as f64),
+            surfaces: runs.iter().map(|r| r.surfaces).max().unwrap_or(0),
+            mean_robots_lost: mean(|r| r.robots_lost as f64),
+        })
+    }
+}
+
+/// The fixed-behaviour baselines of one layout, with learning and no learning on the same seeds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BaselineSummary {
+    /// Behaviour → its row.
+    pub behaviours: BTreeMap<String, BaselineRow>,
+    /// The learning arm (roulette) and no learning (random) on the same seeds.
+    pub learning: Option<BaselineRow>,
+    pub no_learning: Option<BaselineRow>,
+    /// The behaviour with the highest mean area alone.
+    pub best_behaviour: Option<String>,
+    /// `(learning − best alone) / best alone × 100` on the mean total area.
+    pub learning_over_best_percent: Option<f64>,
+}
+
 /// The content of `reproduce.json`. The first five fields are the ones the issue fixes; maps are
 /// keyed by layout name (`flat`, `obstacles`, `gaps`, `gaps-obstacles`) and selector name.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -178,6 +241,17 @@ pub struct ReproduceSummary {
     /// The scenario file they came from (`None`: the built-in defaults).
     #[serde(default)]
     pub scenario: Option<String>,
+    /// The behaviour repository every arm chose from (set by the protocol; empty when not known).
+    #[serde(default)]
+    pub repository: Vec<String>,
+    /// The classic single-heuristic baseline: layout → behaviour → mean total area (unit areas)
+    /// of the swarm running that behaviour alone for the whole run.
+    #[serde(default)]
+    pub single_behaviour: BTreeMap<String, BTreeMap<String, f64>>,
+    /// The same baselines in full (surfaces reached, robots lost), with learning and no learning
+    /// on the same seeds, per layout.
+    #[serde(default)]
+    pub single_behaviour_detail: BTreeMap<String, BaselineSummary>,
 }
 
 impl ReproduceSummary {
@@ -291,6 +365,26 @@ impl ReproduceSummary {
             saturation_window,
             hyper_parameters: None,
             scenario: None,
+            repository: Vec::new(),
+            single_behaviour: runs
+                .single_behaviour
+                .iter()
+                .map(|b| {
+                    let means = b
+                        .behaviours
+                        .iter()
+                        .filter_map(|(name, r)| {
+                            Some((name.clone(), BaselineRow::of(r)?.mean_total_area))
+                        })
+                        .collect();
+                    (b.layout.to_string(), means)
+                })
+                .collect(),
+            single_behaviour_detail: runs
+                .single_behaviour
+                .iter()
+                .map(|b| (b.layout.to_string(), summarise_baselines(b)))
+                .collect(),
         })
     }
 
@@ -316,6 +410,30 @@ impl ReproduceSummary {
                 trend: l.trend,
             })
             .collect()
+    }
+}
+
+fn summarise_baselines(runs: &SingleBehaviourRuns) -> BaselineSummary {
+    let behaviours: BTreeMap<String, BaselineRow> = runs
+        .behaviours
+        .iter()
+        .filter_map(|(name, r)| Some((name.clone(), BaselineRow::of(r)?)))
+        .collect();
+    let best = behaviours
+        .iter()
+        .max_by(|a, b| a.1.mean_total_area.total_cmp(&b.1.mean_total_area))
+        .map(|(name, row)| (name.clone(), row.mean_total_area));
+    let learning = BaselineRow::of(&runs.learning);
+    let learning_over_best_percent = match (&learning, &best) {
+        (Some(l), Some((_, b))) if *b > 0.0 => Some((l.mean_total_area - b) / b * 100.0),
+        _ => None,
+    };
+    BaselineSummary {
+        behaviours,
+        learning,
+        no_learning: BaselineRow::of(&runs.no_learning),
+        best_behaviour: best.map(|(name, _)| name),
+        learning_over_best_percent,
     }
 }
 

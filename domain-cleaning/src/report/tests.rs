@@ -86,11 +86,36 @@ fn synthetic() -> ReproduceRuns {
             ExploitationRuns { layout, arms }
         })
         .collect();
+    let outcome = |total_area, surfaces_reached, robots_lost| RunOutcome {
+        total_area,
+        surfaces_reached,
+        surfaces: 5,
+        robots_lost,
+    };
+    let single_behaviour = Layout::ALL
+        .iter()
+        .map(|&layout| SingleBehaviourRuns {
+            layout,
+            behaviours: BTreeMap::from([
+                (
+                    "sweeping".to_string(),
+                    vec![outcome(200.0, 1, 0), outcome(220.0, 1, 0)],
+                ),
+                (
+                    "bridging".to_string(),
+                    vec![outcome(150.0, 3, 1), outcome(170.0, 2, 0)],
+                ),
+            ]),
+            learning: vec![outcome(250.0, 2, 0), outcome(254.0, 2, 0)],
+            no_learning: vec![outcome(200.0, 1, 0)],
+        })
+        .collect();
     ReproduceRuns {
         learning,
         selectors,
         exploitation,
         behaviours: 5,
+        single_behaviour,
     }
 }
 
@@ -285,4 +310,35 @@ fn report_shows_the_hyper_parameters_the_vote_the_entropy_and_saturation() {
     // Without the protocol's hyper-parameters the section is left out, not invented.
     summary.hyper_parameters = None;
     assert!(!render_report(&summary, &Figures::default()).contains("## Hyper-parameters"));
+}
+
+#[test]
+fn the_fixed_behaviour_baselines_by_hand() {
+    let summary = ReproduceSummary::from_runs(&synthetic()).unwrap();
+    assert_eq!(summary.single_behaviour["gaps"]["sweeping"], 210.0);
+    assert_eq!(summary.single_behaviour["gaps"]["bridging"], 160.0);
+    let b = &summary.single_behaviour_detail["gaps"];
+    assert_eq!(b.best_behaviour.as_deref(), Some("sweeping"));
+    assert_eq!(b.behaviours["bridging"].mean_surfaces_reached, 2.5);
+    assert_eq!(b.behaviours["bridging"].mean_robots_lost, 0.5);
+    // Learning 252 against the best alone, 210: +20 %.
+    assert!((b.learning_over_best_percent.unwrap() - 20.0).abs() < 1e-9);
+    let json = serde_json::to_value(&summary).unwrap();
+    assert_eq!(
+        json["single_behaviour"]["flat"]["sweeping"].as_f64(),
+        Some(210.0)
+    );
+    let text = render_report(&summary, &Figures::default());
+    for needle in [
+        "## Each behaviour alone (the fixed-behaviour baseline)",
+        "| sweeping alone | 2 | 210.00 | 1.00 of 5 | 0.00 |",
+        "| bridging alone | 2 | 160.00 | 2.50 of 5 | 0.50 |",
+        "| learning (roulette) | 2 | 252.00 | 2.00 of 5 | 0.00 |",
+        "| no learning (random) | 1 | 200.00 | 1.00 of 5 | 0.00 |",
+        "Learning beats the best behaviour alone, sweeping: +20.0 % on the mean area.",
+    ] {
+        assert!(text.contains(needle), "missing {needle:?} in\n{text}");
+    }
+    // Sweeping listed before bridging: repository order, not alphabetical.
+    assert!(text.find("| sweeping alone").unwrap() < text.find("| bridging alone").unwrap());
 }
