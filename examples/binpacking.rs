@@ -140,7 +140,7 @@ impl Rule {
                 let class = harmonic_class(size);
                 open.filter(|(_, b)| b.class == class)
                     .map(|(i, _)| i)
-                    .last()
+                    .next_back()
             }
         }
     }
