@@ -63,6 +63,11 @@ fn a_short_run_of_each_layout_writes_a_complete_summary() {
         assert!(sum > 0.0);
         assert!(s["robots_lost"].as_u64().unwrap() <= 4);
         assert!(s["surfaces_reached"].as_u64().unwrap() >= 1);
+        let first = s["first_reached_iteration"].as_array().unwrap();
+        assert_eq!(Some(first.len() as u64), s["surfaces"].as_u64());
+        let reached: Vec<u64> = first.iter().filter_map(|v| v.as_u64()).collect();
+        assert_eq!(Some(reached.len() as u64), s["surfaces_reached"].as_u64());
+        assert!(reached.contains(&1) && reached.iter().all(|&i| (1..=3).contains(&i)));
         let usage: u64 = s["heuristic_usage"]
             .as_object()
             .unwrap()
@@ -289,4 +294,39 @@ fn an_unknown_behaviour_is_exit_2_naming_it_and_the_valid_ones() {
         "{stderr}"
     );
     std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn every_example_scenario_runs() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        seen += 1;
+        let out = fresh_dir(&format!("scenario-{seen}"));
+        let o = swarm_hh(&[
+            "run",
+            "--scenario",
+            path.to_str().unwrap(),
+            "--iterations",
+            "1",
+            "--robots",
+            "3",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            o.status.success(),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let s = read_json(&out.join("summary.json"));
+        assert_eq!(s["layout"], "custom", "{}", path.display());
+        std::fs::remove_dir_all(out).unwrap();
+    }
+    assert!(seen >= 4, "{seen} scenarios");
 }

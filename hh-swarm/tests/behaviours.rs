@@ -16,6 +16,7 @@ fn facade(width_m: f64, height_m: f64, surfaces: Vec<Rect>) -> Facade {
         surfaces,
         obstacles: vec![],
         barrier_thickness_m: 0.2,
+        barriers: Default::default(),
     })
     .unwrap()
 }

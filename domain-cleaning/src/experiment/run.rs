@@ -38,6 +38,10 @@ pub struct CleaningSummary {
     /// Surfaces on which some robot cleaned, and how many the facade has.
     pub surfaces_reached: usize,
     pub surfaces: usize,
+    /// For each surface (by index), the iteration (1-based, as in iterations.csv) in which some
+    /// robot first cleaned on it; `null` if none ever did.
+    #[serde(default)]
+    pub first_reached_iteration: Vec<Option<u32>>,
     /// For each behaviour, in how many iterations it was the swarm's choice.
     pub heuristic_usage: BTreeMap<String, u32>,
     /// Mean share of live robots that committed the swarm's choice.
@@ -96,11 +100,18 @@ pub fn run_cleaning(
     let mut area_per_iteration = Vec::new();
     let mut maps = Vec::new();
     let mut area_before = 0.0;
+    let mut first_reached = vec![None; facade.surfaces().len()];
     while let Some(record) = run.run_iteration(&mut dirt, &mut on_tick) {
         if let Some(e) = dirt.take_error() {
             return Err(e.into());
         }
-        let total = dirt.grid().tally().total_area_m2;
+        let tally = dirt.grid().tally();
+        for (first, &area) in first_reached.iter_mut().zip(&tally.surface_area_m2) {
+            if first.is_none() && area > 0.0 {
+                *first = Some(record.iteration + 1);
+            }
+        }
+        let total = tally.total_area_m2;
         let area = scenario.cleaning.unit_areas(total - area_before);
         area_before = total;
         area_per_iteration.push(area);
@@ -128,6 +139,7 @@ pub fn run_cleaning(
         robots_lost: report.robots_lost,
         surfaces_reached: tally.surfaces_reached(),
         surfaces: facade.surfaces().len(),
+        first_reached_iteration: first_reached,
         heuristic_usage: report.heuristic_usage.clone(),
         mean_agreement: report.mean_agreement(),
         messages_sent: report.messages_sent,
@@ -172,8 +184,47 @@ mod tests {
             s.total_area_cleaned
         );
         assert_eq!(s.surfaces_reached, 1);
+        assert_eq!(s.first_reached_iteration, [Some(1)]);
         assert_eq!(outcome.maps.len(), 1);
         assert_eq!(s.heuristic_usage.values().sum::<u32>(), 3);
+    }
+
+    #[test]
+    fn first_reached_iteration_is_given_per_surface() {
+        // An L of two touching surfaces, robots starting on the bottom bar: driving up its left
+        // half they reach the upright without crossing any gap.
+        let mut s = Scenario::from_toml_str(
+            r#"
+            robots = 4
+            seed = 3
+            placement = { on_surface = 0 }
+            [facade]
+            width_m = 4.0
+            height_m = 4.0
+            surfaces = [
+                { x_min = 0.0, y_min = 0.0, x_max = 4.0, y_max = 1.6 },
+                { x_min = 0.0, y_min = 1.6, x_max = 1.6, y_max = 4.0 },
+                { x_min = 2.6, y_min = 2.6, x_max = 4.0, y_max = 4.0 },
+            ]
+            [swarm]
+            iterations = 4
+            interval_s = 20.0
+            "#,
+        )
+        .unwrap();
+        s.map_iterations.clear();
+        let summary = run_cleaning(&s, |_| {}, |_| {}).unwrap().summary;
+        let first = &summary.first_reached_iteration;
+        assert_eq!(first.len(), 3);
+        assert_eq!(first[0], Some(1));
+        assert_eq!(
+            first.iter().flatten().count(),
+            summary.surfaces_reached,
+            "{first:?}"
+        );
+        let json = serde_json::to_value(&summary).unwrap();
+        assert_eq!(json["first_reached_iteration"][0], 1);
+        assert!(json["first_reached_iteration"].as_array().unwrap().len() == 3);
     }
 
     #[test]

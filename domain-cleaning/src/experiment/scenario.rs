@@ -114,13 +114,16 @@ impl Scenario {
         Ok(())
     }
 
-    /// The facade: the custom one, validated, or the layout generated from the seed.
+    /// The facade: the custom one, validated, or the layout generated from the seed; every
+    /// surface must be at least a robot across.
     pub fn build_facade(&self) -> Result<Facade, RunError> {
         self.validate()?;
-        Ok(match &self.facade {
+        let facade = match &self.facade {
             Some(spec) => Facade::from_spec(spec.clone())?,
             None => self.layout.unwrap_or(Layout::Flat).generate(self.seed)?,
-        })
+        };
+        facade.check_fits(self.swarm.robot.radius_m)?;
+        Ok(facade)
     }
 
     /// The swarm configuration with the scenario's seed.
@@ -162,6 +165,23 @@ mod tests {
             ..Scenario::default()
         };
         assert!(s.validate().unwrap_err().to_string().contains("robots"));
+        let err = Scenario::from_toml_str(
+            "[facade]\nwidth_m = 4.0\nheight_m = 4.0\nsurfaces = [{ x_min = 0.0, y_min = 0.0, x_max = 2.0, y_max = 4.0 }, { x_min = 2.5, y_min = 0.0, x_max = 3.0, y_max = 4.0 }]\n",
+        )
+        .unwrap()
+        .build_facade()
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("surfaces[1]") && err.contains("narrower"),
+            "{err}"
+        );
+        let err = Scenario::from_toml_str(
+            "[facade]\nwidth_m = 4.0\nheight_m = 4.0\nsurfaces = []\nbarriers = { tops = true }\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(err.contains("tops"), "{err}");
         let mut s = Scenario::default();
         s.cleaning.removal_fraction = f64::NAN;
         assert!(

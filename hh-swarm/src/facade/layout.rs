@@ -176,6 +176,7 @@ impl LayoutParams {
             surfaces,
             obstacles,
             barrier_thickness_m: 0.2,
+            barriers: super::Barriers::default(),
         };
         Ok(Facade::from_spec(spec)?)
     }

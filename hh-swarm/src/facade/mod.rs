@@ -1,14 +1,21 @@
-//! The facade (Sect. 5.2, Fig. 5): surfaces are axis-aligned rectangles, gaps are the stripes
-//! between them, obstacles are small static bodies on the surfaces, and four barriers bound the
-//! facade's rectangle `[0, width_m] × [0, height_m]`.
+//! The facade (Sect. 5.2, Fig. 5): surfaces are axis-aligned rectangles inside the facade's
+//! bounding rectangle `[0, width_m] × [0, height_m]`, gaps are the stripes between them,
+//! obstacles are small static bodies on the surfaces, and barriers bound the facade.
+//!
+//! The surfaces need not fill the rectangle: an L-shaped or stepped facade leaves parts of it
+//! without surface, and those are drops exactly like gaps (cliff probes read them, the fall
+//! rule applies) unless the spec puts a barrier there ([`Barriers`]: by default the rectangle's
+//! four sides, and optionally any surface edge). Surfaces that touch make one continuous floor.
 //!
 //! A [`FacadeSpec`] is plain data (serde, TOML); [`Facade::from_spec`] validates it.
 
+mod barriers;
 mod geometry;
 mod layout;
 mod occupancy;
 mod placement;
 
+pub use barriers::{Barriers, Side, SurfaceEdge};
 pub use geometry::{Obstacle, Rect, disk_rect_area};
 pub use layout::{Layout, LayoutError, LayoutParams, ParseLayoutError};
 pub use placement::{Placement, PlacementError, place_robots};
@@ -31,21 +38,29 @@ use serde::{Deserialize, Serialize};
 /// x = 1.0
 /// y = 1.0
 /// radius_m = 0.2
+/// [barriers]          # optional: the default is the rectangle's four sides
+/// edges = [{ surface = 0, edge = "right" }]
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct FacadeSpec {
     /// Width of the bounded facade rectangle, metres.
     pub width_m: f64,
     /// Height of the bounded facade rectangle, metres.
     pub height_m: f64,
     /// The surfaces robots can stand on; must not overlap and must lie inside the rectangle.
+    /// Where the rectangle has no surface is a drop, like a gap, unless `barriers` puts a
+    /// barrier there.
     pub surfaces: Vec<Rect>,
-    /// Static obstacles; each centre must be over a surface.
+    /// Static obstacles; each must lie wholly over surfaces (touching ones count as one).
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
-    /// Thickness of the four bounding barriers, metres (outside the rectangle).
+    /// Thickness of the barriers, metres (outside the edge they bound).
     #[serde(default = "default_barrier_thickness_m")]
     pub barrier_thickness_m: f64,
+    /// Which edges carry barriers (default: the bounding rectangle's four sides).
+    #[serde(default)]
+    pub barriers: Barriers,
 }
 
 fn default_barrier_thickness_m() -> f64 {
@@ -75,8 +90,27 @@ pub enum FacadeError {
     },
     #[error("surfaces[{first}] and surfaces[{second}] overlap")]
     OverlappingSurfaces { first: usize, second: usize },
-    #[error("obstacles[{index}] at ({x}, {y}) is outside every surface")]
+    #[error(
+        "obstacles[{index}] at ({x}, {y}) is not wholly over surfaces: part of it is over a gap or off the facade"
+    )]
     ObstacleOffSurface { index: usize, x: f64, y: f64 },
+    #[error("barriers.edges[{index}].surface = {surface}: the facade has {count} surfaces")]
+    NoSuchSurface {
+        index: usize,
+        surface: usize,
+        count: usize,
+    },
+    #[error(
+        "surfaces[{index}] is {extent_m} m {dimension} (from {field_min} to {field_max}), narrower than a robot ({diameter_m} m across)"
+    )]
+    SurfaceTooNarrow {
+        index: usize,
+        dimension: &'static str,
+        field_min: &'static str,
+        field_max: &'static str,
+        extent_m: f64,
+        diameter_m: f64,
+    },
     #[error("facade TOML: {0}")]
     Toml(String),
 }
@@ -85,11 +119,14 @@ pub enum FacadeError {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Facade {
     spec: FacadeSpec,
+    /// The barrier rectangles `spec.barriers` describes.
+    barriers: Vec<Rect>,
 }
 
 impl Facade {
     /// Validates the description: finite numbers, non-empty non-overlapping surfaces inside the
-    /// facade rectangle, positive obstacle sizes, every obstacle centred over a surface.
+    /// facade rectangle, positive obstacle sizes, every obstacle wholly over surfaces, barrier
+    /// edges of surfaces that exist.
     pub fn from_spec(spec: FacadeSpec) -> Result<Self, FacadeError> {
         positive_finite("width_m", spec.width_m)?;
         positive_finite("height_m", spec.height_m)?;
@@ -146,7 +183,7 @@ impl Facade {
                 }
             }
             let c = o.centre();
-            if !spec.surfaces.iter().any(|s| s.contains(c)) {
+            if !covered_by(&spec.surfaces, o) {
                 return Err(FacadeError::ObstacleOffSurface {
                     index,
                     x: c.x,
@@ -154,7 +191,44 @@ impl Facade {
                 });
             }
         }
-        Ok(Self { spec })
+        let count = spec.surfaces.len();
+        for (index, e) in spec.barriers.edges.iter().enumerate() {
+            if e.surface >= count {
+                return Err(FacadeError::NoSuchSurface {
+                    index,
+                    surface: e.surface,
+                    count,
+                });
+            }
+        }
+        let barriers = spec
+            .barriers
+            .rects(&bounds, &spec.surfaces, spec.barrier_thickness_m);
+        Ok(Self { spec, barriers })
+    }
+
+    /// Checks that a robot of `radius_m` fits on every surface: each is at least a robot's
+    /// diameter wide and tall (the error names the surface and the fields).
+    pub fn check_fits(&self, radius_m: f64) -> Result<(), FacadeError> {
+        let diameter_m = 2.0 * radius_m;
+        for (index, s) in self.spec.surfaces.iter().enumerate() {
+            for (dimension, field_min, field_max, extent_m) in [
+                ("wide", "x_min", "x_max", s.width_m()),
+                ("tall", "y_min", "y_max", s.height_m()),
+            ] {
+                if extent_m < diameter_m {
+                    return Err(FacadeError::SurfaceTooNarrow {
+                        index,
+                        dimension,
+                        field_min,
+                        field_max,
+                        extent_m,
+                        diameter_m,
+                    });
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Parses and validates a TOML description.
@@ -182,19 +256,10 @@ impl Facade {
         &self.spec.obstacles
     }
 
-    /// The four bounding barriers (left, right, bottom, top), outside the facade rectangle.
-    pub fn barriers(&self) -> [Rect; 4] {
-        let (w, h, t) = (
-            self.spec.width_m,
-            self.spec.height_m,
-            self.spec.barrier_thickness_m,
-        );
-        [
-            Rect::new(-t, -t, 0.0, h + t),
-            Rect::new(w, -t, w + t, h + t),
-            Rect::new(0.0, -t, w, 0.0),
-            Rect::new(0.0, h, w, h + t),
-        ]
+    /// The barriers: the bounding rectangle's sides that have one (left, right, bottom, top, in
+    /// that order), then the surface edges' walls ([`Barriers`]).
+    pub fn barriers(&self) -> &[Rect] {
+        &self.barriers
     }
 
     /// Whether the point is over a surface (not over a gap or off the facade).
@@ -240,6 +305,32 @@ impl Facade {
     }
 }
 
+/// Whether the obstacle's whole footprint lies over `surfaces` (which do not overlap).
+fn covered_by(surfaces: &[Rect], o: &Obstacle) -> bool {
+    const TOLERANCE: f64 = 1e-9;
+    match *o {
+        Obstacle::Disk { x, y, radius_m } => {
+            let c = Point2::new(x, y);
+            let area: f64 = surfaces
+                .iter()
+                .map(|s| disk_rect_area(c, radius_m, s))
+                .sum();
+            area >= (1.0 - TOLERANCE) * std::f64::consts::PI * radius_m * radius_m
+        }
+        Obstacle::Box { .. } => {
+            let b = o.bounds();
+            let area: f64 = surfaces.iter().map(|s| intersection_area(s, &b)).sum();
+            area >= (1.0 - TOLERANCE) * b.area_m2()
+        }
+    }
+}
+
+fn intersection_area(a: &Rect, b: &Rect) -> f64 {
+    let w = (a.x_max.min(b.x_max) - a.x_min.max(b.x_min)).max(0.0);
+    let h = (a.y_max.min(b.y_max) - a.y_min.max(b.y_min)).max(0.0);
+    w * h
+}
+
 fn finite(field: &str, value: f64) -> Result<(), FacadeError> {
     if value.is_finite() {
         Ok(())
@@ -278,6 +369,7 @@ mod tests {
                 radius_m: 0.2,
             }],
             barrier_thickness_m: 0.2,
+            barriers: Barriers::default(),
         }
     }
 

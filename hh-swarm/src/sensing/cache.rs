@@ -97,6 +97,7 @@ mod tests {
             surfaces: vec![Rect::new(0.0, 0.0, 8.0, 8.0)],
             obstacles,
             barrier_thickness_m: 0.2,
+            barriers: Default::default(),
         })
         .unwrap();
         let mut grid = StaticGrid::new(&facade, 1.0);

@@ -377,7 +377,7 @@ mod tests {
             t = hit.map_or(t, |h| t.min(h));
         }
         for b in facade.barriers() {
-            t = ray::ray_box(p, dir, &b).map_or(t, |h| t.min(h));
+            t = ray::ray_box(p, dir, b).map_or(t, |h| t.min(h));
         }
         for (j, other) in robots.iter().enumerate() {
             if j != i && other.alive {

@@ -95,7 +95,7 @@ impl StaticGrid {
                 Obstacle::Box { .. } => StaticShape::Box(o.bounds()),
             })
             .collect();
-        shapes.extend(facade.barriers().into_iter().map(StaticShape::Box));
+        shapes.extend(facade.barriers().iter().copied().map(StaticShape::Box));
         let outer = facade.barriers().iter().fold(facade.bounds(), |a, b| {
             Rect::new(
                 a.x_min.min(b.x_min),

@@ -19,6 +19,7 @@ pub fn gap_facade(gap_m: f64, obstacles: Vec<Obstacle>) -> Facade {
         ],
         obstacles,
         barrier_thickness_m: 0.2,
+        barriers: Default::default(),
     })
     .unwrap()
 }
@@ -31,6 +32,7 @@ pub fn flat_facade(width_m: f64, height_m: f64, obstacles: Vec<Obstacle>) -> Fac
         surfaces: vec![Rect::new(0.0, 0.0, width_m, height_m)],
         obstacles,
         barrier_thickness_m: 0.2,
+        barriers: Default::default(),
     })
     .unwrap()
 }
