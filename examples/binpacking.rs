@@ -20,6 +20,7 @@
 
 use std::process::ExitCode;
 
+use clap::Parser;
 use hh_core::{AgentConfig, AnySelector, Engine, Heuristic, MaxIterations};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -227,50 +228,27 @@ fn strategies() -> Vec<(&'static str, AgentConfig)> {
     ]
 }
 
-/// The command line.
-#[derive(Clone, Debug, PartialEq)]
+/// Online bin packing with hh-core: five packing rules (first, best, worst, next fit, harmonic),
+/// the item distribution shifting halfway; agent configurations against each rule alone.
+#[derive(Clone, Debug, PartialEq, clap::Parser)]
+#[command(name = "binpacking")]
 struct Options {
+    /// Streams, seeds 0..N.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..))]
     seeds: u64,
+    /// Items per stream.
+    #[arg(long, default_value_t = 10_000, value_parser = positive)]
     items: usize,
+    /// Items packed per hyper-heuristic iteration.
+    #[arg(long, default_value_t = 50, value_parser = positive)]
     batch: usize,
 }
 
-const USAGE: &str = "\
-Online bin packing with hh-core: five packing rules (first, best, worst, next fit, harmonic),
-the item distribution shifting halfway; agent configurations against each rule alone.
-
-usage: cargo run --release --example binpacking -- [options]
-
-  --seeds N    streams, seeds 0..N (default 30)
-  --items N    items per stream (default 10000)
-  --batch N    items packed per hyper-heuristic iteration (default 50)
-  --help       this text";
-
-/// `Ok(None)` asks for the help text.
-fn parse_options(args: impl IntoIterator<Item = String>) -> Result<Option<Options>, String> {
-    let mut options = Options {
-        seeds: 30,
-        items: 10_000,
-        batch: 50,
-    };
-    let mut args = args.into_iter();
-    while let Some(arg) = args.next() {
-        let mut number = |name: &str| -> Result<u64, String> {
-            let value = args.next().ok_or(format!("{name} needs a value"))?;
-            match value.parse::<u64>() {
-                Ok(n) if n > 0 => Ok(n),
-                _ => Err(format!("{name} `{value}` is not a positive integer")),
-            }
-        };
-        match arg.as_str() {
-            "--help" | "-h" => return Ok(None),
-            "--seeds" => options.seeds = number("--seeds")?,
-            "--items" => options.items = number("--items")? as usize,
-            "--batch" => options.batch = number("--batch")? as usize,
-            other => return Err(format!("unknown argument `{other}`")),
-        }
+fn positive(text: &str) -> Result<usize, String> {
+    match text.parse::<usize>() {
+        Ok(n) if n > 0 => Ok(n),
+        _ => Err(format!("`{text}` is not a positive integer")),
     }
-    Ok(Some(options))
 }
 
 fn mean(values: &[usize]) -> f64 {
@@ -278,17 +256,7 @@ fn mean(values: &[usize]) -> f64 {
 }
 
 fn main() -> ExitCode {
-    let options = match parse_options(std::env::args().skip(1)) {
-        Ok(Some(options)) => options,
-        Ok(None) => {
-            println!("{USAGE}");
-            return ExitCode::SUCCESS;
-        }
-        Err(message) => {
-            eprintln!("error: {message}\n\n{USAGE}");
-            return ExitCode::from(2);
-        }
-    };
+    let options = Options::parse();
     println!(
         "online bin packing: {} seeds x {} items, {} per iteration; shift at item {}",
         options.seeds,
@@ -395,17 +363,28 @@ mod tests {
 
     #[test]
     fn options_have_defaults_and_bad_ones_are_named() {
-        let parse = |list: &[&str]| parse_options(list.iter().map(|s| s.to_string()));
+        let parse = |list: &[&str]| {
+            Options::try_parse_from(std::iter::once("binpacking").chain(list.iter().copied()))
+        };
         assert_eq!(
-            parse(&[]).unwrap().unwrap(),
+            parse(&[]).unwrap(),
             Options {
                 seeds: 30,
                 items: 10_000,
                 batch: 50
             }
         );
-        assert_eq!(parse(&["--help"]), Ok(None));
-        assert!(parse(&["--batch", "0"]).unwrap_err().contains("--batch"));
-        assert!(parse(&["--fast"]).unwrap_err().contains("--fast"));
+        assert!(
+            parse(&["--batch", "0"])
+                .unwrap_err()
+                .to_string()
+                .contains("--batch")
+        );
+        assert!(
+            parse(&["--fast"])
+                .unwrap_err()
+                .to_string()
+                .contains("--fast")
+        );
     }
 }
