@@ -1,8 +1,8 @@
 //! A sixth behaviour, written outside hh-swarm, run in a swarm beside the paper's five.
 //!
-//! `zigzag` is a boustrophedon: drive along x and, at every gap, facade edge or obstacle, turn
-//! round and come back a little lower or higher, the way a person mops a floor. It is an
-//! ordinary [`hh_core::Heuristic`] over one robot's [`BehaviourIo`]: it reads the robot's own
+//! `zigzag` is a boustrophedon: drive along x, tilted a little up or down, and at every gap,
+//! facade edge or obstacle ahead turn round and come back on a new lane, the way a person mops
+//! a floor. It is an ordinary [`hh_core::Heuristic`] over one robot's [`BehaviourIo`]: it reads the robot's own
 //! sensors and steers through the shared avoidance ([`Driver`]), so it falls into no gap the
 //! others would not. It joins the repository by name ([`Repository::push`]); the agents, the
 //! vote, the records and `heuristic_usage` take k = 6 and its name from there.
@@ -14,7 +14,7 @@
 //! iterations), then zigzag alone (the fixed-behaviour baseline) on the same seeds, and prints
 //! how often the swarm chose each behaviour and the area it cleaned.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use domain_cleaning::experiment::{CleaningSummary, Scenario, run_cleaning};
 use hh_core::Heuristic;
@@ -42,7 +42,7 @@ impl Zigzag {
         Self {
             driver: Driver::new(steering, params.avoidance),
             direction: 1.0,
-            tilt: 0.15,
+            tilt: 0.2,
         }
     }
 
@@ -65,7 +65,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Zigzag {
         self.driver.reset();
         // Carry on whichever way the robot faces; tilt up or down at random.
         self.direction = io.sensors.pose.heading.cos().signum();
-        self.tilt = if rng.next_u32().is_multiple_of(2) { 0.15 } else { -0.15 };
+        self.tilt = random_tilt(rng);
     }
 
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
@@ -75,14 +75,30 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Zigzag {
             steering.steer_heading(self.heading() - pose.heading, steering.limits.linear_mps);
         match self.driver.drive_free(io, desired, rng) {
             Reaction::Clear => {}
-            // Something ahead: the next lane runs the other way.
-            Reaction::Gap | Reaction::Obstacle(_) => {
-                let facing = pose.heading.cos().signum();
-                if facing == self.direction {
+            // Something ahead while on the lane: the next lane runs the other way, tilted up or
+            // down at random (so a robot pressed against the facade's top or bottom edge soon
+            // leaves it). Not while still turning onto a lane, or it would spin on the spot.
+            reaction => {
+                let on_lane = (self.heading() - pose.heading).cos() > 0.8;
+                let ahead = match reaction {
+                    Reaction::Obstacle(o) => o.bearing.abs() < FRAC_PI_2,
+                    _ => true,
+                };
+                if on_lane && ahead {
                     self.direction = -self.direction;
+                    self.tilt = random_tilt(rng);
                 }
             }
         }
+    }
+}
+
+/// ±0.2 rad, at random.
+fn random_tilt(rng: &mut dyn Rng) -> f64 {
+    if rng.next_u32().is_multiple_of(2) {
+        0.2
+    } else {
+        -0.2
     }
 }
 
