@@ -44,6 +44,23 @@ fn tiny_race(out: &Path) -> Output {
     ])
 }
 
+/// Table 1 as the target runner's arguments (irace's first candidate, `configurations.txt`).
+const TABLE_1: [&str; 13] = [
+    "--theta=0.29",
+    "--alpha=0.99",
+    "--beta=0.01",
+    "--gamma=0.9",
+    "--reward_scale=running-max",
+    "--selector=roulette",
+    "--delta=0.5",
+    "--max_rounds=5",
+    "--s_x=0.5",
+    "--s_z=0.5",
+    "--k_rise=1",
+    "--k_omega=10",
+    "--r_avoid=0.46",
+];
+
 const CONFIG: [&str; 14] = [
     "--theta=0.29",
     "--alpha=0.99",
@@ -244,6 +261,33 @@ fn a_tiny_real_race_ships_a_scenario_run_and_reproduce_accept_resumes_and_shows_
 
     // The target runner irace calls: one cost line; a bad configuration, an error and exit 2.
     let runner = out.join("target-runner");
+
+    // The exported race names the instance each experiment ran on (irace shuffles its instance
+    // list): rerunning Table 1, irace's first candidate, on each gives the cost recorded.
+    let experiments = std::fs::read_to_string(out.join("race-experiments.csv")).unwrap();
+    let table_1 = experiments
+        .lines()
+        .skip(1)
+        .map(|line| line.split(',').collect::<Vec<_>>())
+        .filter(|fields| fields[2] == "1");
+    let mut checked = 0;
+    for fields in table_1 {
+        let instance = fields[1].trim_matches('"');
+        let recorded: f64 = fields[3].parse().unwrap();
+        let o = Command::new(&runner)
+            .args(["1", "1", "5", instance])
+            .args(TABLE_1)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        let cost: f64 = text(&o.stdout).trim().parse().unwrap();
+        assert!(
+            (cost - recorded).abs() <= 1e-9 * recorded.abs().max(1.0),
+            "{instance}: {cost} rerun, {recorded} recorded"
+        );
+        checked += 1;
+    }
+    assert!(checked >= 2, "Table 1 ran on {checked} instances");
     let o = Command::new(&runner)
         .args(["1", "1", "5", "flat:9000000001"])
         .args(CONFIG)

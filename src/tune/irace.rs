@@ -123,7 +123,10 @@ pub fn export(dir: &Path) -> Result<(), TuneError> {
         r#"load('{LOG_FILE}'); r <- iraceResults
 log <- as.data.frame(r$experimentLog)
 cost <- r$experiments[cbind(as.character(log$instance), as.character(log$configuration))]
-write.csv(data.frame(iteration = log$iteration, instance = r$scenario$instances[log$instance],
+# log$instance indexes irace's (shuffled) instance list, whose `instance` column indexes the
+# instance file's lines.
+named <- r$scenario$instances[r$state$.irace$instancesList$instance[log$instance]]
+write.csv(data.frame(iteration = log$iteration, instance = named,
   configuration = log$configuration, cost = cost), '{EXPERIMENTS_CSV}', row.names = FALSE)
 conf <- r$allConfigurations[, c('.ID.', r$parameters$names)]
 write.csv(conf, '{CONFIGURATIONS_CSV}', row.names = FALSE, na = 'NA')
