@@ -17,11 +17,17 @@
 //!   last few seconds, which drives off just ahead. A member also reverses when it hangs as far
 //!   into a gap as the chain can hold it (about two links' length, since the robots two links
 //!   behind it stand where it stood that far back): a gap too wide, met askew, or opening onto
-//!   another gap beyond, is not crossed.
+//!   another gap beyond, is not crossed. And a member whose support ebbs while its probes see no
+//!   gap ahead has an edge beside it, not ahead — the chain drifts along the edge, and going on
+//!   would take it over sideways — so it reverses the chain too (backing, the drift turns away).
+//!   Nothing here turns the chain: it meets a gap square only when its leader's grid heading
+//!   points across one (issue 10 asks for more).
 //! - **Undocking on the far surface**: a member notes where it regained full support after losing
 //!   some, travelling the way it entered the gap (it has crossed, and the far edge is behind it;
-//!   regained after the chain reversed, it has only backed off). It releases a partner once that
-//!   partner's centre has passed the same line, so the chain peels off from the front, link by
+//!   regained after the chain reversed, it has only backed off). Standing wholly on the surface
+//!   itself, it releases the partner *behind* it once that partner's centre has passed the same
+//!   line — by at most [`ACROSS_FOR_M`]: further on, the line belongs to an older gap and says
+//!   nothing of where the partner stands now — so the chain peels off from the front, link by
 //!   link, and never lets go of a robot still over the gap. A member with no links left (after
 //!   crossing, or because its chain broke up) is free: it drives on, with the full avoidance,
 //!   for the rest of the interval — a lone robot cannot bridge, and one left in the `Moving`
@@ -30,6 +36,14 @@
 //! A gap is a cliff reading with no IR obstacle ahead, a barrier an IR obstacle. A chain too short
 //! by the time-out disbands: every robot not in a moving chain, joiners and waiters too, drives
 //! on alone as a free robot (a joiner that docked to a member letting go would be dragged along).
+//!
+//! **No robot dropped when the chain stops.** Links a robot no longer wants — a chain caught over
+//! a gap when the swarm switches to another behaviour, a free robot's leftover links, a forming
+//! structure's misfit partner — go only once that drops nobody ([`Driver::settle_links`]): a
+//! member that hangs holds on and drives the structure on until it stands again, the others hold
+//! on while the structure moves and a second after it stopped.
+//!
+//! [`Driver::settle_links`]: super::steering::Driver::settle_links
 
 use nalgebra::{Point2, Vector2};
 use rand::Rng;
@@ -138,11 +152,15 @@ impl Crossing {
         }
     }
 
-    /// Whether a robot at `offset` from this one is across the gap this one crossed.
+    /// Whether a partner at `offset` from this member is across the gap this member crossed: it
+    /// is behind this member and its centre has passed this member's line, by no more than
+    /// [`ACROSS_FOR_M`] (further on, the line belongs to an older gap, and says nothing of
+    /// where the partner stands now).
     fn is_across(&self, sensors: &Sensors, offset: Vector2<f64>) -> bool {
         match *self {
             Self::Across { line, direction } => {
-                (sensors.pose.position + offset - line).dot(&direction) >= 0.0
+                let past = (sensors.pose.position + offset - line).dot(&direction);
+                offset.dot(&direction) < 0.0 && (0.0..=ACROSS_FOR_M).contains(&past)
             }
             _ => false,
         }
@@ -179,6 +197,8 @@ pub struct Bridging {
     released: Option<(RobotId, f64)>,
     /// While this robot leads a forming chain: the heading it chose, radians.
     leader_heading: Option<f64>,
+    /// Support at the last tick on the move.
+    last_support: f64,
 }
 
 /// The heading a leader gives its chain: along the facade's grid (the nearest of 0, ±π/2, π),
@@ -207,6 +227,11 @@ const INHERITED_MOTION_S: f64 = 0.5;
 /// falls unless held), with a margin.
 const HANGING_SUPPORT: f64 = 0.6;
 
+/// Above this support, a member losing support with no gap ahead has an edge beside it (a
+/// member crossing a gap is over it by then: its support is lower once its probes see the far
+/// surface).
+const ALONGSIDE_SUPPORT: f64 = 0.85;
+
 /// The simulation's default hold: a robot hangs safely at most this many links from a robot
 /// with full support (`RobotParams::max_unsupported_links`).
 const HOLD_LINKS: f64 = 2.0;
@@ -217,6 +242,9 @@ const HOLD_MARGIN_M: f64 = 0.1;
 
 /// How long a released partner is let drive off just ahead of the chain, seconds.
 const RELEASE_GRACE_S: f64 = 3.0;
+
+/// A partner this far past a member's line at most is across that member's gap, metres.
+const ACROSS_FOR_M: f64 = 1.0;
 
 impl Bridging {
     pub fn new(params: &BehaviourParams) -> Self {
@@ -234,6 +262,7 @@ impl Bridging {
             partners: [None; 2],
             released: None,
             leader_heading: None,
+            last_support: 1.0,
         }
     }
 
@@ -278,18 +307,34 @@ impl Bridging {
             .released
             .filter(|&(_, at_s)| now_s - at_s < RELEASE_GRACE_S)
             .map(|(id, _)| id);
+        // Only a member wholly on a surface lets go, and only of a partner across.
         let released = sensors
             .neighbours
             .iter()
+            .filter(|_| sensors.support >= FULL_SUPPORT)
             .find(|n| n.docked && self.crossing.is_across(sensors, n.offset))
             .map(|n| n.id);
         let spacing_m = 2.0 * self.body_radius_m + self.docking.slot_gap_m;
         let hold_reach_m = HOLD_LINKS * spacing_m - HOLD_MARGIN_M;
+        // Support ebbing while the probes see no gap ahead: an edge beside the member, not
+        // ahead (the chain drifts along it); going on would take it over the edge sideways, and
+        // going back drifts it away.
+        let travel = sensors.pose.forward() * sensors.speed_mps.signum();
+        let ebbing = sensors.support < self.last_support - 1e-6;
+        self.last_support = sensors.support;
+        let alongside = (ebbing
+            && sensors.support > ALONGSIDE_SUPPORT
+            && !sensors.cliff.any()
+            && sensors.speed_mps.abs() > 0.05)
+            .then_some(travel);
         let leg = Leg {
             axis_heading,
             speed_mps: self.params.speed_mps,
             gaps_block: false,
-            unsafe_towards: self.crossing.beyond_hold(sensors, hold_reach_m),
+            unsafe_towards: self
+                .crossing
+                .beyond_hold(sensors, hold_reach_m)
+                .or(alongside),
             passing,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
         };
@@ -318,6 +363,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         self.partners = [None; 2];
         self.released = None;
         self.leader_heading = None;
+        self.last_support = io.sensors.support;
     }
 
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
@@ -376,13 +422,13 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                 self.drive_on(io, rng);
             }
             (_, Role::Anchor | Role::Member) if docked => {
-                hold_while_forming(&self.driver, io, &self.formation, &survey);
+                hold_while_forming(&mut self.driver, io, &self.formation, &survey);
             }
             (_, Role::Anchor) if sensors.neighbours.is_empty() => {
                 self.set_free(sensors, rng);
                 self.drive_on(io, rng);
             }
-            (_, Role::Anchor) => hold_while_forming(&self.driver, io, &self.formation, &survey),
+            (_, Role::Anchor) => hold_while_forming(&mut self.driver, io, &self.formation, &survey),
             // Nobody joins a chain that has not formed by the time-out: its members are letting
             // go, and one that docked again would be dragged along by a free robot.
             (_, _) if timed_out => {
@@ -397,6 +443,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::behaviours::Motion;
     use crate::behaviours::test_support::{neighbour, run_once_as};
     use crate::controller::Pose;
 
@@ -440,6 +487,49 @@ mod tests {
         );
         // As far in, but reaching the far side: held by the robots ahead soon enough.
         assert_eq!(crossing.beyond_hold(&at(4.35, 0.7, 0.3), reach), None);
+    }
+
+    #[test]
+    fn a_line_says_nothing_of_partners_ahead_or_long_past_it() {
+        let mut crossing = Crossing::Before;
+        crossing.update(&at(3.5, 0.6, 0.3));
+        crossing.update(&at(4.4, 1.0, 0.3));
+        let sensors = at(5.1, 1.0, 0.3);
+        // Ahead of the member: not its to release (it may be over the next gap).
+        assert!(!crossing.is_across(&sensors, Vector2::new(0.61, 0.0)));
+        // Behind it, past its line by more than a metre: the line is an older gap's.
+        assert!(!crossing.is_across(&at(6.5, 1.0, 0.3), Vector2::new(-0.61, 0.0)));
+        assert!(crossing.is_across(&sensors, Vector2::new(-0.61, 0.0)));
+    }
+
+    #[test]
+    fn a_member_with_an_edge_beside_it_does_not_drive_on() {
+        // A chain member driving along +x, an edge beside it (support ebbing, no gap ahead):
+        // it reverses rather than drift over the edge sideways.
+        let mut anchor = neighbour(0, Vector2::new(0.61, 0.0), 0.0);
+        anchor.docked = true;
+        let mut member = Bridging::new(&BehaviourParams::default());
+        member.phase = Phase::Moving { axis_heading: 0.0 };
+        member.shuttle = Shuttle::start(-10.0);
+        member.last_support = 0.98;
+        let sensors = Sensors {
+            pose: Pose::new(2.0, 1.0, 0.0),
+            neighbours: vec![anchor],
+            docked_to: vec![RobotId(0)],
+            support: 0.97,
+            speed_mps: 0.3,
+            time_s: 10.0,
+            ..Sensors::default()
+        };
+        let mut motion = Motion::default();
+        let mut io = BehaviourIo {
+            id: RobotId(1),
+            sensors: &sensors,
+            motion: &mut motion,
+        };
+        member.cross(&mut io, 0.0);
+        assert!(motion.linear_mps <= 0.0, "{motion:?}");
+        assert_eq!(motion.gripper, GripperCommand::Hold);
     }
 
     #[test]

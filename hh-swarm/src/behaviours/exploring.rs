@@ -91,8 +91,10 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Exploring {
 mod tests {
     use super::*;
     use crate::behaviours::test_support::{neighbour, run_once};
+    use crate::behaviours::{BehaviourIo, Motion};
     use crate::controller::{GripperCommand, RobotId, Sensors};
     use nalgebra::Vector2;
+    use rand::SeedableRng;
 
     #[test]
     fn heads_back_towards_the_furthest_neighbour_beyond_the_threshold() {
@@ -115,11 +117,25 @@ mod tests {
     #[test]
     fn holds_a_random_heading_and_releases_links() {
         let mut exploring = Exploring::new(&BehaviourParams::default());
-        let sensors = Sensors {
+        let mut sensors = Sensors {
             docked_to: vec![RobotId(3)],
+            support: 1.0,
             ..Sensors::default()
         };
+        // Links left from a structure are held while it might still move (a partner hanging
+        // over a gap would drive it on), then released.
         let motion = run_once(&mut exploring, &sensors, 9);
+        assert_eq!(motion.gripper, GripperCommand::Hold);
+        assert_eq!((motion.linear_mps, motion.angular_radps), (0.0, 0.0));
+        sensors.time_s = 1.1;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let mut motion = Motion::default();
+        let mut io = BehaviourIo {
+            id: RobotId(0),
+            sensors: &sensors,
+            motion: &mut motion,
+        };
+        exploring.apply(&mut io, &mut rng);
         assert_eq!(motion.gripper, GripperCommand::UndockAll);
         assert!(motion.linear_mps.abs() <= 0.5 && motion.angular_radps.abs() <= 0.66);
     }

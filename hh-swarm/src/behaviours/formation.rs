@@ -453,14 +453,20 @@ pub fn drive_to_slot(
 
 /// While the structure forms, its anchor turns on the spot to the structure's heading and its
 /// members hold still; both release any link that is not on the structure's slots (left over
-/// from an earlier behaviour, or docked askew).
+/// from an earlier behaviour, or docked askew) — once that drops nobody
+/// ([`Driver::settle_links`]; until then they settle, links held).
 pub fn hold_while_forming(
-    driver: &Driver,
+    driver: &mut Driver,
     io: &mut BehaviourIo<'_>,
     formation: &Formation,
     survey: &Survey,
 ) {
     let sensors = io.sensors;
+    if misfit_partner(formation, sensors).is_some()
+        && let Some(settle) = driver.settle_links(sensors)
+    {
+        return driver.command(io, settle, GripperCommand::Hold);
+    }
     let turn = match survey.role {
         Role::Anchor => {
             driver

@@ -10,7 +10,7 @@ use super::{BehaviourIo, Motion};
 use crate::avoidance::{
     Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist, wrap_angle,
 };
-use crate::controller::{GripperCommand, Pose};
+use crate::controller::{GripperCommand, Pose, Sensors};
 
 /// A proportional heading controller.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,19 +64,81 @@ impl Steering {
 pub struct Driver {
     pub steering: Steering,
     avoidance: Avoidance,
+    /// Since when the robot has felt its structure stand still, seconds (see
+    /// [`Driver::settle_links`]).
+    still_since_s: Option<f64>,
+    /// Which way the robot last moved (+1 forwards, −1 backwards), for settling.
+    last_travel: f64,
+    /// Support at the last call of [`Driver::settle_links`].
+    last_support: Option<f64>,
 }
+
+/// Below this speed, m/s, a docked robot feels its structure stand still.
+const STILL_MPS: f64 = 0.02;
+
+/// How long a structure must stand still before a member that does not hang lets go, seconds:
+/// long enough for every member to have seen it (the members still hanging drive it on).
+const STILL_FOR_S: f64 = 1.0;
+
+/// Below this support a member hangs by its links (Sect. 4: it falls below one half unless
+/// held): it drives its structure on until it no longer does. A member above it may drive along
+/// an edge without gaining support (a chain parallel to it), so it does not drive: let go, it
+/// stands by itself.
+const SETTLE_SUPPORT: f64 = 0.5;
+
+/// The speed at which a hanging member drives its structure on to a surface, m/s.
+const SETTLE_MPS: f64 = 0.3;
 
 impl Driver {
     pub fn new(steering: Steering, avoidance: AvoidanceParams) -> Self {
         Self {
             steering,
             avoidance: Avoidance::new(avoidance),
+            still_since_s: None,
+            last_travel: 1.0,
+            last_support: None,
         }
     }
 
     /// Forgets any gap escape in progress (a behaviour's `begin`).
     pub fn reset(&mut self) {
         self.avoidance.reset();
+        self.still_since_s = None;
+    }
+
+    /// Links left from a docked structure — a bridging chain caught over a gap by the end of its
+    /// interval, say — are released only when no member can hang by them. A member cannot sense
+    /// its partners' support, so the structure's motion carries it: a member that hangs (support
+    /// below [`SETTLE_SUPPORT`]) holds its links and drives the structure on the way it last
+    /// moved (a chain crossing goes on across, one backing off a gap goes on backing; the other
+    /// way if its support shrinks as it goes) until it no longer hangs; any other member holds
+    /// its links and stands while the structure moves, and for [`STILL_FOR_S`] after it stopped.
+    /// Returns the command to give meanwhile (links held), or `None` once the links may go (or
+    /// there are none).
+    pub fn settle_links(&mut self, sensors: &Sensors) -> Option<Twist> {
+        let shrinks = self
+            .last_support
+            .is_some_and(|last| sensors.support < last - 1e-6);
+        self.last_support = Some(sensors.support);
+        if sensors.speed_mps.abs() > STILL_MPS {
+            self.last_travel = sensors.speed_mps.signum();
+            if shrinks {
+                self.last_travel = -self.last_travel;
+            }
+        }
+        if sensors.docked_to.is_empty() {
+            self.still_since_s = None;
+            return None;
+        }
+        if sensors.support < SETTLE_SUPPORT {
+            self.still_since_s = None;
+            return Some(Twist::new(self.last_travel * SETTLE_MPS, 0.0));
+        }
+        if sensors.speed_mps.abs() > STILL_MPS {
+            self.still_since_s = None;
+        }
+        let since = *self.still_since_s.get_or_insert(sensors.time_s);
+        (sensors.time_s - since < STILL_FOR_S).then_some(Twist::STOP)
     }
 
     /// Makes `desired` safe and writes it, with `gripper`, to `io.motion`; returns what the
@@ -107,13 +169,18 @@ impl Driver {
     }
 
     /// [`Driver::drive`] for a free robot: no exemptions, and any gripper link released (the
-    /// free behaviours have no use for links left over from a docking behaviour).
+    /// free behaviours have no use for links left over from a docking behaviour) — once that
+    /// drops nobody ([`Driver::settle_links`]; until then the robot settles, links held).
     pub fn drive_free(
         &mut self,
         io: &mut BehaviourIo<'_>,
         desired: Twist,
         rng: &mut dyn Rng,
     ) -> Reaction {
+        if let Some(settle) = self.settle_links(io.sensors) {
+            self.command(io, settle, GripperCommand::Hold);
+            return Reaction::Clear;
+        }
         let gripper = if io.sensors.docked_to.is_empty() {
             GripperCommand::Hold
         } else {
@@ -197,6 +264,60 @@ mod tests {
             (near.linear_mps - 0.1).abs() < 1e-12,
             "slows within the arrival radius"
         );
+    }
+
+    fn docked(support: f64, speed_mps: f64, time_s: f64) -> Sensors {
+        Sensors {
+            docked_to: vec![crate::controller::RobotId(1)],
+            support,
+            speed_mps,
+            time_s,
+            ..Sensors::default()
+        }
+    }
+
+    fn driver() -> Driver {
+        Driver::new(steering(), AvoidanceParams::default())
+    }
+
+    #[test]
+    fn a_hanging_member_drives_its_structure_on_the_way_it_moved_until_supported() {
+        let mut driver = driver();
+        // Backing off a gap when the behaviour changed: it goes on backing.
+        let twist = driver.settle_links(&docked(0.3, -0.3, 0.0)).unwrap();
+        assert!(twist.linear_mps < 0.0, "{twist:?}");
+        // Losing support that way: it turns about.
+        let twist = driver.settle_links(&docked(0.2, -0.3, 0.032)).unwrap();
+        assert!(twist.linear_mps > 0.0, "{twist:?}");
+    }
+
+    #[test]
+    fn a_supported_member_lets_go_only_after_its_structure_stood_still_a_second() {
+        let mut driver = driver();
+        // The structure moves: a partner may hang and drive it on.
+        assert_eq!(
+            driver.settle_links(&docked(1.0, 0.2, 0.0)),
+            Some(Twist::STOP)
+        );
+        assert_eq!(
+            driver.settle_links(&docked(1.0, 0.0, 0.5)),
+            Some(Twist::STOP)
+        );
+        assert_eq!(
+            driver.settle_links(&docked(1.0, 0.0, 0.9)),
+            Some(Twist::STOP)
+        );
+        assert_eq!(driver.settle_links(&docked(1.0, 0.0, 1.1)), None);
+        // Half over an edge, but not hanging: it stands (driving along an edge gains nothing).
+        let mut driver = self::driver();
+        assert_eq!(
+            driver.settle_links(&docked(0.7, 0.0, 0.0)),
+            Some(Twist::STOP)
+        );
+        assert_eq!(driver.settle_links(&docked(0.7, 0.0, 1.1)), None);
+        // No links: nothing to settle.
+        let free = Sensors::default();
+        assert_eq!(driver.settle_links(&free), None);
     }
 
     #[test]

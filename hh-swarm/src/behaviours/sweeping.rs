@@ -153,7 +153,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
             Role::Anchor | Role::Member
                 if docked || !(timed_out || sensors.neighbours.is_empty()) =>
             {
-                hold_while_forming(&self.driver, io, &self.formation, &survey);
+                hold_while_forming(&mut self.driver, io, &self.formation, &survey);
             }
             Role::Join { .. } | Role::Wait { .. } if !timed_out => {
                 drive_to_slot(&mut self.driver, io, &self.docking, r, &survey.role, rng);

@@ -1,0 +1,173 @@
+//! Bridging across a gap in each direction, the chain disassembling on the far surface, and no
+//! robot lost on a few seeds of every layout (bridging alone, in the full simulation).
+//!
+//! The chain in these scenarios is born square to the gap: the leader (robot 0) stands nearest
+//! the gap, facing it, and the others gather behind it, so the chain's heading (along the grid,
+//! away from the robots the leader sees) points across. Not covered, because bridging does not
+//! do it yet (issue 10): a chain turning to meet a gap it first met askew, and gaps of 0.9 m (a
+//! chain of four backs off them, its hold reach measured at 2 × 0.61 − 0.1 m).
+
+use hh_swarm::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
+use hh_swarm::controller::Pose;
+use hh_swarm::facade::{Facade, FacadeSpec, Layout, Placement, Rect, place_robots};
+use hh_swarm::robot::RobotParams;
+use hh_swarm::sim::{SimConfig, Simulation};
+use nalgebra::{Point2, Vector2};
+
+/// Ticks in `seconds` at the default 32 ms tick.
+fn ticks(seconds: f64) -> u64 {
+    (seconds / SimConfig::default().tick_s).round() as u64
+}
+
+fn bridging(facade: Facade, starts: &[Pose], seed: u64) -> Simulation<FixedBehaviour> {
+    let params = BehaviourParams::default();
+    let controllers = starts
+        .iter()
+        .map(|_| FixedBehaviour::new(BehaviourKind::Bridging, &params))
+        .collect();
+    let config = SimConfig {
+        seed,
+        ..SimConfig::default()
+    };
+    Simulation::new(facade, RobotParams::default(), config, starts, controllers).unwrap()
+}
+
+/// Which way the gap lies from the start surface.
+#[derive(Clone, Copy, Debug)]
+enum Side {
+    East,
+    West,
+    North,
+    South,
+}
+
+impl Side {
+    /// Unit vector from the start surface towards the gap.
+    fn towards(self) -> Vector2<f64> {
+        match self {
+            Side::East => Vector2::new(1.0, 0.0),
+            Side::West => Vector2::new(-1.0, 0.0),
+            Side::North => Vector2::new(0.0, 1.0),
+            Side::South => Vector2::new(0.0, -1.0),
+        }
+    }
+}
+
+/// A 9 m × 3 m facade (3 m × 9 m for a horizontal gap) of two surfaces: the start surface, 3.5 m
+/// deep, and across a gap of `gap_m` on `side` of it the far surface. Returns the facade, the
+/// far surface and four starts: robot 0 1 m from the gap facing it, the others behind it.
+fn two_surfaces(side: Side, gap_m: f64) -> (Facade, Rect, Vec<Pose>) {
+    let (long, short) = (9.0, 3.0);
+    // Built for a gap east of the start surface, then mirrored / transposed.
+    let start = (0.0, 3.5);
+    let far = (3.5 + gap_m, long);
+    let map = |along: f64, across: f64| -> (f64, f64) {
+        match side {
+            Side::East => (along, across),
+            Side::West => (long - along, across),
+            Side::North => (across, along),
+            Side::South => (across, long - along),
+        }
+    };
+    let rect = |(a0, a1): (f64, f64)| {
+        let (x0, y0) = map(a0, 0.0);
+        let (x1, y1) = map(a1, short);
+        Rect::new(x0.min(x1), y0.min(y1), x0.max(x1), y0.max(y1))
+    };
+    let (width_m, height_m) = match side {
+        Side::East | Side::West => (long, short),
+        Side::North | Side::South => (short, long),
+    };
+    let (start_rect, far_rect) = (rect(start), rect(far));
+    let facade = Facade::from_spec(FacadeSpec {
+        width_m,
+        height_m,
+        surfaces: vec![start_rect, far_rect],
+        obstacles: vec![],
+        barrier_thickness_m: 0.2,
+        barriers: Default::default(),
+    })
+    .unwrap();
+    let heading = {
+        let t = side.towards();
+        t.y.atan2(t.x)
+    };
+    let starts = [
+        (2.6, 1.5, 0.0),
+        (1.6, 1.0, 0.3),
+        (1.0, 2.2, -0.5),
+        (0.6, 0.8, 1.0),
+    ]
+    .iter()
+    .map(|&(along, across, turn)| {
+        let (x, y) = map(along, across);
+        Pose::new(x, y, heading + turn)
+    })
+    .collect();
+    (facade, far_rect, starts)
+}
+
+/// Whether a disk of radius 0.3 m at `p` stands wholly on `r`.
+fn wholly_on(r: &Rect, p: Point2<f64>) -> bool {
+    p.x >= r.x_min + 0.3 && p.x <= r.x_max - 0.3 && p.y >= r.y_min + 0.3 && p.y <= r.y_max - 0.3
+}
+
+fn crosses(side: Side, gap_m: f64, seed: u64) {
+    let (facade, far, starts) = two_surfaces(side, gap_m);
+    let mut sim = bridging(facade, &starts, seed);
+    sim.run(ticks(40.0), &mut ());
+    assert_eq!(sim.lost_count(), 0, "{side:?}: robots fell");
+    for r in sim.live_robots() {
+        assert!(
+            wholly_on(&far, r.pose.position),
+            "{side:?}: {} is not on the far surface: {:?}",
+            r.id,
+            r.pose
+        );
+    }
+    assert_eq!(
+        sim.links().count(),
+        0,
+        "{side:?}: the chain undocked on the far surface"
+    );
+}
+
+#[test]
+fn a_chain_crosses_a_gap_east_of_its_surface_and_disassembles() {
+    crosses(Side::East, 0.6, 2);
+}
+
+#[test]
+fn a_chain_crosses_a_gap_west_of_its_surface_and_disassembles() {
+    crosses(Side::West, 0.6, 2);
+}
+
+#[test]
+fn a_chain_crosses_a_horizontal_gap_north_of_its_surface_and_disassembles() {
+    crosses(Side::North, 0.6, 2);
+}
+
+#[test]
+fn a_chain_crosses_a_horizontal_gap_south_of_its_surface_and_disassembles() {
+    crosses(Side::South, 0.6, 2);
+}
+
+#[test]
+fn bridging_alone_loses_no_robot_on_a_few_seeds_of_every_layout() {
+    for layout in [
+        Layout::Flat,
+        Layout::Obstacles,
+        Layout::Gaps,
+        Layout::GapsObstacles,
+    ] {
+        for seed in 1..=3 {
+            let facade = layout.generate(seed).unwrap();
+            let start = Placement::OnSurface(facade.largest_surface());
+            let starts = place_robots(&facade, 10, 0.3, 0.1, start, seed).unwrap();
+            let mut sim = bridging(facade, &starts, seed);
+            // Five decision intervals.
+            sim.run(ticks(200.0), &mut ());
+            assert_eq!(sim.lost_count(), 0, "{layout:?} seed {seed}");
+        }
+    }
+}
