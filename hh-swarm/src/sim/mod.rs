@@ -294,7 +294,10 @@ impl<C: Controller> Simulation<C> {
         }
         if pinned {
             let (r, gap) = (self.params.radius_m, 0.8 * self.params.dock_range_m);
-            if let Some(joint) = self.physics.pin(a, b, r, gap, crate::controller::PIN_LIMIT_RAD) {
+            if let Some(joint) = self
+                .physics
+                .pin(a, b, r, gap, crate::controller::PIN_LIMIT_RAD)
+            {
                 self.links.add_pinned(a, b, joint);
             }
         } else if let Some(joint) = self.physics.dock(a, b) {
