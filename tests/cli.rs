@@ -325,7 +325,11 @@ fn every_example_scenario_runs() {
             String::from_utf8_lossy(&o.stderr)
         );
         let s = read_json(&out.join("summary.json"));
-        assert_eq!(s["layout"], "custom", "{}", path.display());
+        // A scenario with a [facade] runs it; one without (tuned.toml: hyper-parameters only)
+        // runs the default layout.
+        let custom = std::fs::read_to_string(&path).unwrap().contains("[facade]");
+        let expected = if custom { "custom" } else { "flat" };
+        assert_eq!(s["layout"], expected, "{}", path.display());
         std::fs::remove_dir_all(out).unwrap();
     }
     assert!(seen >= 4, "{seen} scenarios");
