@@ -1,24 +1,10 @@
 //! The `swarm-hh` command as a user meets it: short runs of each layout, bad input, resume.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn swarm_hh(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swarm-hh"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use std::path::Path;
 
-fn fresh_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("swarm-hh-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn read_json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+use common::{fresh_dir, read_json, swarm_hh};
 
 #[test]
 fn a_short_run_of_each_layout_writes_a_complete_summary() {

@@ -2,14 +2,9 @@
 //! scenario's hyper-parameters, the report names them and gives the usage distance, and a folder
 //! made with other hyper-parameters is refused.
 
-use std::process::{Command, Output};
+mod common;
 
-fn swarm_hh(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swarm-hh"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use common::swarm_hh;
 
 #[test]
 fn a_rendezvous_batch_takes_the_scenarios_hyper_parameters_and_refuses_others() {

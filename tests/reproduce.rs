@@ -1,7 +1,10 @@
 //! The protocol of Sect. 5 at a tiny size: the report, and resuming a stopped batch.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
+use common::swarm_hh;
 use domain_cleaning::protocol::{ProtocolConfig, reproduce};
 use hh_swarm::facade::Layout;
 
@@ -217,13 +220,6 @@ fn a_folder_of_an_older_build_is_refused_not_misread() {
         "{err}"
     );
     std::fs::remove_dir_all(out).unwrap();
-}
-
-fn swarm_hh(args: &[&str]) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_swarm-hh"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
 }
 
 #[test]

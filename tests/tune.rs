@@ -2,25 +2,12 @@
 //! need R and irace (`apt-get install r-cran-irace`); `./scripts/test.sh` installs them and
 //! runs these too.
 
-use std::path::{Path, PathBuf};
+mod common;
+
+use std::path::Path;
 use std::process::{Command, Output};
 
-fn swarm_hh(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_swarm-hh"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn fresh_dir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("swarm-hh-tune-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use common::{fresh_dir, swarm_hh, text};
 
 /// A race small enough for CI: 2 robots, 3 intervals of 4 s, 12 instances, irace's minimum
 /// budget for this space.
