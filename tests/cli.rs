@@ -4,7 +4,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{fresh_dir, read_json, swarm_hh};
+use common::{fresh_dir, read_json, swarm_hh, text};
 
 #[test]
 fn a_short_run_of_each_layout_writes_a_complete_summary() {
@@ -23,11 +23,7 @@ fn a_short_run_of_each_layout_writes_a_complete_summary() {
             "--out",
             out.to_str().unwrap(),
         ]);
-        assert!(
-            o.status.success(),
-            "{layout}: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        assert!(o.status.success(), "{layout}: {}", text(&o.stderr));
         let s = read_json(&out.join("summary.json"));
         assert_eq!(s["layout"], layout);
         assert_eq!(
@@ -81,7 +77,7 @@ fn maps_and_a_trace_are_written_when_asked() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", text(&o.stderr));
     assert!(out.join("map-05.png").metadata().unwrap().len() > 1000);
     let trace = std::fs::read_to_string(out.join("trace.jsonl")).unwrap();
     let first: serde_json::Value = serde_json::from_str(trace.lines().next().unwrap()).unwrap();
@@ -105,7 +101,7 @@ fn bad_input_is_one_line_exit_code_2_and_nothing_written() {
         full.extend(["--out", out.to_str().unwrap()]);
         let o = swarm_hh(&full);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
-        let stderr = String::from_utf8_lossy(&o.stderr);
+        let stderr = text(&o.stderr);
         assert!(stderr.starts_with("error"), "{args:?}: {stderr}");
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
@@ -116,7 +112,7 @@ fn a_malformed_scenario_names_the_problem() {
     let dir = fresh_dir("scenario");
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("bad.toml");
-    for (text, named) in [
+    for (scenario, named) in [
         ("robots = -3", "robots"),
         ("[swarm]\ninterval_s = -40.0", "interval_s"),
         (
@@ -124,7 +120,7 @@ fn a_malformed_scenario_names_the_problem() {
             "surfaces",
         ),
     ] {
-        std::fs::write(&file, text).unwrap();
+        std::fs::write(&file, scenario).unwrap();
         let out = dir.join("out");
         let o = swarm_hh(&[
             "run",
@@ -133,9 +129,9 @@ fn a_malformed_scenario_names_the_problem() {
             "--out",
             out.to_str().unwrap(),
         ]);
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{text}: {stderr}");
-        assert!(stderr.contains(named), "{text}: {stderr}");
+        let stderr = text(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{scenario}: {stderr}");
+        assert!(stderr.contains(named), "{scenario}: {stderr}");
         assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
         assert!(!out.exists());
     }
@@ -154,7 +150,7 @@ fn rendezvous_runs_once_or_as_a_batch_with_the_cleaning_contrast() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", text(&o.stderr));
     let s = read_json(&out.join("summary.json"));
     for key in [
         "layout",
@@ -185,7 +181,7 @@ fn rendezvous_runs_once_or_as_a_batch_with_the_cleaning_contrast() {
         out.to_str().unwrap(),
     ];
     let o = swarm_hh(&args);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", text(&o.stderr));
     let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
     assert!(
         report.contains("cleaning"),
@@ -196,9 +192,9 @@ fn rendezvous_runs_once_or_as_a_batch_with_the_cleaning_contrast() {
     // Run again: everything is resumed, nothing recomputed.
     let o = swarm_hh(&args);
     assert!(
-        String::from_utf8_lossy(&o.stdout).contains("(4 resumed)"),
+        text(&o.stdout).contains("(4 resumed)"),
         "{}",
-        String::from_utf8_lossy(&o.stdout)
+        text(&o.stdout)
     );
     std::fs::remove_dir_all(out).unwrap();
 
@@ -226,7 +222,7 @@ fn behaviours_pick_the_repository_and_one_is_the_fixed_baseline() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", text(&o.stderr));
     let s = read_json(&out.join("summary.json"));
     assert_eq!(s["behaviours"], serde_json::json!(["bridging"]));
     assert_eq!(s["heuristic_usage"], serde_json::json!({ "bridging": 3 }));
@@ -241,7 +237,7 @@ fn behaviours_pick_the_repository_and_one_is_the_fixed_baseline() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success(), "{}", text(&o.stderr));
     let s = read_json(&out.join("summary.json"));
     assert_eq!(s["behaviours"], serde_json::json!(["circling", "sweeping"]));
     for (name, _) in s["heuristic_usage"].as_object().unwrap() {
@@ -256,7 +252,7 @@ fn an_unknown_behaviour_is_exit_2_naming_it_and_the_valid_ones() {
         let out = fresh_dir("bad-behaviours");
         let o = swarm_hh(&["run", "--behaviours", list, "--out", out.to_str().unwrap()]);
         assert_eq!(o.status.code(), Some(2), "{list:?}");
-        let stderr = String::from_utf8_lossy(&o.stderr);
+        let stderr = text(&o.stderr);
         assert!(stderr.starts_with("error"), "{list:?}: {stderr}");
         assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
         assert!(stderr.contains("--behaviours"), "{stderr}");
@@ -274,7 +270,7 @@ fn an_unknown_behaviour_is_exit_2_naming_it_and_the_valid_ones() {
     std::fs::write(&file, "[swarm]\nrepository = [\"sweeping\", \"mopping\"]\n").unwrap();
     let o = swarm_hh(&["run", "--scenario", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&o.stderr);
+    let stderr = text(&o.stderr);
     assert!(
         stderr.contains("mopping") && stderr.contains("flocking"),
         "{stderr}"
@@ -308,7 +304,7 @@ fn every_example_scenario_runs() {
             o.status.success(),
             "{}: {}",
             path.display(),
-            String::from_utf8_lossy(&o.stderr)
+            text(&o.stderr)
         );
         let s = read_json(&out.join("summary.json"));
         // A scenario with a [facade] runs it; one without (tuned.toml: hyper-parameters only)
