@@ -125,6 +125,9 @@ pub struct Sensors {
     pub neighbours: Vec<Neighbour>,
     /// Robots this one holds by a gripper link.
     pub docked_to: Vec<RobotId>,
+    /// The support of each robot in `docked_to` (same order), which a partner reports over the
+    /// gripper's contacts: a robot lets go of a partner only if the partner stands on its own.
+    pub partner_support: Vec<f64>,
     /// The domain's sensor slot (the dirt sensor in the cleaning domain), written by the domain's
     /// loop functions after each physics step; 0 when no domain sensor is installed.
     pub domain_reading: f64,

@@ -1,11 +1,10 @@
 //! Bridging across a gap in each direction, the chain disassembling on the far surface, and no
 //! robot lost on a few seeds of every layout (bridging alone, in the full simulation).
 //!
-//! The chain in these scenarios is born square to the gap: the leader (robot 0) stands nearest
-//! the gap, facing it, and the others gather behind it, so the chain's heading (along the grid,
-//! away from the robots the leader sees) points across. Not covered, because bridging does not
-//! do it yet (issue 10): a chain turning to meet a gap it first met askew, and gaps of 0.9 m (a
-//! chain of four backs off them, its hold reach measured at 2 × 0.61 − 0.1 m).
+//! The leader (robot 0) starts nearest the gap and the others behind it: it searches along the
+//! facade's grid, away from them, stops at the edge square to it, and the chain grows behind it
+//! and crosses. Also with every robot started askew to the gap, and across the widest default
+//! gap (0.9 m).
 
 use hh_swarm::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
 use hh_swarm::controller::Pose;
@@ -113,7 +112,15 @@ fn wholly_on(r: &Rect, p: Point2<f64>) -> bool {
 }
 
 fn crosses(side: Side, gap_m: f64, seed: u64) {
-    let (facade, far, starts) = two_surfaces(side, gap_m);
+    crosses_from(side, gap_m, 0.0, seed);
+}
+
+/// [`crosses`] with every robot's start heading turned by `askew_rad`.
+fn crosses_from(side: Side, gap_m: f64, askew_rad: f64, seed: u64) {
+    let (facade, far, mut starts) = two_surfaces(side, gap_m);
+    for start in &mut starts {
+        start.heading += askew_rad;
+    }
     let mut sim = bridging(facade, &starts, seed);
     sim.run(ticks(40.0), &mut ());
     assert_eq!(sim.lost_count(), 0, "{side:?}: robots fell");
@@ -150,6 +157,17 @@ fn a_chain_crosses_a_horizontal_gap_north_of_its_surface_and_disassembles() {
 #[test]
 fn a_chain_crosses_a_horizontal_gap_south_of_its_surface_and_disassembles() {
     crosses(Side::South, 0.6, 2);
+}
+
+#[test]
+fn a_chain_crosses_the_widest_default_gap() {
+    crosses(Side::East, 0.9, 2);
+}
+
+#[test]
+fn a_leader_facing_a_gap_askew_squares_up_before_its_chain_crosses() {
+    crosses_from(Side::North, 0.6, 0.7, 3);
+    crosses_from(Side::West, 0.6, -0.6, 3);
 }
 
 #[test]

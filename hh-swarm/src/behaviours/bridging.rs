@@ -48,13 +48,14 @@
 use nalgebra::{Point2, Vector2};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming};
+use super::scout::{Scout, ScoutParams};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
-use crate::avoidance::FULL_SUPPORT;
+use crate::avoidance::{Exemptions, FULL_SUPPORT, Twist, obstacle_readings, wrap_angle};
 use crate::controller::{GripperCommand, RobotId, Sensors};
 use hh_core::Heuristic;
 
@@ -74,6 +75,15 @@ pub struct BridgingParams {
     /// Shortest and longest time a free robot holds a heading after crossing, seconds
     /// (default 5–15 s).
     pub free_heading_interval_s: (f64, f64),
+    /// How the leader searches for an edge to cross ([`super::scout`]).
+    pub scout: ScoutParams,
+    /// Bridging starts over every `episode_s` seconds of the run's clock (default 40 s, the
+    /// decision interval): robots freed on a new surface form the next chain there, so a swarm
+    /// that keeps bridging keeps crossing. A chain on the move finishes its crossing first.
+    pub episode_s: f64,
+    /// A chain still too short this long after its episode began disbands, seconds (default
+    /// 30 s: the leader's search and the docking share it).
+    pub disband_after_s: f64,
 }
 
 impl Default for BridgingParams {
@@ -91,6 +101,9 @@ impl Default for BridgingParams {
                 ..ShuttleParams::default()
             },
             free_heading_interval_s: (5.0, 15.0),
+            scout: ScoutParams::default(),
+            episode_s: 40.0,
+            disband_after_s: 30.0,
         }
     }
 }
@@ -105,6 +118,10 @@ enum Crossing {
     OverGap {
         entering: Vector2<f64>,
         from: Point2<f64>,
+        /// The least support since then, and the most since that low, with where it was.
+        low: f64,
+        peak: f64,
+        peak_at: Point2<f64>,
     },
     /// Full support regained at `line` while travelling `direction` (unit, facade frame): a
     /// robot whose centre is past that line along `direction` is across.
@@ -118,10 +135,39 @@ impl Crossing {
     fn update(&mut self, sensors: &Sensors) {
         let full = sensors.support >= FULL_SUPPORT;
         let travel = sensors.pose.forward() * sensors.speed_mps.signum();
+        let (support, position) = (sensors.support, sensors.pose.position);
         *self = match *self {
             Self::Before | Self::Across { .. } if !full => Self::OverGap {
                 entering: travel,
-                from: sensors.pose.position,
+                from: position,
+                low: support,
+                peak: support,
+                peak_at: position,
+            },
+            Self::OverGap {
+                entering,
+                from,
+                low,
+                ..
+            } if !full && support < low => Self::OverGap {
+                entering,
+                from,
+                low: support,
+                peak: support,
+                peak_at: position,
+            },
+            Self::OverGap {
+                entering,
+                from,
+                low,
+                peak,
+                ..
+            } if !full && support > peak => Self::OverGap {
+                entering,
+                from,
+                low,
+                peak: support,
+                peak_at: position,
             },
             // Full support regained the way the member entered: it is across. Regained after
             // the chain reversed, it has only backed off onto the surface it came from.
@@ -140,16 +186,50 @@ impl Crossing {
     /// straight), so the one `max_unsupported_links` (2) behind stands where it was that far
     /// back: further on, no robot within two links of it would have full support but the ones
     /// ahead, over whatever lies beyond, unseen. Returns the way not to go on.
+    ///
+    /// A member whose support has begun to rise again has the far side under it, and goes on
+    /// (on the widest gaps the head is that deep in before it stands again). But one whose
+    /// support rose and then stopped rising for [`LANDING_M`] short of full has no surface to
+    /// land on — the far side ends beside the chain, at a corner — and goes no further either.
     fn beyond_hold(&self, sensors: &Sensors, hold_reach_m: f64) -> Option<Vector2<f64>> {
+        let position = sensors.pose.position;
         match *self {
-            Self::OverGap { entering, from }
-                if sensors.support < HANGING_SUPPORT
-                    && (sensors.pose.position - from).dot(&entering) >= hold_reach_m =>
-            {
-                Some(entering)
+            Self::OverGap {
+                entering,
+                from,
+                low,
+                peak,
+                peak_at,
+            } => {
+                let rising = peak - low >= RISE;
+                let too_deep = sensors.support < HANGING_SUPPORT
+                    && !rising
+                    && (position - from).dot(&entering) >= hold_reach_m;
+                let no_landing = rising
+                    && sensors.support < FULL_SUPPORT
+                    && (position - peak_at).dot(&entering) >= LANDING_M;
+                (too_deep || no_landing).then_some(entering)
             }
             _ => None,
         }
+    }
+
+    /// Whether this member has crossed a gap and holds a partner behind it that still hangs
+    /// over it (below [`HANGING_SUPPORT`]).
+    fn holds_over_gap(&self, sensors: &Sensors) -> bool {
+        sensors
+            .docked_to
+            .iter()
+            .zip(&sensors.partner_support)
+            .filter(|(_, support)| **support < HANGING_SUPPORT)
+            .filter_map(|(id, _)| sensors.neighbours.iter().find(|n| n.id == *id))
+            .any(|n| self.is_behind(n.offset))
+    }
+
+    /// Whether this member has crossed a gap and a partner at `offset` is behind it, the way it
+    /// crossed.
+    fn is_behind(&self, offset: Vector2<f64>) -> bool {
+        matches!(*self, Self::Across { direction, .. } if offset.dot(&direction) < 0.0)
     }
 
     /// Whether a partner at `offset` from this member is across the gap this member crossed: it
@@ -170,9 +250,11 @@ impl Crossing {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Phase {
     Forming,
-    /// The chain drives along `axis_heading` (the leader's heading when it set off, radians).
+    /// The chain drives along `axis_heading` (the leader's heading when it set off, radians),
+    /// since `since_s`.
     Moving {
         axis_heading: f64,
+        since_s: f64,
     },
     /// Crossed and let go (or never joined): a free robot until the next `begin`.
     Free,
@@ -199,6 +281,69 @@ pub struct Bridging {
     leader_heading: Option<f64>,
     /// Support at the last tick on the move.
     last_support: f64,
+    /// While this robot leads a forming chain and holds no links: its search for an edge.
+    scout: Option<Scout>,
+    /// The episode of the run's clock this robot last started bridging in (see
+    /// [`BridgingParams::episode_s`]).
+    episode: f64,
+    /// Whether the chain's anchor stands still, for a joiner.
+    anchor_watch: AnchorWatch,
+}
+
+/// A joiner's watch on the anchor it would join (the lowest id in sight): it grips only once
+/// the anchor has stood still for [`ANCHOR_STILL_S`], or a leader still searching for an edge
+/// would drag the chain along behind it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct AnchorWatch {
+    /// The anchor, its position (facade frame) and heading last tick.
+    last: Option<(RobotId, Point2<f64>, f64)>,
+    still_since_s: f64,
+}
+
+impl AnchorWatch {
+    /// Updates the watch from this tick's sensors of robot `id`; returns whether the anchor has
+    /// stood still long enough to grip (always, for the anchor itself).
+    fn update(&mut self, id: RobotId, sensors: &Sensors) -> bool {
+        let Some(anchor) = sensors
+            .neighbours
+            .iter()
+            .filter(|n| n.id < id)
+            .min_by_key(|n| n.id)
+        else {
+            self.last = None;
+            return true;
+        };
+        let position = sensors.pose.position + anchor.offset;
+        let moved = match self.last {
+            Some((last_id, last_position, last_heading)) => {
+                last_id != anchor.id
+                    || (position - last_position).norm() > ANCHOR_STILL_M
+                    || wrap_angle(anchor.heading - last_heading).abs() > ANCHOR_STILL_RAD
+            }
+            None => true,
+        };
+        if moved {
+            self.still_since_s = sensors.time_s;
+        }
+        self.last = Some((anchor.id, position, anchor.heading));
+        sensors.time_s - self.still_since_s >= ANCHOR_STILL_S
+    }
+}
+
+/// An anchor that moved less than this per tick, metres and radians, stands still.
+const ANCHOR_STILL_M: f64 = 0.003;
+const ANCHOR_STILL_RAD: f64 = 0.003;
+
+/// How long an anchor must have stood still before a joiner grips it, seconds.
+const ANCHOR_STILL_S: f64 = 0.5;
+
+/// Whether a barrier or obstacle (not a robot) lies within `distance_m` of the body's edge,
+/// straight ahead the way the robot travels.
+fn barrier_ahead(sensors: &Sensors, body_radius_m: f64, distance_m: f64) -> bool {
+    let travel_bearing = if sensors.speed_mps < 0.0 { PI } else { 0.0 };
+    obstacle_readings(sensors, body_radius_m, |_| true).any(|o| {
+        o.distance_m <= distance_m && wrap_angle(o.bearing - travel_bearing).abs() <= FRAC_PI_4
+    })
 }
 
 /// The heading a leader gives its chain: along the facade's grid (the nearest of 0, ±π/2, π),
@@ -246,6 +391,13 @@ const RELEASE_GRACE_S: f64 = 3.0;
 /// A partner this far past a member's line at most is across that member's gap, metres.
 const ACROSS_FOR_M: f64 = 1.0;
 
+/// Support gained since its lowest over a gap by which a member has the far side under it.
+const RISE: f64 = 0.05;
+
+/// A member over a gap whose support stopped rising short of full this far back, metres, has
+/// nowhere to land.
+const LANDING_M: f64 = 0.25;
+
 impl Bridging {
     pub fn new(params: &BehaviourParams) -> Self {
         Self {
@@ -263,7 +415,68 @@ impl Bridging {
             released: None,
             leader_heading: None,
             last_support: 1.0,
+            scout: None,
+            episode: f64::NAN,
+            anchor_watch: AnchorWatch::default(),
         }
+    }
+
+    /// Starts bridging over: a new episode (see [`BridgingParams::episode_s`]) or `begin`.
+    fn restart(&mut self, sensors: &Sensors) {
+        self.driver.reset();
+        self.shuttle = Shuttle::default();
+        self.crossing = Crossing::Before;
+        self.phase = Phase::Forming;
+        self.begun_s = sensors.time_s;
+        self.partners = [None; 2];
+        self.released = None;
+        self.leader_heading = None;
+        self.last_support = sensors.support;
+        self.scout = None;
+        self.episode = self.episode_of(sensors.time_s);
+    }
+
+    fn episode_of(&self, time_s: f64) -> f64 {
+        (time_s / self.params.episode_s).floor()
+    }
+
+    /// The leader's search for an edge, written to `io.motion`.
+    fn search(&mut self, io: &mut BehaviourIo<'_>, rng: &mut dyn Rng) {
+        let sensors = io.sensors;
+        if sensors.support < FULL_SUPPORT {
+            // Pushed over an edge: the avoidance's gap escape drives it off.
+            self.scout = None;
+            self.driver.drive(
+                io,
+                Twist::STOP,
+                GripperCommand::Hold,
+                Exemptions::default(),
+                rng,
+            );
+            return;
+        }
+        let away = -sensors
+            .neighbours
+            .iter()
+            .map(|n| n.offset)
+            .sum::<Vector2<f64>>();
+        let scout = self
+            .scout
+            .get_or_insert_with(|| Scout::new(lead_heading(sensors)));
+        let twist = scout.step(
+            &self.params.scout,
+            &self.driver.steering,
+            sensors,
+            self.body_radius_m,
+            away,
+            rng,
+        );
+        self.driver.command(io, twist, GripperCommand::Hold);
+    }
+
+    /// Whether this robot is a leader still searching for an edge.
+    fn searching(&self) -> bool {
+        self.scout.is_none_or(|s| s.at_edge_since_s().is_none())
     }
 
     fn set_free(&mut self, sensors: &Sensors, rng: &mut dyn Rng) {
@@ -308,11 +521,31 @@ impl Bridging {
             .filter(|&(_, at_s)| now_s - at_s < RELEASE_GRACE_S)
             .map(|(id, _)| id);
         // Only a member wholly on a surface lets go, and only of a partner across.
+        let supported = |id: RobotId| {
+            sensors
+                .docked_to
+                .iter()
+                .zip(&sensors.partner_support)
+                .any(|(p, &support)| *p == id && support >= FULL_SUPPORT)
+        };
+        // A member across that meets a barrier lets go of a partner behind it that stands
+        // wholly on the far surface too, short of its line: the far surface is too shallow for
+        // the chain to go on.
+        let walled = barrier_ahead(
+            sensors,
+            self.body_radius_m,
+            self.params.shuttle.reverse_distance_m,
+        );
         let released = sensors
             .neighbours
             .iter()
             .filter(|_| sensors.support >= FULL_SUPPORT)
-            .find(|n| n.docked && self.crossing.is_across(sensors, n.offset))
+            .find(|n| {
+                n.docked
+                    && supported(n.id)
+                    && (self.crossing.is_across(sensors, n.offset)
+                        || (walled && self.crossing.is_behind(n.offset)))
+            })
             .map(|n| n.id);
         let spacing_m = 2.0 * self.body_radius_m + self.docking.slot_gap_m;
         let hold_reach_m = HOLD_LINKS * spacing_m - HOLD_MARGIN_M;
@@ -327,6 +560,14 @@ impl Bridging {
             && !sensors.cliff.any()
             && sensors.speed_mps.abs() > 0.05)
             .then_some(travel);
+        // Across, holding a partner still over the gap: never back, whoever is in the way
+        // (backing takes the partner back over the gap, and this member off the surface that
+        // holds it).
+        let holding = self.crossing.holds_over_gap(sensors);
+        let holding_back = match self.crossing {
+            Crossing::Across { direction, .. } if holding => Some(-direction),
+            _ => None,
+        };
         let leg = Leg {
             axis_heading,
             speed_mps: self.params.speed_mps,
@@ -334,8 +575,10 @@ impl Bridging {
             unsafe_towards: self
                 .crossing
                 .beyond_hold(sensors, hold_reach_m)
-                .or(alongside),
+                .or(alongside)
+                .or(holding_back),
             passing,
+            robots_block: !holding,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
         };
         let twist =
@@ -355,20 +598,22 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
     }
 
     fn begin(&mut self, io: &mut BehaviourIo<'a>, _rng: &mut dyn Rng) {
-        self.driver.reset();
-        self.shuttle = Shuttle::default();
-        self.crossing = Crossing::Before;
-        self.phase = Phase::Forming;
-        self.begun_s = io.sensors.time_s;
-        self.partners = [None; 2];
-        self.released = None;
-        self.leader_heading = None;
-        self.last_support = io.sensors.support;
+        self.restart(io.sensors);
     }
 
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
         let sensors = io.sensors;
         let docked = !sensors.docked_to.is_empty();
+        // A new episode: everyone not on the move over a gap starts over (a chain on the move
+        // finishes its crossing, and its members wait for the next episode once free).
+        let episode = self.episode_of(sensors.time_s);
+        if episode != self.episode {
+            if matches!(self.phase, Phase::Moving { .. }) {
+                self.episode = episode;
+            } else {
+                self.restart(sensors);
+            }
+        }
         // A member left without links (across and let go, or its chain broke up) is on its own:
         // a lone robot cannot bridge, and must not be picked up again as the end of a new chain
         // that would set off at once.
@@ -380,11 +625,16 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         }
         let r = self.body_radius_m;
         let leads = sensors.neighbours.iter().all(|n| n.id > io.id);
-        self.leader_heading = match self.leader_heading {
+        if !leads || docked || self.phase != Phase::Forming {
+            self.scout = None;
+        }
+        self.leader_heading = match (self.leader_heading, self.scout) {
             _ if !leads || self.phase != Phase::Forming => None,
-            Some(heading) => Some(heading),
-            None => Some(lead_heading(sensors)),
+            (_, Some(scout)) => Some(scout.heading()),
+            (Some(heading), None) => Some(heading),
+            (None, None) => Some(lead_heading(sensors)),
         };
+        let anchor_still = self.anchor_watch.update(io.id, sensors);
         let leader_heading = self.leader_heading;
         let behind_anchor = move |heading: f64| {
             let heading = leader_heading.unwrap_or((heading / FRAC_PI_2).round() * FRAC_PI_2);
@@ -399,23 +649,34 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
             .formation
             .survey(io.id, sensors, &self.docking, r, behind_anchor);
         let since_begin_s = sensors.time_s - self.begun_s;
-        let timed_out = since_begin_s >= self.docking.assembly_timeout_s;
+        let timed_out = since_begin_s >= self.params.disband_after_s;
         let long_enough = survey.gripped >= self.params.min_chain_length;
         // Motion felt in the first moments is the previous behaviour's (a sweeping line switched
         // to bridging is still moving): only later does it mean another member has set off.
         let chain_moves = since_begin_s >= INHERITED_MOTION_S && sensors.speed_mps.abs() > 0.05;
+        // A leader that found an edge sets off as soon as its chain is long enough.
+        let at_edge = survey.role == Role::Anchor && self.scout.is_some() && !self.searching();
         if docked
             && self.phase == Phase::Forming
             && long_enough
-            && (survey.complete || timed_out || chain_moves)
+            && (at_edge || survey.complete || timed_out || chain_moves)
         {
             self.phase = Phase::Moving {
                 axis_heading: survey.shape.heading,
+                since_s: sensors.time_s,
             };
             self.shuttle = Shuttle::start(sensors.time_s);
         }
         match (self.phase, survey.role) {
-            (Phase::Moving { axis_heading }, _) if docked => self.cross(io, axis_heading),
+            // A chain that has not crossed in an episode's time has met no gap it can cross:
+            // it disbands (settling first, so that nobody is dropped).
+            (Phase::Moving { since_s, .. }, _)
+                if sensors.time_s - since_s >= self.params.episode_s =>
+            {
+                self.set_free(sensors, rng);
+                self.drive_on(io, rng);
+            }
+            (Phase::Moving { axis_heading, .. }, _) if docked => self.cross(io, axis_heading),
             // Too short to bridge safely: let go and drive on alone.
             (_, Role::Anchor | Role::Member) if timed_out => {
                 self.set_free(sensors, rng);
@@ -428,6 +689,9 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                 self.set_free(sensors, rng);
                 self.drive_on(io, rng);
             }
+            (_, Role::Anchor) if self.searching() || sensors.support < FULL_SUPPORT => {
+                self.search(io, rng)
+            }
             (_, Role::Anchor) => hold_while_forming(&mut self.driver, io, &self.formation, &survey),
             // Nobody joins a chain that has not formed by the time-out: its members are letting
             // go, and one that docked again would be dragged along by a free robot.
@@ -435,7 +699,16 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                 self.set_free(sensors, rng);
                 self.drive_on(io, rng);
             }
-            (_, role) => drive_to_slot(&mut self.driver, io, &self.docking, r, &role, rng),
+            // Nobody grips (or shoves) an anchor on the move: it is still searching for an edge.
+            (_, role) => drive_to_slot(
+                &mut self.driver,
+                io,
+                &self.docking,
+                r,
+                &role,
+                anchor_still,
+                rng,
+            ),
         }
     }
 }
@@ -509,7 +782,10 @@ mod tests {
         let mut anchor = neighbour(0, Vector2::new(0.61, 0.0), 0.0);
         anchor.docked = true;
         let mut member = Bridging::new(&BehaviourParams::default());
-        member.phase = Phase::Moving { axis_heading: 0.0 };
+        member.phase = Phase::Moving {
+            axis_heading: 0.0,
+            since_s: 0.0,
+        };
         member.shuttle = Shuttle::start(-10.0);
         member.last_support = 0.98;
         let sensors = Sensors {
@@ -570,10 +846,12 @@ mod tests {
                 neighbour(3, Vector2::new(-1.0, 0.3), 0.0),
                 neighbour(5, Vector2::new(-2.0, -0.2), 0.0),
             ],
+            support: 1.0,
             ..Sensors::default()
         };
         assert_eq!(lead_heading(&sensors), 0.0);
-        // As robot 0 it leads: it holds still and turns from 2.0 rad towards 0.
+        // As robot 0 it leads: before it sets out to search for an edge it turns on the spot
+        // from 2.0 rad towards 0.
         let motion = run_once_as(
             &mut Bridging::new(&BehaviourParams::default()),
             &sensors,

@@ -119,15 +119,16 @@ mod tests {
         let mut exploring = Exploring::new(&BehaviourParams::default());
         let mut sensors = Sensors {
             docked_to: vec![RobotId(3)],
+            partner_support: vec![0.3],
             support: 1.0,
             ..Sensors::default()
         };
-        // Links left from a structure are held while it might still move (a partner hanging
-        // over a gap would drive it on), then released.
+        // Links left from a structure are held while the partner hangs over a gap, then
+        // released once it stands.
         let motion = run_once(&mut exploring, &sensors, 9);
         assert_eq!(motion.gripper, GripperCommand::Hold);
         assert_eq!((motion.linear_mps, motion.angular_radps), (0.0, 0.0));
-        sensors.time_s = 1.1;
+        sensors.partner_support = vec![1.0];
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
         let mut motion = Motion::default();
         let mut io = BehaviourIo {

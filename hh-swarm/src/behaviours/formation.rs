@@ -432,17 +432,25 @@ pub fn join_command(
 }
 
 /// [`join_command`] through the avoidance (exempting the member it docks to on the final
-/// approach), written to `io.motion`.
+/// approach), written to `io.motion`. Unless `may_grip` (the structure stands still), the robot
+/// neither grips nor exempts the member: it follows its slot without pushing a structure that
+/// is still moving.
 pub fn drive_to_slot(
     driver: &mut Driver,
     io: &mut BehaviourIo<'_>,
     params: &DockingParams,
     body_radius_m: f64,
     role: &Role,
+    may_grip: bool,
     rng: &mut dyn Rng,
 ) {
     let (twist, gripper, docking_target) =
         join_command(params, &driver.steering, io.sensors, body_radius_m, role);
+    let (gripper, docking_target) = match gripper {
+        _ if may_grip => (gripper, docking_target),
+        GripperCommand::Dock(_) => (GripperCommand::Hold, None),
+        _ => (gripper, None),
+    };
     let exemptions = Exemptions {
         docking_target,
         ignore_gaps: false,

@@ -131,6 +131,10 @@ pub struct Leg {
     /// A robot that does not block the way: a partner just released, driving off just ahead of
     /// the chain. Every other robot does (a structure must not shove free robots into gaps).
     pub passing: Option<RobotId>,
+    /// Whether free robots ahead block the way at all. A bridging member that has crossed and
+    /// holds a partner still over the gap does not turn back for them (that would take the
+    /// partner back over the gap with nobody on the surface it came from): it pushes on.
+    pub robots_block: bool,
     /// A direction (facade frame) in which this member judges going on unsafe — a bridging
     /// member hanging as far over a gap as its chain can hold it: it does not drive that way.
     pub unsafe_towards: Option<Vector2<f64>>,
@@ -170,7 +174,7 @@ impl Shuttle {
         } else {
             (false, false)
         };
-        let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing;
+        let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing || !leg.robots_block;
         let barrier_at = |travel_bearing: f64| {
             obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
                 o.distance_m <= params.reverse_distance_m
@@ -254,6 +258,7 @@ mod tests {
             speed_mps: 0.5,
             gaps_block: true,
             passing: None,
+            robots_block: true,
             unsafe_towards: None,
             heading_gain_per_s: 2.0,
         }

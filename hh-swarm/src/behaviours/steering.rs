@@ -64,27 +64,15 @@ impl Steering {
 pub struct Driver {
     pub steering: Steering,
     avoidance: Avoidance,
-    /// Since when the robot has felt its structure stand still, seconds (see
-    /// [`Driver::settle_links`]).
-    still_since_s: Option<f64>,
-    /// Which way the robot last moved (+1 forwards, −1 backwards), for settling.
-    last_travel: f64,
-    /// Support at the last call of [`Driver::settle_links`].
-    last_support: Option<f64>,
 }
 
-/// Below this speed, m/s, a docked robot feels its structure stand still.
+/// At this support a robot stands on its own (Sect. 4: below one half it falls unless held),
+/// with a margin: a link goes only when both robots it joins stand.
+pub const STAND_SUPPORT: f64 = 0.6;
+
+/// Below this speed, m/s, a structure stands still: a link goes only then, or the structure
+/// would carry a robot let go of on, over the edge.
 const STILL_MPS: f64 = 0.02;
-
-/// How long a structure must stand still before a member that does not hang lets go, seconds:
-/// long enough for every member to have seen it (the members still hanging drive it on).
-const STILL_FOR_S: f64 = 1.0;
-
-/// Below this support a member hangs by its links (Sect. 4: it falls below one half unless
-/// held): it drives its structure on until it no longer does. A member above it may drive along
-/// an edge without gaining support (a chain parallel to it), so it does not drive: let go, it
-/// stands by itself.
-const SETTLE_SUPPORT: f64 = 0.5;
 
 /// The speed at which a hanging member drives its structure on to a surface, m/s.
 const SETTLE_MPS: f64 = 0.3;
@@ -94,51 +82,46 @@ impl Driver {
         Self {
             steering,
             avoidance: Avoidance::new(avoidance),
-            still_since_s: None,
-            last_travel: 1.0,
-            last_support: None,
         }
     }
 
     /// Forgets any gap escape in progress (a behaviour's `begin`).
     pub fn reset(&mut self) {
         self.avoidance.reset();
-        self.still_since_s = None;
     }
 
     /// Links left from a docked structure — a bridging chain caught over a gap by the end of its
-    /// interval, say — are released only when no member can hang by them. A member cannot sense
-    /// its partners' support, so the structure's motion carries it: a member that hangs (support
-    /// below [`SETTLE_SUPPORT`]) holds its links and drives the structure on the way it last
-    /// moved (a chain crossing goes on across, one backing off a gap goes on backing; the other
-    /// way if its support shrinks as it goes) until it no longer hangs; any other member holds
-    /// its links and stands while the structure moves, and for [`STILL_FOR_S`] after it stopped.
-    /// Returns the command to give meanwhile (links held), or `None` once the links may go (or
-    /// there are none).
+    /// interval, say — are released only when that drops nobody: when the structure stands still
+    /// and this robot and every partner it holds stand on their own ([`STAND_SUPPORT`]; a robot senses its partners'
+    /// support over the gripper, `Sensors::partner_support`). Until then a member that stands
+    /// holds still, its links held, and one that hangs drives the structure towards its
+    /// best-supported partner, back onto the surface that partner stands on. Returns the command
+    /// to give meanwhile, or `None` once the links may go (or there are none).
     pub fn settle_links(&mut self, sensors: &Sensors) -> Option<Twist> {
-        let shrinks = self
-            .last_support
-            .is_some_and(|last| sensors.support < last - 1e-6);
-        self.last_support = Some(sensors.support);
-        if sensors.speed_mps.abs() > STILL_MPS {
-            self.last_travel = sensors.speed_mps.signum();
-            if shrinks {
-                self.last_travel = -self.last_travel;
-            }
-        }
-        if sensors.docked_to.is_empty() {
-            self.still_since_s = None;
+        let stands = |support: f64| support >= STAND_SUPPORT;
+        let still = sensors.speed_mps.abs() < STILL_MPS;
+        if sensors.docked_to.is_empty()
+            || (still
+                && stands(sensors.support)
+                && sensors.partner_support.iter().all(|&s| stands(s)))
+        {
             return None;
         }
-        if sensors.support < SETTLE_SUPPORT {
-            self.still_since_s = None;
-            return Some(Twist::new(self.last_travel * SETTLE_MPS, 0.0));
+        if stands(sensors.support) {
+            return Some(Twist::STOP);
         }
-        if sensors.speed_mps.abs() > STILL_MPS {
-            self.still_since_s = None;
-        }
-        let since = *self.still_since_s.get_or_insert(sensors.time_s);
-        (sensors.time_s - since < STILL_FOR_S).then_some(Twist::STOP)
+        let best = sensors
+            .docked_to
+            .iter()
+            .zip(&sensors.partner_support)
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(a.0)))
+            .map(|(id, _)| *id);
+        let towards = sensors
+            .neighbours
+            .iter()
+            .find(|n| Some(n.id) == best)
+            .map_or(0.0, |n| n.offset.dot(&sensors.pose.forward()).signum());
+        Some(Twist::new(towards * SETTLE_MPS, 0.0))
     }
 
     /// Makes `desired` safe and writes it, with `gripper`, to `io.motion`; returns what the
@@ -266,12 +249,14 @@ mod tests {
         );
     }
 
-    fn docked(support: f64, speed_mps: f64, time_s: f64) -> Sensors {
+    fn docked(support: f64, partner_support: f64, partner_at: Vector2<f64>) -> Sensors {
+        let mut partner = crate::behaviours::test_support::neighbour(1, partner_at, 0.0);
+        partner.docked = true;
         Sensors {
             docked_to: vec![crate::controller::RobotId(1)],
+            partner_support: vec![partner_support],
+            neighbours: vec![partner],
             support,
-            speed_mps,
-            time_s,
             ..Sensors::default()
         }
     }
@@ -281,43 +266,33 @@ mod tests {
     }
 
     #[test]
-    fn a_hanging_member_drives_its_structure_on_the_way_it_moved_until_supported() {
+    fn a_hanging_member_drives_towards_its_supported_partner() {
         let mut driver = driver();
-        // Backing off a gap when the behaviour changed: it goes on backing.
-        let twist = driver.settle_links(&docked(0.3, -0.3, 0.0)).unwrap();
+        let behind = Vector2::new(-0.61, 0.0);
+        let twist = driver.settle_links(&docked(0.3, 1.0, behind)).unwrap();
         assert!(twist.linear_mps < 0.0, "{twist:?}");
-        // Losing support that way: it turns about.
-        let twist = driver.settle_links(&docked(0.2, -0.3, 0.032)).unwrap();
+        let ahead = Vector2::new(0.61, 0.0);
+        let twist = driver.settle_links(&docked(0.3, 1.0, ahead)).unwrap();
         assert!(twist.linear_mps > 0.0, "{twist:?}");
     }
 
     #[test]
-    fn a_supported_member_lets_go_only_after_its_structure_stood_still_a_second() {
+    fn links_go_only_when_both_ends_stand() {
         let mut driver = driver();
-        // The structure moves: a partner may hang and drive it on.
+        let at = Vector2::new(0.61, 0.0);
+        // The partner hangs: hold it, and stand still.
         assert_eq!(
-            driver.settle_links(&docked(1.0, 0.2, 0.0)),
+            driver.settle_links(&docked(1.0, 0.4, at)),
             Some(Twist::STOP)
         );
-        assert_eq!(
-            driver.settle_links(&docked(1.0, 0.0, 0.5)),
-            Some(Twist::STOP)
-        );
-        assert_eq!(
-            driver.settle_links(&docked(1.0, 0.0, 0.9)),
-            Some(Twist::STOP)
-        );
-        assert_eq!(driver.settle_links(&docked(1.0, 0.0, 1.1)), None);
-        // Half over an edge, but not hanging: it stands (driving along an edge gains nothing).
-        let mut driver = self::driver();
-        assert_eq!(
-            driver.settle_links(&docked(0.7, 0.0, 0.0)),
-            Some(Twist::STOP)
-        );
-        assert_eq!(driver.settle_links(&docked(0.7, 0.0, 1.1)), None);
+        // Both stand, even half over an edge: the link may go.
+        assert_eq!(driver.settle_links(&docked(0.7, 0.65, at)), None);
+        // … but not while the structure moves.
+        let mut moving = docked(0.7, 0.65, at);
+        moving.speed_mps = 0.2;
+        assert_eq!(driver.settle_links(&moving), Some(Twist::STOP));
         // No links: nothing to settle.
-        let free = Sensors::default();
-        assert_eq!(driver.settle_links(&free), None);
+        assert_eq!(driver.settle_links(&Sensors::default()), None);
     }
 
     #[test]

@@ -141,6 +141,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     speed_mps: self.params.speed_mps,
                     gaps_block: true,
                     passing: None,
+                    robots_block: true,
                     unsafe_towards: None,
                     heading_gain_per_s: self.driver.steering.heading_gain_per_s,
                 };
@@ -156,7 +157,15 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                 hold_while_forming(&mut self.driver, io, &self.formation, &survey);
             }
             Role::Join { .. } | Role::Wait { .. } if !timed_out => {
-                drive_to_slot(&mut self.driver, io, &self.docking, r, &survey.role, rng);
+                drive_to_slot(
+                    &mut self.driver,
+                    io,
+                    &self.docking,
+                    r,
+                    &survey.role,
+                    true,
+                    rng,
+                );
             }
             _ => self.sweep_alone(io, rng),
         }

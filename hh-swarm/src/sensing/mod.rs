@@ -193,6 +193,9 @@ impl Sensing {
             s.domain_reading = state.domain_reading;
             s.docked_to.clear();
             s.docked_to.extend_from_slice(links.partners(i));
+            s.partner_support.clear();
+            s.partner_support
+                .extend(links.partners(i).iter().map(|p| robots[p.index()].support));
 
             // Range and bearing, and the robots the IR ring may see, nearest first.
             self.near.clear();
