@@ -176,6 +176,63 @@ impl Links {
     }
 }
 
+/// Which robots each hanging robot's hold rests on alone: reused buffers for
+/// [`Links::sole_supports`].
+#[derive(Default)]
+pub(crate) struct SoleSupports {
+    /// Per robot: how many supported robots lie within the hold's reach, and the last found.
+    holders: Vec<(u32, u32)>,
+    frontier: Vec<(u32, u32)>,
+}
+
+impl Links {
+    /// Marks in `sole` (resized) every robot for which `supported` holds that is the only such
+    /// robot within `max_links` links of some robot for which `hangs` holds: were it to lose its
+    /// footing, that robot would fall.
+    pub(crate) fn sole_supports(
+        &self,
+        supported: impl Fn(usize) -> bool,
+        hangs: impl Fn(usize) -> bool,
+        max_links: usize,
+        buffers: &mut SoleSupports,
+        sole: &mut Vec<bool>,
+    ) {
+        let n = self.partners.len();
+        sole.clear();
+        sole.resize(n, false);
+        let holders = &mut buffers.holders;
+        holders.clear();
+        holders.resize(n, (0, u32::MAX));
+        for source in (0..n).filter(|&i| !self.partners[i].is_empty() && supported(i)) {
+            // Depth-limited search from the supported robot: links form lines and chains, so a
+            // robot is reached at most once per source except around a loop, which the
+            // `last found` check skips.
+            let frontier = &mut buffers.frontier;
+            frontier.clear();
+            frontier.push((source as u32, 0));
+            while let Some((i, depth)) = frontier.pop() {
+                let i = i as usize;
+                if i != source && hangs(i) && holders[i].1 != source as u32 {
+                    holders[i].0 += 1;
+                    holders[i].1 = source as u32;
+                }
+                if (depth as usize) < max_links {
+                    for p in &self.partners[i] {
+                        if p.index() != source {
+                            frontier.push((p.0, depth + 1));
+                        }
+                    }
+                }
+            }
+        }
+        for &(count, holder) in holders.iter() {
+            if count == 1 {
+                sole[holder as usize] = true;
+            }
+        }
+    }
+}
+
 /// Per-structure sums for the twist fit; reused buffers indexed by structure label.
 #[derive(Default)]
 pub(crate) struct TwistSolver {
@@ -291,6 +348,26 @@ mod tests {
         // Rigid: the relative velocity is ω × the relative position.
         let rel_v = cmds[1].linear - cmds[0].linear;
         assert!((rel_v - Vector2::new(0.0, 0.6 * omega)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn a_supported_robot_is_the_sole_support_of_a_hanging_robot_only_it_holds() {
+        let key = crate::physics::tests_support::joint_key();
+        // A chain 0-1-2-3: 0 and 3 supported, 1 and 2 hanging.
+        let mut links = Links::new(4);
+        links.add(0, 1, key);
+        links.add(1, 2, key);
+        links.add(2, 3, key);
+        let (mut buffers, mut sole) = (SoleSupports::default(), Vec::new());
+        let supported = |i: usize| i == 0 || i == 3;
+        links.sole_supports(supported, |i| i == 1 || i == 2, 2, &mut buffers, &mut sole);
+        assert_eq!(sole, vec![false; 4], "each hanging robot has two holders");
+        // Only robot 1 hangs, and within one link only robot 0 holds it.
+        links.sole_supports(supported, |i| i == 1, 1, &mut buffers, &mut sole);
+        assert_eq!(sole, vec![true, false, false, false]);
+        // With 3 no longer supported, 0 is the only holder of both.
+        links.sole_supports(|i| i == 0, |i| i == 1 || i == 2, 2, &mut buffers, &mut sole);
+        assert_eq!(sole, vec![true, false, false, false]);
     }
 
     #[test]

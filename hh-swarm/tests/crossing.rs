@@ -122,20 +122,21 @@ fn crosses_from(side: Side, gap_m: f64, askew_rad: f64, seed: u64) {
         start.heading += askew_rad;
     }
     let mut sim = bridging(facade, &starts, seed);
-    sim.run(ticks(40.0), &mut ());
-    assert_eq!(sim.lost_count(), 0, "{side:?}: robots fell");
-    for r in sim.live_robots() {
-        assert!(
-            wholly_on(&far, r.pose.position),
-            "{side:?}: {} is not on the far surface: {:?}",
-            r.id,
-            r.pose
-        );
+    // Within 60 s every robot stands wholly on the far surface, the chain let go, and nobody
+    // fell (later episodes form a new chain there).
+    let across = |sim: &Simulation<FixedBehaviour>| {
+        sim.links().count() == 0 && sim.live_robots().all(|r| wholly_on(&far, r.pose.position))
+    };
+    let mut elapsed = 0;
+    while !across(&sim) && elapsed < ticks(60.0) {
+        sim.run(8, &mut ());
+        elapsed += 8;
     }
-    assert_eq!(
-        sim.links().count(),
-        0,
-        "{side:?}: the chain undocked on the far surface"
+    assert_eq!(sim.lost_count(), 0, "{side:?}: robots fell");
+    let poses: Vec<_> = sim.live_robots().map(|r| (r.id, r.pose)).collect();
+    assert!(
+        across(&sim) && poses.len() == starts.len(),
+        "{side:?}: not all across and undocked after 60 s: {poses:?}"
     );
 }
 

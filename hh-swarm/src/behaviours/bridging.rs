@@ -84,6 +84,9 @@ pub struct BridgingParams {
     /// A chain still too short this long after its episode began disbands, seconds (default
     /// 30 s: the leader's search and the docking share it).
     pub disband_after_s: f64,
+    /// How long a leader at an edge with a chain `min_chain_length` long waits for one more
+    /// member, seconds (default 5 s).
+    pub extra_member_wait_s: f64,
 }
 
 impl Default for BridgingParams {
@@ -104,6 +107,7 @@ impl Default for BridgingParams {
             scout: ScoutParams::default(),
             episode_s: 40.0,
             disband_after_s: 30.0,
+            extra_member_wait_s: 5.0,
         }
     }
 }
@@ -288,6 +292,8 @@ pub struct Bridging {
     episode: f64,
     /// Whether the chain's anchor stands still, for a joiner.
     anchor_watch: AnchorWatch,
+    /// Since when the forming chain has been `min_chain_length` long, seconds.
+    long_enough_since_s: Option<f64>,
 }
 
 /// A joiner's watch on the anchor it would join (the lowest id in sight): it grips only once
@@ -418,6 +424,7 @@ impl Bridging {
             scout: None,
             episode: f64::NAN,
             anchor_watch: AnchorWatch::default(),
+            long_enough_since_s: None,
         }
     }
 
@@ -433,6 +440,7 @@ impl Bridging {
         self.leader_heading = None;
         self.last_support = sensors.support;
         self.scout = None;
+        self.long_enough_since_s = None;
         self.episode = self.episode_of(sensors.time_s);
     }
 
@@ -568,6 +576,10 @@ impl Bridging {
             Crossing::Across { direction, .. } if holding => Some(-direction),
             _ => None,
         };
+        // The only robot on a surface that a hanging partner rests on, at an edge: one step
+        // further and that partner falls.
+        let last_hold =
+            (sensors.sole_support && sensors.cliff.any()).then(|| sensors.pose.forward());
         let leg = Leg {
             axis_heading,
             speed_mps: self.params.speed_mps,
@@ -576,7 +588,8 @@ impl Bridging {
                 .crossing
                 .beyond_hold(sensors, hold_reach_m)
                 .or(alongside)
-                .or(holding_back),
+                .or(holding_back)
+                .or(last_hold),
             passing,
             robots_block: !holding,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
@@ -654,12 +667,24 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         // Motion felt in the first moments is the previous behaviour's (a sweeping line switched
         // to bridging is still moving): only later does it mean another member has set off.
         let chain_moves = since_begin_s >= INHERITED_MOTION_S && sensors.speed_mps.abs() > 0.05;
-        // A leader that found an edge sets off as soon as its chain is long enough.
+        // A leader that found an edge sets off once its chain is long enough and one more robot
+        // has joined (the longer the chain, the wider the gap it holds a member over) or none
+        // has for `extra_member_wait_s`.
         let at_edge = survey.role == Role::Anchor && self.scout.is_some() && !self.searching();
+        self.long_enough_since_s = match self.long_enough_since_s {
+            _ if !long_enough => None,
+            Some(since) => Some(since),
+            None => Some(sensors.time_s),
+        };
+        let waited_enough = self
+            .long_enough_since_s
+            .is_some_and(|since| sensors.time_s - since >= self.params.extra_member_wait_s);
+        let leader_goes =
+            at_edge && (survey.gripped > self.params.min_chain_length || waited_enough);
         if docked
             && self.phase == Phase::Forming
             && long_enough
-            && (at_edge || survey.complete || timed_out || chain_moves)
+            && (leader_goes || survey.complete || timed_out || chain_moves)
         {
             self.phase = Phase::Moving {
                 axis_heading: survey.shape.heading,

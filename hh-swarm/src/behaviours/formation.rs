@@ -36,7 +36,8 @@ use crate::controller::{GripperCommand, RobotId, Sensors};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct DockingParams {
-    /// Edge-to-edge gap between neighbouring slots, metres (default 0.01 m).
+    /// Edge-to-edge gap between neighbouring slots, metres (default 0.04 m, inside the
+    /// gripper's reach: the longer the links, the wider the gap a chain holds a member over).
     pub slot_gap_m: f64,
     /// A neighbour this close to a slot's centre occupies it, metres (default 0.25 m).
     pub slot_tolerance_m: f64,
@@ -59,7 +60,7 @@ pub struct DockingParams {
 impl Default for DockingParams {
     fn default() -> Self {
         Self {
-            slot_gap_m: 0.01,
+            slot_gap_m: 0.04,
             slot_tolerance_m: 0.25,
             grip_range_m: 0.045,
             grip_lateral_m: 0.12,
@@ -111,8 +112,13 @@ pub enum Role {
         outward: Vector2<f64>,
         heading: f64,
     },
-    /// Another robot claims the free slots; the nearest is at `slot_offset`.
-    Wait { slot_offset: Vector2<f64> },
+    /// Another robot claims the free slots; the nearest is at `slot_offset`, and the structure
+    /// grows on from it along `outward` (zero when there is no free slot: the anchor's
+    /// offset).
+    Wait {
+        slot_offset: Vector2<f64>,
+        outward: Vector2<f64>,
+    },
 }
 
 /// One robot's reading of the structure around it.
@@ -271,6 +277,7 @@ impl Formation {
         } else {
             claim(id, sensors, occupants, ends).unwrap_or(Role::Wait {
                 slot_offset: anchor.offset,
+                outward: Vector2::zeros(),
             })
         };
         Survey {
@@ -335,6 +342,7 @@ fn claim(
         .min_by(|a, b| a.centre.norm().total_cmp(&b.centre.norm()))?;
     Some(Role::Wait {
         slot_offset: nearest.centre,
+        outward: nearest.outward,
     })
 }
 
@@ -414,7 +422,22 @@ pub fn join_command(
                 final_approach.then_some(end),
             )
         }
-        Role::Wait { slot_offset } => {
+        // Queue on the axis beyond the free end, one body further out than the claimant's
+        // lead-in: in single file, not crowded round the slot (at the edge a bridging chain
+        // starts from, a crowd shoves its members over).
+        Role::Wait {
+            slot_offset,
+            outward,
+        } if outward.norm() > 0.5 => {
+            let queue = slot_offset + outward * (params.queue_distance_m + 2.0 * body_radius_m);
+            let twist = if queue.norm() > QUEUE_ARRIVED_M {
+                steering.steer_towards(pose, queue, 0.5)
+            } else {
+                Twist::STOP
+            };
+            (twist, GripperCommand::Hold, None)
+        }
+        Role::Wait { slot_offset, .. } => {
             let distance_m = slot_offset.norm();
             let twist = if distance_m > params.queue_distance_m {
                 steering.steer_towards(
@@ -487,6 +510,9 @@ pub fn hold_while_forming(
         misfit_partner(formation, sensors).map_or(GripperCommand::Hold, GripperCommand::Undock);
     driver.command(io, turn.unwrap_or_default(), gripper);
 }
+
+/// A waiting robot this close to its place in the queue, metres, stands.
+const QUEUE_ARRIVED_M: f64 = 0.15;
 
 /// Within this distance of its slot, metres, and this close to the axis, a joining robot is on
 /// its final approach.

@@ -193,6 +193,7 @@ impl Sensing {
             s.domain_reading = state.domain_reading;
             s.docked_to.clear();
             s.docked_to.extend_from_slice(links.partners(i));
+            s.sole_support = state.sole_support;
             s.partner_support.clear();
             s.partner_support
                 .extend(links.partners(i).iter().map(|p| robots[p.index()].support));
@@ -412,6 +413,7 @@ mod tests {
                 odometry_m: 0.0,
                 speed_mps: 0.0,
                 support: 1.0,
+                sole_support: false,
                 domain_reading: 0.0,
             })
             .collect();
@@ -473,6 +475,7 @@ mod tests {
                 odometry_m: 0.0,
                 speed_mps: 0.0,
                 support: 1.0,
+                sole_support: false,
                 domain_reading: 0.0,
             })
             .collect();

@@ -47,7 +47,7 @@ pub use view::{LoopFunctions, RobotView, WorldView};
 
 use nalgebra::{Point2, Vector2};
 
-use crate::assembly::{Command, Links, TwistSolver};
+use crate::assembly::{Command, Links, SoleSupports, TwistSolver};
 use crate::controller::{Actuators, Controller, GripperCommand, Pose, RobotId, Sensors};
 use crate::facade::Facade;
 use crate::physics::Physics;
@@ -65,6 +65,9 @@ pub(crate) struct RobotState {
     pub(crate) odometry_m: f64,
     pub(crate) speed_mps: f64,
     pub(crate) support: f64,
+    /// Whether this robot is the only one with full support that some hanging robot of its
+    /// structure rests on (see `Sensors::sole_support`).
+    pub(crate) sole_support: bool,
     pub(crate) domain_reading: f64,
 }
 
@@ -74,6 +77,10 @@ const NEIGHBOURS_RESERVED: usize = 16;
 
 /// Support at or above this counts as full (a robot wholly over a surface).
 const FULL_SUPPORT: f64 = 1.0 - 1e-9;
+
+/// A robot this much above the fall threshold counts as hanging for `Sensors::sole_support`: it
+/// is about to need its hold.
+const SOLE_SUPPORT_MARGIN: f64 = 0.05;
 
 /// A swarm of robots, each run by its own controller `C`, on a facade.
 pub struct Simulation<C: Controller> {
@@ -91,6 +98,8 @@ pub struct Simulation<C: Controller> {
     links: Links,
     twist: TwistSolver,
     hops: Vec<u32>,
+    sole_buffers: SoleSupports,
+    sole: Vec<bool>,
     falling: Vec<usize>,
     /// Each robot's position for the radio this tick (`None`: fallen).
     radio_positions: Vec<Option<Point2<f64>>>,
@@ -136,6 +145,7 @@ impl<C: Controller> Simulation<C> {
                 odometry_m: 0.0,
                 speed_mps: 0.0,
                 support: facade.support(start.position, params.radius_m),
+                sole_support: false,
                 domain_reading: 0.0,
             });
         }
@@ -167,6 +177,8 @@ impl<C: Controller> Simulation<C> {
             links: Links::new(n),
             twist: TwistSolver::default(),
             hops: Vec::with_capacity(n),
+            sole_buffers: SoleSupports::default(),
+            sole: Vec::with_capacity(n),
             falling: Vec::with_capacity(n),
             radio_positions: Vec::with_capacity(n),
             tick: 0,
@@ -365,8 +377,9 @@ impl<C: Controller> Simulation<C> {
         let mut any_weak = false;
         for r in self.robots.iter_mut().filter(|r| r.alive) {
             r.support = self.facade.support(r.pose.position, self.params.radius_m);
-            any_weak |= r.support < self.params.fall_below_support;
+            any_weak |= r.support < self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
         }
+        self.mark_sole_supports(any_weak);
         if !any_weak {
             return;
         }
@@ -391,6 +404,30 @@ impl<C: Controller> Simulation<C> {
             self.physics.remove_robot(i);
             self.robots[i].alive = false;
             self.lost += 1;
+        }
+    }
+
+    /// Marks the robots that are the sole support of a robot that hangs (below
+    /// `fall_below_support` plus [`SOLE_SUPPORT_MARGIN`]): the load the structure's links carry,
+    /// as its members feel it.
+    fn mark_sole_supports(&mut self, any_weak: bool) {
+        if !(any_weak && self.links.any()) {
+            for r in &mut self.robots {
+                r.sole_support = false;
+            }
+            return;
+        }
+        let robots = &self.robots;
+        let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
+        self.links.sole_supports(
+            |i| robots[i].alive && robots[i].support >= FULL_SUPPORT,
+            |i| robots[i].alive && robots[i].support < hang_below,
+            self.params.max_unsupported_links,
+            &mut self.sole_buffers,
+            &mut self.sole,
+        );
+        for (r, &sole) in self.robots.iter_mut().zip(&self.sole) {
+            r.sole_support = sole;
         }
     }
 
