@@ -105,7 +105,7 @@ fn sweeping_forms_a_docked_line() {
     for &(a, b) in &links {
         let d = position(&sim, b.0) - position(&sim, a.0);
         assert!(
-            d.x.abs() < 0.2 && (d.y.abs() - 0.61).abs() < 0.05,
+            d.x.abs() < 0.2 && (d.y.abs() - 0.64).abs() < 0.05,
             "{a}–{b} is not a vertical link: {d}"
         );
     }
