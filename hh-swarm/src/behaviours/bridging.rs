@@ -2,36 +2,48 @@
 //! cross gaps and small obstacles, as a connection is formed between robots to keep them from
 //! falling when they lose contact with the surface."
 //!
-//! - **Forming** ([`super::formation`]): the lowest id in sight leads. It turns along the
-//!   facade's grid (to the nearest of 0, ±π/2, π), so that the chain meets the facade's gaps —
-//!   stripes along x or z — head on, where it spends least time over them, and away from the
-//!   robots it sees, so that the chain grows back over their surface. The others dock in single
-//!   file behind it, each facing the leader's heading.
+//! - **Searching** ([`super::scout`]): the lowest id in sight leads. Holding no links, it first
+//!   drives along the facade's grid (the nearest of 0, ±π/2, π to the heading away from the
+//!   robots it sees) until its centre cliff probe finds an edge square ahead, turning a right
+//!   angle at barriers, obstacles and edges beside its path; there it stops, facing across. Gaps
+//!   are stripes along x or z, so the chain that grows behind it meets its gap head on, where it
+//!   spends least time over it, whichever way the robots first faced.
+//! - **Forming** ([`super::formation`]): the others dock in single file behind the leader, each
+//!   facing its heading, and wait their turn in single file on the chain's axis beyond its free
+//!   end (a crowd round the slot shoves robots over the edge). Nobody grips — or, on the final
+//!   approach, pushes — an anchor that has not stood still for [`ANCHOR_STILL_S`]: a leader
+//!   still searching would drag its chain along.
 //! - **Crossing**: once the chain holds at least `min_chain_length` robots that grip — robots
-//!   merely parked near a slot do not count — and every robot in sight is in it (or
-//!   `assembly_timeout_s` after `begin`, or as soon as a member feels the chain moving, which in
-//!   the first [`INHERITED_MOTION_S`] after `begin` is only the previous behaviour's motion: a
-//!   sweeping line switched to bridging is no chain) the chain drives straight ahead. Its
+//!   merely parked near a slot do not count — its leader at the edge sets off when one more has
+//!   joined or none has for `extra_member_wait_s`; a chain formed elsewhere (links left by an
+//!   earlier behaviour) sets off when every robot in sight is in it, at `disband_after_s`, or as
+//!   soon as a member feels the chain moving (which in the first [`INHERITED_MOTION_S`] after
+//!   `begin` is only the previous behaviour's motion). The chain drives straight ahead. Its
 //!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
 //!   barriers, obstacles and other robots ([`super::shuttle`]), except a partner released in the
-//!   last few seconds, which drives off just ahead. A member also reverses when it hangs as far
-//!   into a gap as the chain can hold it (about two links' length, since the robots two links
-//!   behind it stand where it stood that far back): a gap too wide, met askew, or opening onto
-//!   another gap beyond, is not crossed. And a member whose support ebbs while its probes see no
-//!   gap ahead has an edge beside it, not ahead — the chain drifts along the edge, and going on
-//!   would take it over sideways — so it reverses the chain too (backing, the drift turns away).
-//!   Nothing here turns the chain: it meets a gap square only when its leader's grid heading
-//!   points across one (issue 10 asks for more).
+//!   last few seconds, which drives off just ahead. A member also goes no further
+//!   - when it hangs as far into a gap as the chain can hold it (two links' length) with no far
+//!     side under it yet, or its support rose over the far side and stopped short of full (a
+//!     corner: nowhere to land);
+//!   - when its support ebbs while its probes see no gap ahead (an edge beside it: the chain
+//!     drifts along the edge);
+//!   - when it is the *sole support* of a hanging robot (`Sensors::sole_support`: the only
+//!     robot on a surface within the hold's reach of it) and its probes see an edge: one step
+//!     on and that robot falls;
+//!   - back, when it has crossed and holds a partner still over the gap.
 //! - **Undocking on the far surface**: a member notes where it regained full support after losing
 //!   some, travelling the way it entered the gap (it has crossed, and the far edge is behind it;
 //!   regained after the chain reversed, it has only backed off). Standing wholly on the surface
-//!   itself, it releases the partner *behind* it once that partner's centre has passed the same
-//!   line — by at most [`ACROSS_FOR_M`]: further on, the line belongs to an older gap and says
-//!   nothing of where the partner stands now — so the chain peels off from the front, link by
-//!   link, and never lets go of a robot still over the gap. A member with no links left (after
-//!   crossing, or because its chain broke up) is free: it drives on, with the full avoidance,
-//!   for the rest of the interval — a lone robot cannot bridge, and one left in the `Moving`
-//!   phase would set off again with whoever docked to it next.
+//!   itself, it releases the partner *behind* it once that partner stands wholly on a surface
+//!   too (`Sensors::partner_support`) and its centre has passed the same line — by at most
+//!   [`ACROSS_FOR_M`]: further on, the line belongs to an older gap — or, short of the line,
+//!   when a barrier ahead leaves the chain no room to go on. So the chain peels off from the
+//!   front, link by link, and never lets go of a robot still over the gap. A member with no links
+//!   left is free: it drives on, with the full avoidance, for the rest of the episode.
+//! - **Episodes**: every `episode_s` of the run's clock (the decision interval) bridging starts
+//!   over for every robot not in a chain on the move, so a swarm that keeps bridging forms its
+//!   next chain on the surface it reached. A chain that has not crossed within an episode's
+//!   time disbands.
 //!
 //! A gap is a cliff reading with no IR obstacle ahead, a barrier an IR obstacle. A chain too short
 //! by the time-out disbands: every robot not in a moving chain, joiners and waiters too, drives
@@ -39,9 +51,9 @@
 //!
 //! **No robot dropped when the chain stops.** Links a robot no longer wants — a chain caught over
 //! a gap when the swarm switches to another behaviour, a free robot's leftover links, a forming
-//! structure's misfit partner — go only once that drops nobody ([`Driver::settle_links`]): a
-//! member that hangs holds on and drives the structure on until it stands again, the others hold
-//! on while the structure moves and a second after it stopped.
+//! structure's misfit partner — go only once that drops nobody ([`Driver::settle_links`]): when
+//! the structure stands still and both robots a link joins stand on their own; meanwhile a member
+//! that hangs drives the structure towards its best-supported partner.
 //!
 //! [`Driver::settle_links`]: super::steering::Driver::settle_links
 
@@ -65,9 +77,11 @@ pub struct BridgingParams {
     /// Speed of the chain, m/s (default 0.3).
     pub speed_mps: f64,
     /// Fewest robots a chain sets off with (default 4). With the simulation's default of holding
-    /// robots up to 2 links from a fully supported one, a chain of n robots 0.61 m apart crosses
-    /// gaps up to about 0.61 (n − 2) − 0.6 m + … : 3 robots manage 0.6 m, 4 the widest default
-    /// gaps (0.9 m). A shorter chain disbands at the time-out rather than risk its members.
+    /// robots up to 2 links from a fully supported one, the robot two links behind a member over
+    /// a gap must stand wholly on the surface until that member stands again: with links 0.64 m
+    /// apart that is gaps up to 2 × 0.64 − 0.3 − 0.05 (the probes' look-ahead) − 0.02 ≈ 0.91 m,
+    /// for any chain of at least 4 (the two robots ahead of the holder and the holder; 3 lose
+    /// the middle one once the head is across). A shorter chain disbands at the time-out.
     pub min_chain_length: usize,
     /// When members reverse (default: the shared defaults but `follow_fraction` 0.75 and
     /// `refractory_s` 0.5, see `Default`).
@@ -75,7 +89,7 @@ pub struct BridgingParams {
     /// Shortest and longest time a free robot holds a heading after crossing, seconds
     /// (default 5–15 s).
     pub free_heading_interval_s: (f64, f64),
-    /// How the leader searches for an edge to cross ([`super::scout`]).
+    /// How the leader searches for an edge to cross (see the module docs).
     pub scout: ScoutParams,
     /// Bridging starts over every `episode_s` seconds of the run's clock (default 40 s, the
     /// decision interval): robots freed on a new surface form the next chain there, so a swarm

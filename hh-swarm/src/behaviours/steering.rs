@@ -92,7 +92,7 @@ impl Driver {
 
     /// Links left from a docked structure — a bridging chain caught over a gap by the end of its
     /// interval, say — are released only when that drops nobody: when the structure stands still
-    /// and this robot and every partner it holds stand on their own ([`STAND_SUPPORT`]; a robot senses its partners'
+    /// and this robot and every partner it holds stand on their own (`STAND_SUPPORT`; a robot senses its partners'
     /// support over the gripper, `Sensors::partner_support`). Until then a member that stands
     /// holds still, its links held, and one that hangs drives the structure towards its
     /// best-supported partner, back onto the surface that partner stands on. Returns the command
