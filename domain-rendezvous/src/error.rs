@@ -22,6 +22,8 @@ pub enum RendezvousError {
     Placement(#[from] PlacementError),
     #[error(transparent)]
     Swarm(#[from] SwarmError),
+    #[error("writing the trace: {0}")]
+    Trace(#[from] std::io::Error),
     #[error("{path}: {source}")]
     Io {
         path: PathBuf,

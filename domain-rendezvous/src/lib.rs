@@ -24,4 +24,7 @@ pub use error::RendezvousError;
 pub use gathering::{DEFAULT_GATHER_THRESHOLD_M, iterations_to_gather, swarm_diameter};
 pub use objective::RendezvousObjective;
 pub use report::{CleaningUsage, RendezvousReport};
-pub use run::{RendezvousRunConfig, RendezvousSummary, run_rendezvous, run_rendezvous_with};
+pub use run::{
+    RendezvousRunConfig, RendezvousSummary, run_rendezvous, run_rendezvous_traced,
+    run_rendezvous_with,
+};

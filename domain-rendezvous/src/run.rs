@@ -9,6 +9,7 @@ use hh_core::AnySelector;
 use hh_swarm::facade::{Layout, Placement, place_robots};
 use hh_swarm::sim::derive_seed;
 use hh_swarm::swarm::{IterationRecord, SwarmConfig, SwarmRun};
+use hh_swarm::trace::{RunLabel, TraceHeader, TraceMetric, TraceTo, TraceWriter};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
@@ -174,6 +175,25 @@ pub fn run_rendezvous(config: &RendezvousRunConfig) -> Result<RendezvousSummary,
 /// and the swarm diameter at its end (a progress bar, say).
 pub fn run_rendezvous_with(
     config: &RendezvousRunConfig,
+    on_iteration: impl FnMut(&IterationRecord, f64),
+) -> Result<RendezvousSummary, RendezvousError> {
+    run(config, None, on_iteration)
+}
+
+/// [`run_rendezvous_with`], streaming the run's trace (frames, falls, iterations with the swarm
+/// diameter as their metric) to `trace` as it goes. The trace only watches: the run is the same
+/// with or without it.
+pub fn run_rendezvous_traced(
+    config: &RendezvousRunConfig,
+    trace: TraceTo<'_>,
+    on_iteration: impl FnMut(&IterationRecord, f64),
+) -> Result<RendezvousSummary, RendezvousError> {
+    run(config, Some(trace), on_iteration)
+}
+
+fn run(
+    config: &RendezvousRunConfig,
+    trace: Option<TraceTo<'_>>,
     mut on_iteration: impl FnMut(&IterationRecord, f64),
 ) -> Result<RendezvousSummary, RendezvousError> {
     let started = Instant::now();
@@ -192,7 +212,22 @@ pub fn run_rendezvous_with(
     let selector = swarm.effective_agent().selector.name().to_owned();
     let objective = config.objective(&swarm);
     let mut run = SwarmRun::new(facade, &starts, swarm, objective)?;
-    while let Some(record) = run.run_iteration(&mut (), |_| {}) {
+    let mut tracer = match trace {
+        Some(to) => {
+            let header = TraceHeader::of_run(&run, label(config), to.every_ticks);
+            Some(TraceWriter::start(to.writer, header, run.simulation())?)
+        }
+        None => None,
+    };
+    let mut trace_error = None;
+    while let Some(record) = run.run_iteration(&mut (), |sim| {
+        if let Some(Err(e)) = tracer.as_mut().map(|t| t.tick(sim)) {
+            trace_error.get_or_insert(e);
+        }
+    }) {
+        if let Some(e) = trace_error.take() {
+            return Err(e.into());
+        }
         let live: Vec<Point2<f64>> = run
             .simulation()
             .live_robots()
@@ -200,10 +235,16 @@ pub fn run_rendezvous_with(
             .collect();
         let d = swarm_diameter(&live);
         diameters.push(d);
+        if let Some(t) = tracer.as_mut() {
+            t.iteration(&record, d, run.simulation())?;
+        }
         on_iteration(&record, d);
         if config.stop_when_gathered && d <= config.gather_threshold_m {
             break;
         }
+    }
+    if let Some(t) = tracer {
+        t.finish()?;
     }
     let report = run.report();
     let mut heuristic_usage: BTreeMap<String, u32> = report
@@ -230,6 +271,19 @@ pub fn run_rendezvous_with(
         mean_objective_per_iteration: report.iterations.iter().map(|r| r.mean_value).collect(),
         wall_seconds: started.elapsed().as_secs_f64(),
     })
+}
+
+/// The trace header's label of a run of `config`.
+fn label(config: &RendezvousRunConfig) -> RunLabel {
+    RunLabel {
+        domain: "rendezvous".into(),
+        layout: config.layout.to_string(),
+        seed: config.seed,
+        metric: TraceMetric {
+            name: "swarm diameter".into(),
+            unit: "m".into(),
+        },
+    }
 }
 
 #[cfg(test)]
@@ -265,6 +319,36 @@ mod tests {
         assert!(bad(|c| c.beacon_period_s = 0.0).starts_with("`beacon_period_s`"));
         assert!(bad(|c| c.beacon_horizon_s = 0.5).starts_with("`beacon_horizon_s`"));
         assert!(bad(|c| c.swarm.agent.learning.theta = 2.0).contains("theta"));
+    }
+
+    #[test]
+    fn a_traced_run_is_the_same_run_and_its_trace_is_whole() {
+        let config = RendezvousRunConfig {
+            layout: Layout::Gaps,
+            robots: 4,
+            iterations: 3,
+            interval_s: 10.0,
+            seed: 2,
+            stop_when_gathered: false,
+            ..RendezvousRunConfig::default()
+        };
+        let plain = run_rendezvous(&config).unwrap();
+        let mut bytes = Vec::new();
+        let to = TraceTo {
+            writer: &mut bytes,
+            every_ticks: 16,
+        };
+        let traced = run_rendezvous_traced(&config, to, |_, _| {}).unwrap();
+        assert_eq!(plain.diameter_per_iteration, traced.diameter_per_iteration);
+        assert_eq!(plain.chosen_per_iteration, traced.chosen_per_iteration);
+        let text = String::from_utf8(bytes).unwrap();
+        let summary = hh_swarm::trace::check_trace(&text).unwrap();
+        assert_eq!(summary.header.domain, "rendezvous");
+        assert_eq!((summary.iterations, summary.header.robots), (3, 4));
+        assert_eq!(
+            summary.frames,
+            (3 * summary.header.iteration_ticks + 1) / 16 + 1
+        );
     }
 
     #[test]

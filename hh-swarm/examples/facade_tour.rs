@@ -11,7 +11,7 @@ use std::io::BufWriter;
 use hh_swarm::facade::{Layout, Placement, place_robots};
 use hh_swarm::robot::RobotParams;
 use hh_swarm::sim::{SimConfig, Simulation};
-use hh_swarm::trace::TraceRecorder;
+use hh_swarm::trace::{RunLabel, TraceHeader, TraceMetric, TraceWriter};
 use hh_swarm::wander::WanderAvoid;
 
 const ROBOTS: usize = 10;
@@ -50,17 +50,31 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         vec![WanderAvoid::default(); ROBOTS],
     )?;
 
-    let mut recorder = TraceRecorder::new(
-        BufWriter::new(File::create(&trace_path)?),
+    let ticks = (SECONDS / sim.config().tick_s).round() as u64;
+    let label = RunLabel {
+        domain: "tour".into(),
+        layout: Layout::GapsObstacles.to_string(),
+        seed,
+        metric: TraceMetric {
+            name: "none".into(),
+            unit: String::new(),
+        },
+    };
+    // The whole tour is one "interval" of one behaviour.
+    let header = TraceHeader::new(
+        &sim,
+        label,
+        (ticks, 1),
+        vec!["wander".into()],
         RECORD_EVERY_TICKS,
     );
-    recorder.record(&sim)?;
-    let ticks = (SECONDS / sim.config().tick_s).round() as u64;
+    let mut recorder =
+        TraceWriter::start(BufWriter::new(File::create(&trace_path)?), header, &sim)?;
     let mut distance_m = 0.0;
     for _ in 0..ticks {
         sim.step();
         distance_m += sim.live_robots().map(|r| r.odometry_m).sum::<f64>();
-        recorder.record(&sim)?;
+        recorder.tick(&sim)?;
     }
     let frames = recorder.frames();
     recorder.finish()?;

@@ -16,6 +16,8 @@ pub enum RunError {
     Facade(#[from] FacadeError),
     #[error(transparent)]
     Placement(#[from] PlacementError),
+    #[error("writing the trace: {0}")]
+    Trace(#[from] std::io::Error),
     #[error("robots = 0: a run needs at least one robot")]
     NoRobots,
     #[error("scenario: give either `layout` or `[facade]`, not {0}")]

@@ -6,9 +6,12 @@ mod loop_functions;
 mod run;
 mod scenario;
 mod swarm_objective;
+mod trace;
 
 pub use error::RunError;
 pub use loop_functions::CleaningLoop;
-pub use run::{CleaningIteration, CleaningOutcome, CleaningSummary, run_cleaning};
+pub use run::{
+    CleaningIteration, CleaningOutcome, CleaningSummary, run_cleaning, run_cleaning_traced,
+};
 pub use scenario::Scenario;
 pub use swarm_objective::CleaningObjective;

@@ -4,9 +4,10 @@ use std::time::Instant;
 use hh_swarm::facade::{Facade, Placement, place_robots};
 use hh_swarm::sim::{Simulation, derive_seed};
 use hh_swarm::swarm::{HyperHeuristicRobot, IterationRecord, SwarmRun};
+use hh_swarm::trace::{TraceHeader, TraceTo, TraceWriter};
 use serde::{Deserialize, Serialize};
 
-use super::{CleaningLoop, CleaningObjective, RunError, Scenario};
+use super::{CleaningLoop, CleaningObjective, RunError, Scenario, trace};
 use crate::dirt::DirtGrid;
 
 /// The seed stream for the start placement (robots use 1..=N, the radio 0).
@@ -68,10 +69,30 @@ pub struct CleaningOutcome {
     pub facade: Facade,
 }
 
-/// Runs one cleaning run of `scenario`. `on_tick` sees the simulation after every tick (a
-/// trace), `on_iteration` every finished interval (a progress bar).
+/// Runs one cleaning run of `scenario`. `on_tick` sees the simulation after every tick,
+/// `on_iteration` every finished interval (a progress bar).
 pub fn run_cleaning(
     scenario: &Scenario,
+    on_tick: impl FnMut(&CleaningSim),
+    on_iteration: impl FnMut(&CleaningIteration<'_>),
+) -> Result<CleaningOutcome, RunError> {
+    run(scenario, None, on_tick, on_iteration)
+}
+
+/// [`run_cleaning`], streaming the run's trace (frames, falls, iterations, the dirt map at the
+/// start and after every iteration) to `trace` as it goes. The trace only watches: the run is
+/// the same with or without it.
+pub fn run_cleaning_traced(
+    scenario: &Scenario,
+    trace: TraceTo<'_>,
+    on_iteration: impl FnMut(&CleaningIteration<'_>),
+) -> Result<CleaningOutcome, RunError> {
+    run(scenario, Some(trace), |_| {}, on_iteration)
+}
+
+fn run(
+    scenario: &Scenario,
+    trace: Option<TraceTo<'_>>,
     mut on_tick: impl FnMut(&CleaningSim),
     mut on_iteration: impl FnMut(&CleaningIteration<'_>),
 ) -> Result<CleaningOutcome, RunError> {
@@ -97,12 +118,30 @@ pub fn run_cleaning(
         config,
         CleaningObjective::default(),
     )?;
+    let mut tracer = match trace {
+        Some(to) => {
+            let header = TraceHeader::of_run(&run, trace::label(scenario), to.every_ticks);
+            let mut writer = TraceWriter::start(to.writer, header, run.simulation())?;
+            writer.grid(trace::dirt(dirt.grid(), 0, 0))?;
+            Some(writer)
+        }
+        None => None,
+    };
+    let mut trace_error = None;
     let mut area_per_iteration = Vec::new();
     let mut maps = Vec::new();
     let mut area_before = 0.0;
     let mut first_reached = vec![None; facade.surfaces().len()];
-    while let Some(record) = run.run_iteration(&mut dirt, &mut on_tick) {
+    while let Some(record) = run.run_iteration(&mut dirt, |sim| {
+        on_tick(sim);
+        if let Some(Err(e)) = tracer.as_mut().map(|t| t.tick(sim)) {
+            trace_error.get_or_insert(e);
+        }
+    }) {
         if let Some(e) = dirt.take_error() {
+            return Err(e.into());
+        }
+        if let Some(e) = trace_error.take() {
             return Err(e.into());
         }
         let tally = dirt.grid().tally();
@@ -118,11 +157,19 @@ pub fn run_cleaning(
         if scenario.map_iterations.contains(&(record.iteration + 1)) {
             maps.push((record.iteration + 1, dirt.grid().clone()));
         }
+        if let Some(t) = tracer.as_mut() {
+            let sim = run.simulation();
+            t.iteration(&record, area, sim)?;
+            t.grid(trace::dirt(dirt.grid(), record.iteration + 1, sim.tick()))?;
+        }
         on_iteration(&CleaningIteration {
             record: &record,
             area_cleaned: area,
             grid: dirt.grid(),
         });
+    }
+    if let Some(t) = tracer {
+        t.finish()?;
     }
     let report = run.report();
     let tally = dirt.grid().tally();
@@ -225,6 +272,51 @@ mod tests {
         let json = serde_json::to_value(&summary).unwrap();
         assert_eq!(json["first_reached_iteration"][0], 1);
         assert!(json["first_reached_iteration"].as_array().unwrap().len() == 3);
+    }
+
+    #[test]
+    fn a_traced_run_is_the_same_run_and_its_trace_is_whole() {
+        let scenario = short(Layout::Gaps, 4);
+        let plain = run_cleaning(&scenario, |_| {}, |_| {}).unwrap().summary;
+        let mut bytes = Vec::new();
+        let to = TraceTo {
+            writer: &mut bytes,
+            every_ticks: 8,
+        };
+        let traced = run_cleaning_traced(&scenario, to, |_| {}).unwrap().summary;
+        assert_eq!(
+            plain.area_cleaned_per_iteration,
+            traced.area_cleaned_per_iteration
+        );
+        assert_eq!(plain.heuristic_usage, traced.heuristic_usage);
+        let text = String::from_utf8(bytes).unwrap();
+        let summary = hh_swarm::trace::check_trace(&text).unwrap();
+        let ticks = 3 * summary.header.iteration_ticks + 1;
+        assert_eq!(summary.frames, ticks / 8 + 1);
+        assert_eq!((summary.iterations, summary.header.robots), (3, 4));
+        let lines = || text.lines().map(|l| serde_json::from_str(l).unwrap());
+        let grids: Vec<_> = lines()
+            .filter_map(|l| match l {
+                hh_swarm::trace::TraceLine::Grid(g) => Some(g),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(
+            grids.iter().map(|g| g.iteration).collect::<Vec<_>>(),
+            [0, 1, 2, 3]
+        );
+        let cleaned = |g: &hh_swarm::trace::TraceGrid| {
+            g.decode().unwrap().iter().filter(|&&c| c < 254).count()
+        };
+        assert_eq!(cleaned(&grids[0]), 0, "fresh dirt everywhere at the start");
+        assert!(cleaned(&grids[3]) > cleaned(&grids[1]));
+        let metrics: Vec<f64> = lines()
+            .filter_map(|l| match l {
+                hh_swarm::trace::TraceLine::Iteration(i) => Some(i.metric),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(metrics, traced.area_cleaned_per_iteration);
     }
 
     #[test]
