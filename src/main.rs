@@ -3,6 +3,7 @@
 
 mod cli;
 mod tune;
+mod view;
 
 use std::process::ExitCode;
 

@@ -81,7 +81,16 @@ fn maps_and_a_trace_are_written_when_asked() {
     assert!(out.join("map-05.png").metadata().unwrap().len() > 1000);
     let trace = std::fs::read_to_string(out.join("trace.jsonl")).unwrap();
     let first: serde_json::Value = serde_json::from_str(trace.lines().next().unwrap()).unwrap();
-    assert_eq!(first["robots"].as_array().unwrap().len(), 3);
+    assert_eq!(
+        (first["kind"].as_str(), first["robots"].as_u64()),
+        (Some("header"), Some(3))
+    );
+    let frame: serde_json::Value = serde_json::from_str(trace.lines().nth(1).unwrap()).unwrap();
+    assert_eq!(
+        (frame["kind"].as_str(), frame["tick"].as_u64()),
+        (Some("frame"), Some(0))
+    );
+    assert_eq!(frame["robots"].as_array().unwrap().len(), 3);
     std::fs::remove_dir_all(out).unwrap();
 }
 

@@ -6,7 +6,9 @@ mod progress;
 mod rendezvous;
 mod reproduce;
 mod run;
+mod trace_file;
 mod tune;
+mod view;
 
 use clap::{Parser, Subcommand};
 
@@ -36,6 +38,9 @@ enum Command {
     /// Tune the hyper-heuristic, the vote and the controllers with irace (the R package), as
     /// the paper tuned Table 1; writes tuned.toml, a scenario for run and reproduce. Resumable.
     Tune(tune::TuneArgs),
+    /// Replay a run in the browser: one self-contained HTML file (no network, no server) made
+    /// from the run folder's trace.jsonl (written by `run --trace` or `rendezvous --trace`).
+    View(view::ViewArgs),
 }
 
 /// Runs the parsed command.
@@ -45,5 +50,6 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Reproduce(args) => reproduce::execute(args),
         Command::Rendezvous(args) => rendezvous::execute(args),
         Command::Tune(args) => tune::execute(args),
+        Command::View(args) => view::execute(args),
     }
 }

@@ -9,15 +9,18 @@ use clap::Args;
 use domain_cleaning::CleaningParams;
 use domain_cleaning::experiment::{CleaningSummary, Scenario, run_cleaning};
 use domain_rendezvous::{
-    BatchConfig, CleaningUsage, RendezvousRunConfig, run_batch, run_rendezvous,
+    BatchConfig, CleaningUsage, RendezvousError, RendezvousRunConfig, run_batch, run_rendezvous,
+    run_rendezvous_traced,
 };
 use hh_core::AnySelector;
 use hh_swarm::batch::{RunStore, run_parallel};
 use hh_swarm::facade::Layout;
 use hh_swarm::sim::derive_seed;
+use hh_swarm::trace::TraceTo;
 use serde::Serialize;
 
 use super::output::{write_csv, write_json};
+use super::trace_file::{TraceArgs, TraceFile};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -66,6 +69,8 @@ pub struct RendezvousArgs {
     /// hyper-parameters is refused.
     #[arg(long, value_name = "FILE.toml")]
     scenario: Option<PathBuf>,
+    #[command(flatten)]
+    trace: TraceArgs,
 }
 
 impl RendezvousArgs {
@@ -124,7 +129,22 @@ pub fn execute(args: RendezvousArgs) -> Result<(), CliError> {
 fn one_run(args: &RendezvousArgs, template: &Scenario) -> Result<(), CliError> {
     let config = args.run_config(template);
     config.validate().map_err(CliError::input)?;
-    let s = run_rendezvous(&config).map_err(CliError::input)?;
+    let s = if args.trace.trace {
+        let mut file = TraceFile::create(&args.out)?;
+        let to = TraceTo {
+            writer: &mut file.writer,
+            every_ticks: args.trace.trace_every,
+        };
+        run_rendezvous_traced(&config, to, |_, _| {}).map_err(|e| match e {
+            RendezvousError::Trace(source) => CliError::Io {
+                path: file.path.clone(),
+                source,
+            },
+            e => CliError::input(e),
+        })?
+    } else {
+        run_rendezvous(&config).map_err(CliError::input)?
+    };
     write_json(&args.out.join("summary.json"), &s)?;
     // diameter_per_iteration starts with the diameter at the start (iteration 0).
     let rows = s

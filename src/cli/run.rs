@@ -3,15 +3,18 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use domain_cleaning::experiment::{CleaningOutcome, Scenario, run_cleaning};
+use domain_cleaning::experiment::{
+    CleaningIteration, CleaningOutcome, RunError, Scenario, run_cleaning, run_cleaning_traced,
+};
 use domain_cleaning::plots;
 use hh_core::AnySelector;
 use hh_swarm::behaviours::Repository;
 use hh_swarm::facade::Layout;
-use hh_swarm::trace::TraceRecorder;
+use hh_swarm::trace::TraceTo;
 use serde::Serialize;
 
 use super::output::{write_csv, write_json};
+use super::trace_file::{TraceArgs, TraceFile};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -48,12 +51,8 @@ pub struct RunArgs {
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/run")]
     out: PathBuf,
-    /// Also write trace.jsonl: poses, docking links and behaviours, one line per frame.
-    #[arg(long)]
-    trace: bool,
-    /// Ticks (32 ms) between trace frames.
-    #[arg(long, value_name = "TICKS", default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
-    trace_every: u64,
+    #[command(flatten)]
+    trace: TraceArgs,
 }
 
 impl RunArgs {
@@ -123,39 +122,36 @@ pub fn execute(args: RunArgs) -> Result<(), CliError> {
         &format!("cleaning {}", scenario.layout_name()),
         "iterations",
     );
-    let mut trace = args
-        .trace
-        .then(|| TraceRecorder::new(Vec::new(), args.trace_every));
-    let mut trace_error = None;
-    let outcome = run_cleaning(
-        &scenario,
-        |sim| {
-            if let Some(t) = trace.as_mut()
-                && let Err(e) = t.record(sim)
-            {
-                trace_error.get_or_insert(e);
+    let on_iteration = |it: &CleaningIteration<'_>| {
+        bar.inc(1);
+        bar.set_message(format!(
+            "{} · {:.2} unit areas",
+            it.record.chosen.as_deref().unwrap_or("-"),
+            it.area_cleaned
+        ));
+    };
+    let outcome = if args.trace.trace {
+        let mut file = TraceFile::create(&args.out)?;
+        let to = TraceTo {
+            writer: &mut file.writer,
+            every_ticks: args.trace.trace_every,
+        };
+        run_cleaning_traced(&scenario, to, on_iteration).map_err(|e| match e {
+            RunError::Trace(source) => CliError::Io {
+                path: file.path.clone(),
+                source,
+            },
+            e => {
+                // Bad input found once the run was built: leave no partial trace behind.
+                let _ = std::fs::remove_file(&file.path);
+                CliError::input(e)
             }
-        },
-        |it| {
-            bar.inc(1);
-            bar.set_message(format!(
-                "{} · {:.2} unit areas",
-                it.record.chosen.as_deref().unwrap_or("-"),
-                it.area_cleaned
-            ));
-        },
-    )
-    .map_err(CliError::input)?;
+        })?
+    } else {
+        run_cleaning(&scenario, |_| {}, on_iteration).map_err(CliError::input)?
+    };
     bar.finish_and_clear();
     write_outputs(&args.out, &outcome)?;
-    if let Some(t) = trace {
-        let path = args.out.join("trace.jsonl");
-        if let Some(e) = trace_error {
-            return Err(CliError::Io { path, source: e });
-        }
-        let bytes = t.finish().map_err(CliError::io(&path))?;
-        hh_swarm::batch::write_atomic(&path, &bytes).map_err(CliError::io(&path))?;
-    }
     let s = &outcome.summary;
     println!(
         "{} robots on {} ({} selector, learning {}): {:.2} unit areas in {} iterations, {} robots lost, {}/{} surfaces reached, {:.1} s → {}",
