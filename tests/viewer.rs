@@ -328,3 +328,107 @@ fn no_trace_a_cut_trace_or_another_version_is_one_line_exit_2_and_nothing_writte
     }
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// The links of REPORT.md's replay section, each checked to be a page beside a trace.
+fn replay_links(out: &Path) -> Vec<PathBuf> {
+    let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    let section = &report[report.find("## Replays").expect("a replay section")..];
+    let links: Vec<PathBuf> = section
+        .lines()
+        .filter_map(|l| Some(out.join(l.split_once("](")?.1.split_once(')')?.0)))
+        .collect();
+    for page in &links {
+        assert!(page.exists(), "{}", page.display());
+        assert!(page.with_file_name("trace.jsonl").exists());
+    }
+    links
+}
+
+/// The `metric` of each iteration record of the trace beside `page`.
+fn traced_metrics(page: &Path) -> Vec<f64> {
+    records(page.parent().unwrap(), "iteration")
+        .iter()
+        .map(|r| r["metric"].as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn reproduce_trace_runs_replays_the_reported_runs_and_links_them() {
+    let out = fresh_dir("reproduce-replays");
+    let o = swarm_hh(&[
+        "reproduce",
+        "--runs-scale",
+        "0.01",
+        "--robots",
+        "3",
+        "--iterations",
+        "2",
+        "--trace-runs",
+        "1",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let links = replay_links(&out);
+    assert_eq!(links.len(), 4, "one per layout");
+    for (page, layout) in links
+        .iter()
+        .zip(["flat", "obstacles", "gaps", "gaps-obstacles"])
+    {
+        let stored = common::read_json(&out.join(format!("runs/{layout}/roulette/000.json")));
+        let header = &records(page.parent().unwrap(), "header")[0];
+        assert_eq!(header["seed"], stored["seed"]);
+        let areas: Vec<f64> =
+            serde_json::from_value(stored["area_cleaned_per_iteration"].clone()).unwrap();
+        assert_eq!(traced_metrics(page), areas, "the replay is the stored run");
+    }
+    std::fs::remove_dir_all(out).unwrap();
+}
+
+#[test]
+fn rendezvous_trace_runs_replays_the_reported_runs_and_links_them() {
+    let out = fresh_dir("rendezvous-replays");
+    let o = swarm_hh(&[
+        "rendezvous",
+        "--layout",
+        "gaps",
+        "--runs",
+        "2",
+        "--robots",
+        "3",
+        "--iterations",
+        "2",
+        "--run-all",
+        "--trace-runs",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let links = replay_links(&out);
+    assert_eq!(links.len(), 2);
+    for (index, page) in links.iter().enumerate() {
+        let stored = common::read_json(&out.join(format!("runs/gaps-learning-{index:03}.json")));
+        let header = &records(page.parent().unwrap(), "header")[0];
+        assert_eq!(
+            (&header["seed"], &header["domain"]),
+            (&stored["seed"], &"rendezvous".into())
+        );
+        let diameters: Vec<f64> =
+            serde_json::from_value(stored["diameter_per_iteration"].clone()).unwrap();
+        assert_eq!(
+            traced_metrics(page),
+            diameters[1..],
+            "the replay is the stored run"
+        );
+    }
+    let one = swarm_hh(&[
+        "rendezvous",
+        "--trace-runs",
+        "1",
+        "--out",
+        out.join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(one.status.code(), Some(2), "--trace-runs without --runs");
+    std::fs::remove_dir_all(out).unwrap();
+}

@@ -4,6 +4,7 @@ mod error;
 mod output;
 mod progress;
 mod rendezvous;
+mod replays;
 mod reproduce;
 mod run;
 mod trace_file;

@@ -20,6 +20,7 @@ use hh_swarm::trace::TraceTo;
 use serde::Serialize;
 
 use super::output::{write_csv, write_json};
+use super::replays::{self, Replay};
 use super::trace_file::{TraceArgs, TraceFile};
 use super::{CliError, progress};
 
@@ -71,6 +72,10 @@ pub struct RendezvousArgs {
     scenario: Option<PathBuf>,
     #[command(flatten)]
     trace: TraceArgs,
+    /// With --runs: keep replays of the first N learning runs on each layout (traces/ holds
+    /// their trace.jsonl and replay.html, and REPORT.md links them).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    trace_runs: usize,
 }
 
 impl RendezvousArgs {
@@ -121,7 +126,14 @@ struct IterationRow<'a> {
 pub fn execute(args: RendezvousArgs) -> Result<(), CliError> {
     let template = args.template()?;
     match args.runs {
+        None if args.trace_runs > 0 => Err(CliError::Input(
+            "--trace-runs keeps replays of a batch's runs: give --runs too (one run: --trace)"
+                .into(),
+        )),
         None => one_run(&args, &template),
+        Some(_) if args.trace.trace => Err(CliError::Input(
+            "--trace traces one run: for a batch (--runs) use --trace-runs N".into(),
+        )),
         Some(runs) => batch(&args, &template, runs),
     }
 }
@@ -217,6 +229,27 @@ fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), 
     })
     .map_err(|e| CliError::Failed(e.to_string()))?;
     bar.finish_and_clear();
+    let replays = config
+        .keys()
+        .into_iter()
+        .filter(|k| k.learning && k.index < args.trace_runs)
+        .map(|key| {
+            let run = config.run_config(key);
+            Replay {
+                name: format!("{}-learning-{:03}", key.layout, key.index),
+                caption: format!(
+                    "{} layout, learning, run {} (seed {})",
+                    key.layout, key.index, run.seed
+                ),
+                run: Box::new(move |to| {
+                    run_rendezvous_traced(&run, to, |_, _| {})
+                        .map(|_| ())
+                        .map_err(|e| CliError::Failed(format!("replay of {}: {e}", key.layout)))
+                }),
+            }
+        })
+        .collect();
+    replays::write(&config.out_dir, replays)?;
     println!(
         "{} rendezvous runs ({} resumed) and {} cleaning runs for the usage contrast → {}",
         outcome.summaries.len(),

@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use domain_cleaning::experiment::Scenario;
-use domain_cleaning::protocol::{ProtocolConfig, reproduce};
+use domain_cleaning::experiment::{Scenario, run_cleaning_traced};
+use domain_cleaning::protocol::{Arm, ProtocolConfig, reproduce};
 use hh_swarm::behaviours::Repository;
 
+use super::replays::{self, Replay};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -39,6 +40,10 @@ pub struct ReproduceArgs {
     /// as the fixed-behaviour baseline [default: all five, or the scenario's `[swarm] repository`].
     #[arg(long, value_name = "LIST")]
     behaviours: Option<String>,
+    /// Keep replays of the first N roulette-wheel (learning) runs on each layout: traces/ holds
+    /// their trace.jsonl and replay.html, and REPORT.md links them.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    trace_runs: u32,
 }
 
 pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
@@ -77,6 +82,27 @@ pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
     })
     .map_err(|e| CliError::Failed(e.to_string()))?;
     bar.finish_and_clear();
+    let replays = config
+        .keys()
+        .into_iter()
+        .filter(|k| k.arm == Arm::Roulette && k.index < args.trace_runs)
+        .map(|key| {
+            let scenario = key.scenario(&config);
+            Replay {
+                name: key.path().replace('/', "-"),
+                caption: format!(
+                    "{} layout, roulette wheel with learning, run {} (seed {})",
+                    key.layout, key.index, scenario.seed
+                ),
+                run: Box::new(move |to| {
+                    run_cleaning_traced(&scenario, to, |_| {})
+                        .map(|_| ())
+                        .map_err(|e| CliError::Failed(format!("replay of {}: {e}", key.path())))
+                }),
+            }
+        })
+        .collect();
+    replays::write(&config.out_dir, replays)?;
     let improvement = outcome
         .summary
         .improvement_percent

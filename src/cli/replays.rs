@@ -1,0 +1,61 @@
+//! `--trace-runs N` of `reproduce` and `rendezvous --runs`: the first N runs of the learning
+//! arm on each layout are run again with a trace (one seed gives the same run, bit for bit, and
+//! the trace only watches, so each is the run the report counts), each is replayed in
+//! `traces/<name>/replay.html`, and REPORT.md gets a section linking the replays. A replay
+//! already in the folder is kept, so a resumed batch does not make it again.
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::Path;
+
+use hh_swarm::batch::write_atomic;
+use hh_swarm::trace::TraceTo;
+
+use super::CliError;
+use super::trace_file::{DEFAULT_EVERY_TICKS, TraceFile};
+
+/// The folder under a batch's output folder that holds the replays.
+pub const TRACES_DIR: &str = "traces";
+
+/// One run to replay: its folder name, a caption for the report, and the run itself, streaming
+/// its trace where it is told.
+pub struct Replay<'a> {
+    pub name: String,
+    pub caption: String,
+    pub run: Box<dyn FnOnce(TraceTo<'_>) -> Result<(), CliError> + 'a>,
+}
+
+/// Makes the replays missing under `out/traces/` and appends their links to `out/REPORT.md`.
+pub fn write(out: &Path, replays: Vec<Replay<'_>>) -> Result<(), CliError> {
+    if replays.is_empty() {
+        return Ok(());
+    }
+    let mut section = String::from(
+        "\n## Replays\n\nTraced runs, each one HTML page that replays it in the browser \
+         (`swarm-hh view` made them; open them from disk):\n\n",
+    );
+    for replay in replays {
+        let dir = out.join(TRACES_DIR).join(&replay.name);
+        let page = dir.join("replay.html");
+        if !page.exists() {
+            let mut file = TraceFile::create(&dir)?;
+            (replay.run)(TraceTo {
+                writer: &mut file.writer,
+                every_ticks: DEFAULT_EVERY_TICKS,
+            })?;
+            file.writer.flush().map_err(CliError::io(&file.path))?;
+            let html = super::view::render(&dir)?;
+            write_atomic(&page, html.as_bytes()).map_err(CliError::io(&page))?;
+        }
+        let _ = writeln!(
+            section,
+            "- [{name}]({TRACES_DIR}/{name}/replay.html): {}",
+            replay.caption,
+            name = replay.name
+        );
+    }
+    let report = out.join("REPORT.md");
+    let mut text = std::fs::read_to_string(&report).map_err(CliError::io(&report))?;
+    text.push_str(&section);
+    write_atomic(&report, text.as_bytes()).map_err(CliError::io(&report))
+}
