@@ -49,8 +49,8 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
 
   function layout() {
     const dpr = window.devicePixelRatio || 1;
-    const stage = document.getElementById("stage");
-    const width = Math.max(200, stage.clientWidth);
+    const main = document.querySelector("main"), aside = document.querySelector("aside");
+    const width = Math.max(200, main.clientWidth - aside.offsetWidth - 44);
     const height = Number(hash.get("height")) || Math.max(200, window.innerHeight - 250);
     const view = worldView(header.facade, width, height);
     world.style.width = `${view.width}px`;
@@ -77,16 +77,22 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
     tctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     drawTimeline(tctx, timeline.width / dpr, timeline.height / dpr, trace, tick, colourOf);
     state.shown = robots;
+    // Text and attributes change only with the frame: a page that relays out on every
+    // animation frame drops frames.
     if (k !== state.frame || !state.playing) {
       state.frame = k;
-      document.body.dataset.frame = String(k);
+      describeFrame(k, tick, robots.length);
     }
-    const it = iterationAt(header, iterations, tick);
-    const time = tick * header.tick_s;
-    clock.textContent = `frame ${k}/${frames.length - 1} · t = ${time.toFixed(1)} s · iteration ${it}/${header.iterations}`;
-    status.textContent = `${robots.length} robots live, ${frames[k].lost} lost · ${frames[k].links.length} docking links` +
-      (it > 0 && iterations[it - 1] ? ` · chosen for this iteration: ${iterations[it - 1].chosen || "none"}` : "");
     if (state.onDraw) state.onDraw();
+  }
+
+  function describeFrame(k, tick, live) {
+    if (!state.playing) document.body.dataset.frame = String(k);
+    const it = iterationAt(header, iterations, tick);
+    const time = frames[k].tick * header.tick_s;
+    clock.textContent = `frame ${k}/${frames.length - 1} · t = ${time.toFixed(1)} s · iteration ${it}/${header.iterations}`;
+    status.textContent = `${live} robots live, ${frames[k].lost} lost · ${frames[k].links.length} docking links` +
+      (it > 0 && iterations[it - 1] ? ` · chosen for this iteration: ${iterations[it - 1].chosen || "none"}` : "");
   }
 
   function setTick(tick) {
@@ -114,6 +120,7 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
   function pause() {
     state.playing = false;
     playButton.textContent = "▶";
+    document.body.dataset.frame = String(state.frame);
   }
 
   function advance(now) {
