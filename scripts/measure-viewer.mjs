@@ -69,14 +69,13 @@ try {
   await send("Runtime.enable");
   const first = [];
   for (let i = 0; i < Number(loads); i++) {
-    await send("Page.navigate", { url: `${url}#load=${i}` });
-    await send("Page.reload", { ignoreCache: true });
+    // A new query string each time: a whole new load, not a jump within the page.
+    await send("Page.navigate", { url: `${url}?load=${i}` });
     const since = await waitFor(send, "document.body && document.body.dataset.sinceNavigationMs", 30000);
     const script = await evaluate(send, "document.body.dataset.firstFrameMs");
     first.push({ since_navigation_ms: Number(since), viewer_script_ms: Number(script) });
   }
-  await send("Page.navigate", { url: `${url}#bench=${seconds}` });
-  await send("Page.reload", { ignoreCache: true });
+  await send("Page.navigate", { url: `${url}?load=bench#bench=${seconds}` });
   const bench = JSON.parse(await waitFor(send, "document.body && document.body.dataset.bench", (Number(seconds) + 30) * 1000));
   const sorted = first.map((f) => f.since_navigation_ms).sort((a, b) => a - b);
   console.log(JSON.stringify({

@@ -22,9 +22,10 @@ fn traced_run(name: &str, args: &[&str]) -> PathBuf {
     dir
 }
 
-fn cleaning_run() -> PathBuf {
+/// A short traced cleaning run in a folder of its own (tests run in parallel).
+fn cleaning_run(name: &str) -> PathBuf {
     traced_run(
-        "cleaning",
+        name,
         &[
             "run",
             "--layout",
@@ -127,7 +128,7 @@ fn shown_robots(dom: &str) -> Vec<Value> {
 #[test]
 #[ignore = "needs chromium: run scripts/test.sh, or apt-get install chromium"]
 fn the_page_counts_frames_and_robots_and_shows_the_traced_positions() {
-    for dir in [cleaning_run(), rendezvous_run()] {
+    for dir in [cleaning_run("counts"), rendezvous_run()] {
         let frames = records(&dir, "frame");
         let header = &records(&dir, "header")[0];
         let k = frames.len() * 2 / 3;
@@ -151,7 +152,7 @@ fn the_page_counts_frames_and_robots_and_shows_the_traced_positions() {
 #[test]
 #[ignore = "needs chromium: run scripts/test.sh, or apt-get install chromium"]
 fn the_screenshot_has_each_robots_colour_where_the_trace_puts_it() {
-    let dir = cleaning_run();
+    let dir = cleaning_run("screenshot");
     let frames = records(&dir, "frame");
     let k = frames.len() / 2;
     let png = dir.join("shot.png");
@@ -221,7 +222,7 @@ impl Image {
 
 #[test]
 fn the_page_is_one_file_that_needs_no_network() {
-    let dir = cleaning_run();
+    let dir = cleaning_run("one-file");
     let html = std::fs::read_to_string(dir.join("replay.html")).unwrap();
     for outside in [
         "<script src",
@@ -277,7 +278,7 @@ fn a_fifty_iteration_ten_robot_replay_is_at_most_15_mb() {
 
 #[test]
 fn no_trace_a_cut_trace_or_another_version_is_one_line_exit_2_and_nothing_written() {
-    let dir = cleaning_run();
+    let dir = cleaning_run("bad-input");
     let whole = std::fs::read_to_string(dir.join("trace.jsonl")).unwrap();
     let header_end = whole.find('\n').unwrap() + 1;
     let cases = [

@@ -17,12 +17,14 @@ use super::trace_file::{DEFAULT_EVERY_TICKS, TraceFile};
 /// The folder under a batch's output folder that holds the replays.
 pub const TRACES_DIR: &str = "traces";
 
-/// One run to replay: its folder name, a caption for the report, and the run itself, streaming
-/// its trace where it is told.
+/// A run that streams its trace where it is told.
+pub type TracedRun<'a> = Box<dyn FnOnce(TraceTo<'_>) -> Result<(), CliError> + 'a>;
+
+/// One run to replay: its folder name, a caption for the report, and the run itself.
 pub struct Replay<'a> {
     pub name: String,
     pub caption: String,
-    pub run: Box<dyn FnOnce(TraceTo<'_>) -> Result<(), CliError> + 'a>,
+    pub run: TracedRun<'a>,
 }
 
 /// Makes the replays missing under `out/traces/` and appends their links to `out/REPORT.md`.

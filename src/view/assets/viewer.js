@@ -65,6 +65,7 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
   }
 
   function draw() {
+    const began = performance.now();
     const { view, dpr, tick } = state;
     const ctx = world.getContext("2d");
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
@@ -83,7 +84,7 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
       state.frame = k;
       describeFrame(k, tick, robots.length);
     }
-    if (state.onDraw) state.onDraw();
+    if (state.onDraw) state.onDraw(began, performance.now() - began);
   }
 
   function describeFrame(k, tick, live) {
@@ -238,8 +239,8 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
 
   /** Plays at 1× for `seconds` and writes the intervals between drawn frames to data-bench. */
   function bench(seconds) {
-    const stamps = [];
-    state.onDraw = () => stamps.push(performance.now());
+    const stamps = [], costs = [];
+    state.onDraw = (began, cost) => { stamps.push(began); costs.push(cost); };
     setSpeed(1);
     play();
     setTimeout(() => {
@@ -247,11 +248,13 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
       state.onDraw = null;
       const gaps = stamps.slice(1).map((t, i) => t - stamps[i]).sort((a, b) => a - b);
       const median = gaps[gaps.length >> 1] || 0;
+      costs.sort((a, b) => a - b);
       document.body.dataset.bench = JSON.stringify({
         drawn: stamps.length, seconds, median_interval_ms: median,
         fps: stamps.length / seconds, p99_interval_ms: gaps[Math.floor(gaps.length * 0.99)] || 0,
         max_interval_ms: gaps[gaps.length - 1] || 0,
         dropped: gaps.filter((g) => g > 1.5 * median).length,
+        draw_median_ms: costs[costs.length >> 1] || 0, draw_max_ms: costs[costs.length - 1] || 0,
       });
     }, seconds * 1000);
   }
