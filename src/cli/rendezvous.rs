@@ -21,7 +21,7 @@ use serde::Serialize;
 
 use super::output::{write_csv, write_json};
 use super::replays::{self, Replay};
-use super::trace_file::{TraceArgs, TraceFile};
+use super::trace_file::{self, TraceArgs};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -142,17 +142,10 @@ fn one_run(args: &RendezvousArgs, template: &Scenario) -> Result<(), CliError> {
     let config = args.run_config(template);
     config.validate().map_err(CliError::input)?;
     let s = if args.trace.trace {
-        let mut file = TraceFile::create(&args.out)?;
-        let to = TraceTo {
-            writer: &mut file.writer,
-            every_ticks: args.trace.trace_every,
-        };
-        run_rendezvous_traced(&config, to, |_, _| {}).map_err(|e| match e {
-            RendezvousError::Trace(source) => CliError::Io {
-                path: file.path.clone(),
-                source,
-            },
-            e => CliError::input(e),
+        let run = |to: TraceTo<'_>| run_rendezvous_traced(&config, to, |_, _| {});
+        trace_file::traced(&args.out, args.trace.trace_every, run, |e| match e {
+            RendezvousError::Trace(source) => Ok(source),
+            e => Err(CliError::input(e)),
         })?
     } else {
         run_rendezvous(&config).map_err(CliError::input)?

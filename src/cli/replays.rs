@@ -5,14 +5,13 @@
 //! already in the folder is kept, so a resumed batch does not make it again.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::Path;
 
 use hh_swarm::batch::write_atomic;
 use hh_swarm::trace::TraceTo;
 
 use super::CliError;
-use super::trace_file::{DEFAULT_EVERY_TICKS, TraceFile};
+use super::trace_file::{self, DEFAULT_EVERY_TICKS};
 
 /// The folder under a batch's output folder that holds the replays.
 pub const TRACES_DIR: &str = "traces";
@@ -40,12 +39,7 @@ pub fn write(out: &Path, replays: Vec<Replay<'_>>) -> Result<(), CliError> {
         let dir = out.join(TRACES_DIR).join(&replay.name);
         let page = dir.join("replay.html");
         if !page.exists() {
-            let mut file = TraceFile::create(&dir)?;
-            (replay.run)(TraceTo {
-                writer: &mut file.writer,
-                every_ticks: DEFAULT_EVERY_TICKS,
-            })?;
-            file.writer.flush().map_err(CliError::io(&file.path))?;
+            trace_file::traced(&dir, DEFAULT_EVERY_TICKS, replay.run, Err)?;
             let html = super::view::render(&dir)?;
             write_atomic(&page, html.as_bytes()).map_err(CliError::io(&page))?;
         }

@@ -14,7 +14,7 @@ use hh_swarm::trace::TraceTo;
 use serde::Serialize;
 
 use super::output::{write_csv, write_json};
-use super::trace_file::{TraceArgs, TraceFile};
+use super::trace_file::{self, TraceArgs};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -131,21 +131,10 @@ pub fn execute(args: RunArgs) -> Result<(), CliError> {
         ));
     };
     let outcome = if args.trace.trace {
-        let mut file = TraceFile::create(&args.out)?;
-        let to = TraceTo {
-            writer: &mut file.writer,
-            every_ticks: args.trace.trace_every,
-        };
-        run_cleaning_traced(&scenario, to, on_iteration).map_err(|e| match e {
-            RunError::Trace(source) => CliError::Io {
-                path: file.path.clone(),
-                source,
-            },
-            e => {
-                // Bad input found once the run was built: leave no partial trace behind.
-                let _ = std::fs::remove_file(&file.path);
-                CliError::input(e)
-            }
+        let run = |to: TraceTo<'_>| run_cleaning_traced(&scenario, to, on_iteration);
+        trace_file::traced(&args.out, args.trace.trace_every, run, |e| match e {
+            RunError::Trace(source) => Ok(source),
+            e => Err(CliError::input(e)),
         })?
     } else {
         run_cleaning(&scenario, |_| {}, on_iteration).map_err(CliError::input)?

@@ -2,10 +2,11 @@
 //! (docs/trace-format.md), for `swarm-hh view`.
 
 use std::fs::File;
-use std::io::BufWriter;
-use std::path::{Path, PathBuf};
+use std::io::{self, BufWriter};
+use std::path::Path;
 
 use clap::Args;
+use hh_swarm::trace::TraceTo;
 
 use super::CliError;
 
@@ -26,21 +27,31 @@ pub struct TraceArgs {
     pub trace_every: u64,
 }
 
-/// A trace file being streamed, and where.
-pub struct TraceFile {
-    pub path: PathBuf,
-    pub writer: BufWriter<File>,
-}
-
-impl TraceFile {
-    /// Creates `dir/trace.jsonl` (and `dir`).
-    pub fn create(dir: &Path) -> Result<Self, CliError> {
-        std::fs::create_dir_all(dir).map_err(CliError::io(dir))?;
-        let path = dir.join(TRACE_FILE);
-        let file = File::create(&path).map_err(CliError::io(&path))?;
-        Ok(Self {
-            path,
-            writer: BufWriter::new(file),
-        })
-    }
+/// Runs `run` streaming its trace into `dir/trace.jsonl`, a frame every `every_ticks` ticks.
+/// `sort` tells a failure to write the trace (`Ok`: it becomes an I/O error naming the file)
+/// from any other error (`Err`: passed on, and no partial trace is left behind).
+pub fn traced<T, E>(
+    dir: &Path,
+    every_ticks: u64,
+    run: impl FnOnce(TraceTo<'_>) -> Result<T, E>,
+    sort: impl FnOnce(E) -> Result<io::Error, CliError>,
+) -> Result<T, CliError> {
+    std::fs::create_dir_all(dir).map_err(CliError::io(dir))?;
+    let path = dir.join(TRACE_FILE);
+    let file = File::create(&path).map_err(CliError::io(&path))?;
+    let mut writer = BufWriter::new(file);
+    let to = TraceTo {
+        writer: &mut writer,
+        every_ticks,
+    };
+    run(to).map_err(|e| match sort(e) {
+        Ok(source) => CliError::Io {
+            path: path.clone(),
+            source,
+        },
+        Err(e) => {
+            let _ = std::fs::remove_file(&path);
+            e
+        }
+    })
 }
