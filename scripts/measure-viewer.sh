@@ -2,6 +2,7 @@
 # Measures the replay viewer on a 50-iteration, 10-robot run (the issue's targets): the page's
 # size, its time to first frame in headless Chromium, and its frame rate playing at 1×.
 #   scripts/measure-viewer.sh [OUT_DIR] [LAYOUT]
+# (SWARM_HH=path/to/swarm-hh uses that binary instead of building the release one.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/measure-viewer}
@@ -16,8 +17,11 @@ need() {
 need "${CHROMIUM:-chromium}" chromium
 need node nodejs
 
-cargo build --release --quiet
-bin=${CARGO_TARGET_DIR:-target}/release/swarm-hh
+bin=${SWARM_HH:-}
+if [ -z "$bin" ]; then
+    cargo build --release --quiet
+    bin=${CARGO_TARGET_DIR:-target}/release/swarm-hh
+fi
 "$bin" run --layout "$layout" --robots 10 --iterations 50 --trace --out "$out"
 "$bin" view "$out"
 echo "trace.jsonl: $(stat -c %s "$out/trace.jsonl") bytes; replay.html: $(stat -c %s "$out/replay.html") bytes"

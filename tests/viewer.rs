@@ -68,13 +68,13 @@ fn records(dir: &Path, kind: &str) -> Vec<Value> {
         .collect()
 }
 
-/// Loads the page at frame K in headless Chromium (1280 × 900, one pixel per CSS pixel, the
+/// Loads the page at `#place` (`frame=K`, `iteration=N`) in headless Chromium (1280 × 900, one pixel per CSS pixel, the
 /// facade 600 px tall whatever the viewport, which differs between a DOM dump and a screenshot)
 /// and returns the DOM after its scripts ran; with `screenshot`, also takes a screenshot of it
 /// (a second load: Chromium does not do both in one).
-fn load(page: &Path, frame: usize, screenshot: Option<&Path>) -> String {
+fn load(page: &Path, place: &str, screenshot: Option<&Path>) -> String {
     let url = format!(
-        "file://{}#frame={frame}&height=600",
+        "file://{}#{place}&height=600",
         page.canonicalize().unwrap().display()
     );
     let chromium = |what: &str| {
@@ -132,7 +132,7 @@ fn the_page_counts_frames_and_robots_and_shows_the_traced_positions() {
         let frames = records(&dir, "frame");
         let header = &records(&dir, "header")[0];
         let k = frames.len() * 2 / 3;
-        let dom = load(&dir.join("replay.html"), k, None);
+        let dom = load(&dir.join("replay.html"), &format!("frame={k}"), None);
         let attr = |name| body_attribute(&dom, name).unwrap_or_default();
         assert_eq!(attr("data-frames"), frames.len().to_string());
         assert_eq!(attr("data-robots"), header["robots"].to_string());
@@ -156,7 +156,7 @@ fn the_screenshot_has_each_robots_colour_where_the_trace_puts_it() {
     let frames = records(&dir, "frame");
     let k = frames.len() / 2;
     let png = dir.join("shot.png");
-    let dom = load(&dir.join("replay.html"), k, Some(&png));
+    let dom = load(&dir.join("replay.html"), &format!("frame={k}"), Some(&png));
     let image = Image::read(&png);
     let shown = shown_robots(&dom);
     assert_eq!(shown.len(), frames[k]["robots"].as_array().unwrap().len());
@@ -177,6 +177,25 @@ fn the_screenshot_has_each_robots_colour_where_the_trace_puts_it() {
             );
         }
     }
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+#[ignore = "needs chromium: run scripts/test.sh, or apt-get install chromium"]
+fn jumping_to_an_iteration_shows_its_first_frame() {
+    let dir = cleaning_run("jump");
+    let frames = records(&dir, "frame");
+    let period = records(&dir, "header")[0]["iteration_ticks"]
+        .as_u64()
+        .unwrap();
+    let dom = load(&dir.join("replay.html"), "iteration=3", None);
+    let k: usize = body_attribute(&dom, "data-frame").unwrap().parse().unwrap();
+    let tick = |k: usize| frames[k]["tick"].as_u64().unwrap();
+    // The first frame after iteration 2's last tick.
+    assert!(
+        tick(k) > 2 * period && tick(k - 1) <= 2 * period,
+        "frame {k}"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }
 

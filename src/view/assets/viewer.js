@@ -1,7 +1,7 @@
 "use strict";
 // The player: playback state (a time in ticks), controls and keyboard, and `window.viewer`, the
-// page's API for tests and measurements. In the address, `#frame=K` shows frame K on load,
-// `height=PX` fixes the facade's height on screen (else it fits the window), and `bench=S`
+// page's API for tests and measurements. In the address, `#frame=K` shows frame K on load
+// (`iteration=N`: the first frame of iteration N), `height=PX` fixes the facade's height on screen (else it fits the window), and `bench=S`
 // plays at 1× for S seconds and writes the intervals between drawn frames to `data-bench`.
 
 const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
@@ -232,7 +232,8 @@ const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64, 128, 256];
   };
 
   layout();
-  setFrame(hash.has("frame") ? Number(hash.get("frame")) : 0);
+  if (hash.has("iteration")) goToIteration(Number(hash.get("iteration")));
+  else setFrame(hash.has("frame") ? Number(hash.get("frame")) : 0);
   document.body.dataset.firstFrameMs = (performance.now() - started).toFixed(1);
   document.body.dataset.sinceNavigationMs = performance.now().toFixed(1);
   if (hash.has("bench")) bench(Number(hash.get("bench")) || 5);
