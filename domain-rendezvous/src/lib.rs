@@ -19,9 +19,12 @@ mod objective;
 pub mod report;
 mod run;
 
-pub use batch::{BatchConfig, BatchOutcome, BatchProgress, run_batch};
+pub use batch::{BatchConfig, BatchOutcome, BatchProgress, RunKey, run_batch};
 pub use error::RendezvousError;
 pub use gathering::{DEFAULT_GATHER_THRESHOLD_M, iterations_to_gather, swarm_diameter};
 pub use objective::RendezvousObjective;
 pub use report::{CleaningUsage, RendezvousReport};
-pub use run::{RendezvousRunConfig, RendezvousSummary, run_rendezvous, run_rendezvous_with};
+pub use run::{
+    RendezvousRunConfig, RendezvousSummary, run_rendezvous, run_rendezvous_traced,
+    run_rendezvous_with,
+};

@@ -9,15 +9,19 @@ use clap::Args;
 use domain_cleaning::CleaningParams;
 use domain_cleaning::experiment::{CleaningSummary, Scenario, run_cleaning};
 use domain_rendezvous::{
-    BatchConfig, CleaningUsage, RendezvousRunConfig, run_batch, run_rendezvous,
+    BatchConfig, CleaningUsage, RendezvousError, RendezvousRunConfig, run_batch, run_rendezvous,
+    run_rendezvous_traced,
 };
 use hh_core::AnySelector;
 use hh_swarm::batch::{RunStore, run_parallel};
 use hh_swarm::facade::Layout;
 use hh_swarm::sim::derive_seed;
+use hh_swarm::trace::TraceTo;
 use serde::Serialize;
 
 use super::output::{write_csv, write_json};
+use super::replays::{self, Replay};
+use super::trace_file::{self, TraceArgs};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -66,6 +70,12 @@ pub struct RendezvousArgs {
     /// hyper-parameters is refused.
     #[arg(long, value_name = "FILE.toml")]
     scenario: Option<PathBuf>,
+    #[command(flatten)]
+    trace: TraceArgs,
+    /// With --runs: keep replays of the first N learning runs on each layout (traces/ holds
+    /// their trace.jsonl and replay.html, and REPORT.md links them).
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    trace_runs: usize,
 }
 
 impl RendezvousArgs {
@@ -116,7 +126,14 @@ struct IterationRow<'a> {
 pub fn execute(args: RendezvousArgs) -> Result<(), CliError> {
     let template = args.template()?;
     match args.runs {
+        None if args.trace_runs > 0 => Err(CliError::Input(
+            "--trace-runs keeps replays of a batch's runs: give --runs too (one run: --trace)"
+                .into(),
+        )),
         None => one_run(&args, &template),
+        Some(_) if args.trace.trace => Err(CliError::Input(
+            "--trace traces one run: for a batch (--runs) use --trace-runs N".into(),
+        )),
         Some(runs) => batch(&args, &template, runs),
     }
 }
@@ -124,7 +141,15 @@ pub fn execute(args: RendezvousArgs) -> Result<(), CliError> {
 fn one_run(args: &RendezvousArgs, template: &Scenario) -> Result<(), CliError> {
     let config = args.run_config(template);
     config.validate().map_err(CliError::input)?;
-    let s = run_rendezvous(&config).map_err(CliError::input)?;
+    let s = if args.trace.trace {
+        let run = |to: TraceTo<'_>| run_rendezvous_traced(&config, to, |_, _| {});
+        trace_file::traced(&args.out, args.trace.trace_every, run, |e| match e {
+            RendezvousError::Trace(source) => Ok(source),
+            e => Err(CliError::input(e)),
+        })?
+    } else {
+        run_rendezvous(&config).map_err(CliError::input)?
+    };
     write_json(&args.out.join("summary.json"), &s)?;
     // diameter_per_iteration starts with the diameter at the start (iteration 0).
     let rows = s
@@ -197,6 +222,27 @@ fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), 
     })
     .map_err(|e| CliError::Failed(e.to_string()))?;
     bar.finish_and_clear();
+    let replays = config
+        .keys()
+        .into_iter()
+        .filter(|k| k.learning && k.index < args.trace_runs)
+        .map(|key| {
+            let run = config.run_config(key);
+            Replay {
+                name: format!("{}-learning-{:03}", key.layout, key.index),
+                caption: format!(
+                    "{} layout, learning, run {} (seed {})",
+                    key.layout, key.index, run.seed
+                ),
+                run: Box::new(move |to| {
+                    run_rendezvous_traced(&run, to, |_, _| {})
+                        .map(|_| ())
+                        .map_err(|e| CliError::Failed(format!("replay of {}: {e}", key.layout)))
+                }),
+            }
+        })
+        .collect();
+    replays::write(&config.out_dir, replays)?;
     println!(
         "{} rendezvous runs ({} resumed) and {} cleaning runs for the usage contrast → {}",
         outcome.summaries.len(),
