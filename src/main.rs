@@ -7,13 +7,20 @@ mod tune;
 use std::process::ExitCode;
 
 use clap::Parser;
+use clap::error::ErrorKind;
 
 fn main() -> ExitCode {
-    let args = cli::Cli::parse();
-    match cli::execute(args) {
+    let result = match cli::Cli::try_parse() {
+        Ok(args) => cli::execute(args),
+        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+            e.exit()
+        }
+        Err(e) => Err(cli::CliError::usage(&e)),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            eprintln!("error: {}", e.one_line());
             ExitCode::from(e.exit_code())
         }
     }

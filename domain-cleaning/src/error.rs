@@ -8,7 +8,7 @@ use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
 #[derive(Debug, thiserror::Error)]
 pub enum CleaningError {
     /// A [`crate::CleaningParams`] field (or another numeric input) is out of its range.
-    #[error("`{field}` = {value} is invalid: expected {expected}")]
+    #[error("`{field}` = {value:?} is invalid: expected {expected}")]
     InvalidParameter {
         field: &'static str,
         value: f64,

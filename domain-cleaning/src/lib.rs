@@ -14,4 +14,4 @@ pub mod stats;
 pub use dirt::{CellKind, CleaningTally, DirtGrid};
 pub use error::CleaningError;
 pub use objective::CleaningEfficiency;
-pub use params::{CleaningParams, MAX_CELL_M};
+pub use params::{CleaningParams, MAX_CELL_M, MAX_DIRT_CELLS};

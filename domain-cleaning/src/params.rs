@@ -7,6 +7,9 @@ use crate::CleaningError;
 
 /// Largest dirt cell the grid may use, metres (issue 5: "cells ≤ 5 cm").
 pub const MAX_CELL_M: f64 = 0.05;
+/// The most cells a dirt grid may have (a 100 m × 100 m facade at 5 cm), so that a fine swath
+/// on a large facade is refused up front rather than exhausting memory.
+pub const MAX_DIRT_CELLS: f64 = 4_000_000.0;
 
 /// How a robot cleans (Sect. 5.1, Fig. 4).
 ///
@@ -52,36 +55,63 @@ impl CleaningParams {
         area_m2 / self.unit_area_m2
     }
 
-    /// Checks every field; the error names the first bad one.
+    /// Checks every field; the error names the first bad one and its range.
     pub fn validate(&self) -> Result<(), CleaningError> {
-        let positive = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(CleaningError::InvalidParameter {
+        let real = [
+            (
+                "swath_width_m",
+                self.swath_width_m,
+                0.01,
+                2.0,
+                "metres in [0.01, 2]",
+            ),
+            (
+                "unit_area_m2",
+                self.unit_area_m2,
+                f64::MIN_POSITIVE,
+                1e4,
+                "m² in (0, 10000]",
+            ),
+            (
+                "removal_fraction",
+                self.removal_fraction,
+                f64::MIN_POSITIVE,
+                1.0,
+                "a fraction in (0, 1]",
+            ),
+        ];
+        for (field, value, min, max, expected) in real {
+            if !(value.is_finite() && value >= min && value <= max) {
+                return Err(CleaningError::InvalidParameter {
                     field,
                     value,
-                    expected: "a finite number > 0",
-                })
+                    expected,
+                });
             }
-        };
-        positive("swath_width_m", self.swath_width_m)?;
-        positive("unit_area_m2", self.unit_area_m2)?;
-        if !(self.removal_fraction > 0.0 && self.removal_fraction <= 1.0) {
-            return Err(CleaningError::InvalidParameter {
-                field: "removal_fraction",
-                value: self.removal_fraction,
-                expected: "a fraction in (0, 1]",
-            });
         }
-        if self.cells_per_swath == 0 || self.cell_m() > MAX_CELL_M {
+        if !(1..=64).contains(&self.cells_per_swath) || self.cell_m() > MAX_CELL_M {
             return Err(CleaningError::InvalidParameter {
                 field: "cells_per_swath",
                 value: f64::from(self.cells_per_swath),
-                expected: "at least 1, and enough that swath_width_m / cells_per_swath ≤ 0.05 m",
+                expected: "1 to 64, and enough that swath_width_m / cells_per_swath ≤ 0.05 m",
             });
         }
         Ok(())
+    }
+
+    /// Checks that the grid over a `width_m` × `height_m` box stays within
+    /// [`MAX_DIRT_CELLS`].
+    pub fn check_grid(&self, width_m: f64, height_m: f64) -> Result<(), CleaningError> {
+        let cells = (width_m / self.cell_m()).ceil() * (height_m / self.cell_m()).ceil();
+        if cells.is_finite() && cells <= MAX_DIRT_CELLS {
+            Ok(())
+        } else {
+            Err(CleaningError::InvalidParameter {
+                field: "cells_per_swath",
+                value: f64::from(self.cells_per_swath),
+                expected: "a dirt grid of at most 4,000,000 cells over the facade: fewer cells across the swath, a wider swath or a smaller facade",
+            })
+        }
     }
 }
 

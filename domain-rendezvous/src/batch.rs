@@ -11,7 +11,7 @@
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use hh_swarm::batch::{RunStore, run_parallel};
+use hh_swarm::batch::{MAX_THREADS, RunStore, run_parallel};
 use hh_swarm::facade::Layout;
 use hh_swarm::sim::derive_seed;
 use serde::{Deserialize, Serialize};
@@ -156,12 +156,26 @@ impl BatchConfig {
         if self.layouts.is_empty() {
             return field("layouts", "at least one layout");
         }
-        if self.runs == 0 {
-            return field("runs", "at least 1 run per layout and arm");
+        if !(1..=MAX_RUNS).contains(&self.runs) {
+            return Err(RendezvousError::Field {
+                field: "runs",
+                value: self.runs as f64,
+                expected: "1 to 10,000 runs per layout and arm",
+            });
+        }
+        if self.jobs > MAX_THREADS {
+            return Err(RendezvousError::Field {
+                field: "jobs",
+                value: self.jobs as f64,
+                expected: "at most 256 worker threads (0: one per core)",
+            });
         }
         self.run.validate()
     }
 }
+
+/// The most runs per layout and arm a batch may ask for.
+pub const MAX_RUNS: usize = 10_000;
 
 /// Runs the batch (skipping runs already in `out_dir`), writes the report and returns it.
 /// `progress` is called from the worker threads after each run.

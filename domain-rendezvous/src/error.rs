@@ -10,7 +10,7 @@ use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
 #[derive(Debug, thiserror::Error)]
 pub enum RendezvousError {
     /// A configuration field is out of its range.
-    #[error("`{field}` = {value} is invalid: expected {expected}")]
+    #[error("`{field}` = {value:?} is invalid: expected {expected}")]
     Field {
         field: &'static str,
         value: f64,

@@ -8,7 +8,7 @@ use std::time::Instant;
 use hh_core::AnySelector;
 use hh_swarm::facade::{Layout, Placement, place_robots};
 use hh_swarm::sim::derive_seed;
-use hh_swarm::swarm::{IterationRecord, SwarmConfig, SwarmRun};
+use hh_swarm::swarm::{IterationRecord, MAX_ROBOTS, SwarmConfig, SwarmRun};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
@@ -92,8 +92,8 @@ impl RendezvousRunConfig {
                 expected,
             })
         };
-        if self.robots < 2 {
-            return field("robots", self.robots as f64, "at least 2 robots");
+        if !(2..=MAX_ROBOTS).contains(&self.robots) {
+            return field("robots", self.robots as f64, "2 to 500 robots");
         }
         if self.iterations == 0 {
             return field("iterations", 0.0, "at least 1");

@@ -6,7 +6,9 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ConfigError {
     /// `field` must lie in `[min, max]` and be finite.
-    #[error("{field} = {value} is out of range: it must be a finite number in [{min}, {max}]")]
+    #[error(
+        "{field} = {value:?} is out of range: it must be a finite number in [{min:?}, {max:?}]"
+    )]
     OutOfRange {
         field: &'static str,
         value: f64,
@@ -14,7 +16,7 @@ pub enum ConfigError {
         max: f64,
     },
     /// `field` must be a finite number.
-    #[error("{field} = {value} is not a finite number")]
+    #[error("{field} = {value:?} is not a finite number")]
     NotFinite { field: &'static str, value: f64 },
     /// The repository must hold at least one heuristic.
     #[error("the heuristic repository is empty: at least one heuristic is needed")]

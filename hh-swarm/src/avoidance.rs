@@ -89,7 +89,7 @@ impl Twist {
 /// The robot's speed limits (Fig. 4: 0.5 m/s, 0.66 rad/s). The simulation clamps too; behaviours
 /// clamp first so that what they command is what the robot does.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SpeedLimits {
     /// Maximum |linear velocity|, m/s.
     pub linear_mps: f64,
@@ -119,7 +119,7 @@ impl SpeedLimits {
 
 /// The avoidance parameters: Table 1 (K_rise, K_ω, R_avoid) plus the two the paper leaves open.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct AvoidanceParams {
     /// K_rise, dimensionless (Table 1: 1.0).
     pub k_rise: f64,
@@ -134,6 +134,8 @@ pub struct AvoidanceParams {
     /// it faces away from the edge rather than along it.
     pub gap_clearance_rad: f64,
     /// Body radius, metres (Fig. 4: 0.3 m): used to tell which IR rays hit an exempt neighbour.
+    /// Always the robot's radius (`BehaviourParams::for_robot`), never read from a file.
+    #[serde(skip)]
     pub body_radius_m: f64,
     /// Speed at and above which ω_multi acts in full, m/s (default 0.5, the robot's top speed);
     /// below it the turn correction scales with the desired speed.

@@ -81,6 +81,9 @@ fn remove_partials(dir: &Path) -> io::Result<()> {
     Ok(())
 }
 
+/// The most worker threads a batch may ask for (each is a real thread).
+pub const MAX_THREADS: usize = 256;
+
 /// Runs `work` on every job on a pool of `threads` threads (0: one per core) and returns the
 /// results in job order. `on_done(index, &result)` is called as each finishes (from the worker
 /// thread), for a progress bar or to store the result at once.

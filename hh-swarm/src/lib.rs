@@ -10,6 +10,7 @@ pub mod facade;
 pub mod hyper;
 mod physics;
 pub mod radio;
+pub mod range;
 pub mod robot;
 mod sensing;
 pub mod sim;

@@ -19,10 +19,11 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::controller::{Envelope, RobotId};
+use crate::range::{OutOfRange, Range};
 
 /// Radio parameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct RadioConfig {
     /// Range, centre to centre, metres (Fig. 4: 200 m).
     pub range_m: f64,
@@ -42,29 +43,20 @@ impl Default for RadioConfig {
     }
 }
 
-/// A [`RadioConfig`] field with a value it cannot take.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("radio parameter {field} is invalid: {value}")]
-pub struct RadioConfigError {
-    pub field: &'static str,
-    pub value: f64,
-}
+/// A [`RadioConfig`] field with a value it cannot take (named `sim.radio.<field>`).
+pub type RadioConfigError = OutOfRange;
+
+/// The longest latency a message may be given, ticks (about 5 minutes at 32 ms): messages in
+/// flight are held in memory until due.
+pub const MAX_LATENCY_TICKS: u64 = 10_000;
 
 impl RadioConfig {
+    /// Checks the range (at most 100 km), the loss probability (in [0, 1]) and the latency.
     pub fn validate(&self) -> Result<(), RadioConfigError> {
-        if !(self.range_m.is_finite() && self.range_m >= 0.0) {
-            return Err(RadioConfigError {
-                field: "range_m",
-                value: self.range_m,
-            });
-        }
-        if !(self.loss_probability.is_finite() && (0.0..=1.0).contains(&self.loss_probability)) {
-            return Err(RadioConfigError {
-                field: "loss_probability",
-                value: self.loss_probability,
-            });
-        }
-        Ok(())
+        Range::closed(0.0, 1e5).check("sim.radio.range_m", self.range_m)?;
+        Range::closed(0.0, 1.0).check("sim.radio.loss_probability", self.loss_probability)?;
+        Range::closed(0.0, MAX_LATENCY_TICKS as f64)
+            .check_count("sim.radio.latency_ticks", self.latency_ticks)
     }
 }
 
@@ -294,7 +286,7 @@ mod tests {
         };
         assert_eq!(
             Radio::<()>::new(config, 1, 0).err().map(|e| e.field),
-            Some("loss_probability")
+            Some("sim.radio.loss_probability")
         );
     }
 }

@@ -2,10 +2,12 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::range::{OutOfRange, Range};
+
 /// Physical and sensor parameters of every robot. `Default` is the paper's Fig. 4 table where it
 /// gives a value; the rest are our choices, documented per field.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct RobotParams {
     /// Body radius, metres (Fig. 4: 0.3 m).
     pub radius_m: f64,
@@ -60,54 +62,78 @@ impl Default for RobotParams {
     }
 }
 
-/// A [`RobotParams`] field with a value it cannot take.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("robot parameter {field} is invalid: {value}")]
-pub struct RobotParamsError {
-    pub field: &'static str,
-    pub value: f64,
-}
+/// A [`RobotParams`] field with a value it cannot take (the field is named `robot.<field>`).
+pub type RobotParamsError = OutOfRange;
 
 impl RobotParams {
-    /// Checks that every length, speed and mass is finite and positive (`cliff_probe_ahead_m`
-    /// and `dock_range_m` may be 0), and that there is at least one IR ray.
+    /// Checks every field against its range: lengths, speeds and the mass finite and positive
+    /// (`cliff_probe_ahead_m` and `cliff_probe_bearing_rad` may be 0), support a fraction, and
+    /// upper bounds that keep a body a robot (at most 2 m across is 1 m of radius; at most 64
+    /// IR rays, 8 gripper links).
     pub fn validate(&self) -> Result<(), RobotParamsError> {
-        let positive = [
-            ("radius_m", self.radius_m),
-            ("max_linear_mps", self.max_linear_mps),
-            ("max_angular_radps", self.max_angular_radps),
-            ("mass_kg", self.mass_kg),
-            ("ir_range_m", self.ir_range_m),
-            ("neighbour_range_m", self.neighbour_range_m),
-            ("wheel_half_track_m", self.wheel_half_track_m),
+        let real = [
+            ("robot.radius_m", self.radius_m, Range::positive(1.0)),
+            (
+                "robot.max_linear_mps",
+                self.max_linear_mps,
+                Range::positive(10.0),
+            ),
+            (
+                "robot.max_angular_radps",
+                self.max_angular_radps,
+                Range::positive(10.0),
+            ),
+            ("robot.mass_kg", self.mass_kg, Range::positive(1000.0)),
+            ("robot.ir_range_m", self.ir_range_m, Range::positive(10.0)),
+            (
+                "robot.neighbour_range_m",
+                self.neighbour_range_m,
+                Range::positive(100.0),
+            ),
+            (
+                "robot.wheel_half_track_m",
+                self.wheel_half_track_m,
+                Range::positive(1.0),
+            ),
+            (
+                "robot.dock_range_m",
+                self.dock_range_m,
+                Range::positive(1.0),
+            ),
+            (
+                "robot.cliff_probe_ahead_m",
+                self.cliff_probe_ahead_m,
+                Range::closed(0.0, 1.0),
+            ),
+            (
+                "robot.cliff_probe_bearing_rad",
+                self.cliff_probe_bearing_rad,
+                Range::closed(0.0, std::f64::consts::FRAC_PI_2),
+            ),
+            (
+                "robot.fall_below_support",
+                self.fall_below_support,
+                Range::closed(0.0, 1.0),
+            ),
         ];
-        for (field, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err(RobotParamsError { field, value });
-            }
+        for (field, value, range) in real {
+            range.check(field, value)?;
         }
-        let non_negative = [
-            ("cliff_probe_ahead_m", self.cliff_probe_ahead_m),
-            ("dock_range_m", self.dock_range_m),
-            ("cliff_probe_bearing_rad", self.cliff_probe_bearing_rad),
+        let counts = [
+            (
+                "robot.ir_ray_count",
+                self.ir_ray_count,
+                Range::closed(1.0, 64.0),
+            ),
+            ("robot.max_links", self.max_links, Range::closed(0.0, 8.0)),
+            (
+                "robot.max_unsupported_links",
+                self.max_unsupported_links,
+                Range::closed(0.0, 64.0),
+            ),
         ];
-        for (field, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(RobotParamsError { field, value });
-            }
-        }
-        if !(self.fall_below_support.is_finite() && (0.0..=1.0).contains(&self.fall_below_support))
-        {
-            return Err(RobotParamsError {
-                field: "fall_below_support",
-                value: self.fall_below_support,
-            });
-        }
-        if self.ir_ray_count == 0 {
-            return Err(RobotParamsError {
-                field: "ir_ray_count",
-                value: 0.0,
-            });
+        for (field, value, range) in counts {
+            range.check_count(field, value as u64)?;
         }
         Ok(())
     }

@@ -1,5 +1,9 @@
 use std::path::PathBuf;
 
+/// The longest message printed, in characters: an error echoes the input it refuses, and that
+/// input may be a 20 kB line.
+const MAX_MESSAGE_CHARS: usize = 300;
+
 /// What went wrong, and the exit code that says so: 2 for bad input (nothing was written),
 /// 1 for a failure while working.
 #[derive(Debug, thiserror::Error)]
@@ -31,5 +35,45 @@ impl CliError {
     pub fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
         let path = path.into();
         move |source| CliError::Io { path, source }
+    }
+
+    /// A command-line parsing error as bad input: clap's first line (which names the flag and
+    /// the value), without its `error:` prefix, tips and usage.
+    pub fn usage(e: &clap::Error) -> Self {
+        let text = e.to_string();
+        let first = text.lines().next().unwrap_or_default();
+        CliError::Input(first.strip_prefix("error: ").unwrap_or(first).to_owned())
+    }
+
+    /// The message as one printable line of at most [`MAX_MESSAGE_CHARS`] characters: line
+    /// breaks and other control characters escaped, a longer message cut with `…`.
+    pub fn one_line(&self) -> String {
+        let mut line = String::new();
+        for (count, c) in self.to_string().chars().enumerate() {
+            if count == MAX_MESSAGE_CHARS {
+                line.push('…');
+                break;
+            }
+            if c.is_control() {
+                line.extend(c.escape_default());
+            } else {
+                line.push(c);
+            }
+        }
+        line
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_message_is_one_line_with_control_characters_escaped_and_cut_when_long() {
+        let e = CliError::Input("bad `a\nb\u{1b}[31m`\r".into());
+        assert_eq!(e.one_line(), "bad `a\\nb\\u{1b}[31m`\\r");
+        let long = CliError::Input("x".repeat(20_000)).one_line();
+        assert_eq!(long.chars().count(), MAX_MESSAGE_CHARS + 1);
+        assert!(long.ends_with('…'));
     }
 }

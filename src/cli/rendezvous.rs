@@ -17,7 +17,7 @@ use hh_swarm::facade::Layout;
 use hh_swarm::sim::derive_seed;
 use serde::Serialize;
 
-use super::output::{write_csv, write_json};
+use super::output::{prepare_out, write_csv, write_json};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -28,10 +28,10 @@ pub struct RendezvousArgs {
     layout: Option<Layout>,
     /// Number of robots (at least 2), scattered over all surfaces at the start [default: 10, or
     /// the scenario's].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     robots: Option<usize>,
     /// Decision intervals of 40 s [default: 50, or the scenario's].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
     /// Heuristic selection with learning: roulette, greedy or random [default: roulette, or the
     /// scenario's `swarm.agent.selector`].
@@ -41,10 +41,15 @@ pub struct RendezvousArgs {
     #[arg(long)]
     no_learning: bool,
     /// Seed of the run, or of the batch.
-    #[arg(long, value_name = "SEED", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "SEED",
+        default_value_t = 0
+    )]
     seed: u64,
     /// The swarm has gathered when its diameter is at or below this, metres.
-    #[arg(long, value_name = "M", default_value_t = domain_rendezvous::DEFAULT_GATHER_THRESHOLD_M)]
+    #[arg(long, allow_negative_numbers = true, value_name = "M", default_value_t = domain_rendezvous::DEFAULT_GATHER_THRESHOLD_M)]
     gather_threshold: f64,
     /// Keep running after the swarm has gathered (by default a run stops then: the task is
     /// accomplished, Fig. 1's termination).
@@ -52,10 +57,15 @@ pub struct RendezvousArgs {
     run_all: bool,
     /// Run a batch of this many seeds per layout, with and without learning, and write REPORT.md
     /// and rendezvous.json (resumable: run again on the same folder).
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     runs: Option<usize>,
     /// Worker threads for a batch (0: one per core). Results do not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "N",
+        default_value_t = 0
+    )]
     jobs: usize,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/rendezvous")]
@@ -78,6 +88,11 @@ impl RendezvousArgs {
         if template.facade.is_some() {
             return Err(CliError::Input(
                 "rendezvous runs the paper's layouts: remove [facade] from the scenario (choose the layout with --layout)".into(),
+            ));
+        }
+        if template.placement.is_some() {
+            return Err(CliError::Input(
+                "rendezvous scatters the robots over every surface: remove `placement` from the scenario".into(),
             ));
         }
         Ok(template)
@@ -124,6 +139,7 @@ pub fn execute(args: RendezvousArgs) -> Result<(), CliError> {
 fn one_run(args: &RendezvousArgs, template: &Scenario) -> Result<(), CliError> {
     let config = args.run_config(template);
     config.validate().map_err(CliError::input)?;
+    prepare_out(&args.out)?;
     let s = run_rendezvous(&config).map_err(CliError::input)?;
     write_json(&args.out.join("summary.json"), &s)?;
     // diameter_per_iteration starts with the diameter at the start (iteration 0).
@@ -186,6 +202,7 @@ fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), 
     };
     config.validate().map_err(CliError::input)?;
     template.cleaning.validate().map_err(CliError::input)?;
+    prepare_out(&args.out)?;
     config
         .claim()
         .map_err(|e| CliError::Failed(e.to_string()))?;

@@ -7,28 +7,44 @@ use domain_cleaning::experiment::Scenario;
 use domain_cleaning::protocol::{ProtocolConfig, reproduce};
 use hh_swarm::behaviours::Repository;
 
+use super::output::prepare_out;
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
 pub struct ReproduceArgs {
     /// Scales the run counts: 1 is the paper's 50 (learning vs none) and 200 (per selector) runs
     /// per layout; 0.1 gives 5 and 20 for a quick look.
-    #[arg(long, value_name = "X", default_value_t = 1.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "X",
+        default_value_t = 1.0
+    )]
     runs_scale: f64,
     /// Worker threads (0: one per core). Results do not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "N",
+        default_value_t = 0
+    )]
     jobs: usize,
     /// Report folder; run again on the same folder to resume a stopped batch.
     #[arg(long, value_name = "DIR", default_value = "out/reproduce")]
     out: PathBuf,
     /// Batch seed; every run's seed derives from it.
-    #[arg(long, value_name = "SEED", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "SEED",
+        default_value_t = 0
+    )]
     seed: u64,
     /// Robots per run (the paper does not give its count) [default: 10, or the scenario's].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     robots: Option<usize>,
     /// Decision intervals of 40 s per run [default: 50, or the scenario's].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
     /// A TOML scenario whose hyper-parameters (the [swarm] and [cleaning] tables, robots) every
     /// run takes; the protocol sets layouts, seeds, selectors and learning itself.
@@ -55,6 +71,11 @@ pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
             "reproduce runs the paper's four layouts: remove `layout` and [facade] from the scenario".into(),
         ));
     }
+    if template.placement.is_some() {
+        return Err(CliError::Input(
+            "reproduce starts every run as Sect. 5 does, on the largest surface: remove `placement` from the scenario".into(),
+        ));
+    }
     let config = ProtocolConfig {
         runs_scale: args.runs_scale,
         robots: args.robots.unwrap_or(template.robots),
@@ -68,6 +89,7 @@ pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
         ..ProtocolConfig::default()
     };
     config.validate().map_err(CliError::input)?;
+    prepare_out(&config.out_dir)?;
     let bar = progress::bar(config.keys().len() as u64, "reproducing Sect. 5", "runs");
     let outcome = reproduce(&config, |p| {
         bar.set_position(p.done as u64);

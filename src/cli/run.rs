@@ -11,7 +11,7 @@ use hh_swarm::facade::Layout;
 use hh_swarm::trace::TraceRecorder;
 use serde::Serialize;
 
-use super::output::{write_csv, write_json};
+use super::output::{prepare_out, write_csv, write_json};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -25,10 +25,10 @@ pub struct RunArgs {
     #[arg(long, value_name = "FILE.toml")]
     scenario: Option<PathBuf>,
     /// Number of robots [default: 10].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     robots: Option<usize>,
     /// Decision intervals of 40 s [default: 50].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
     /// Heuristic selection: roulette, greedy or random [default: roulette].
     #[arg(long, value_name = "SELECTOR")]
@@ -43,7 +43,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "LIST")]
     behaviours: Option<String>,
     /// Seed of the run (facade, start, robots, radio) [default: 0].
-    #[arg(long, value_name = "SEED")]
+    #[arg(long, allow_negative_numbers = true, value_name = "SEED")]
     seed: Option<u64>,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/run")]
@@ -52,7 +52,7 @@ pub struct RunArgs {
     #[arg(long)]
     trace: bool,
     /// Ticks (32 ms) between trace frames.
-    #[arg(long, value_name = "TICKS", default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "TICKS", default_value_t = 8, value_parser = clap::value_parser!(u64).range(1..))]
     trace_every: u64,
 }
 
@@ -86,16 +86,16 @@ impl RunArgs {
         if let Some(seed) = self.seed {
             scenario.seed = seed;
         }
-        scenario.validate().map_err(CliError::input)?;
-        scenario.build_facade().map_err(CliError::input)?;
+        scenario.prepare().map_err(CliError::input)?;
         Ok(scenario)
     }
 }
 
-/// Reads a TOML scenario file; a missing or malformed file is bad input naming the file.
+/// Reads a TOML scenario file; a missing or malformed file is bad input naming the file (and
+/// the flag).
 pub fn read_scenario(path: &Path) -> Result<Scenario, CliError> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+        .map_err(|e| CliError::Input(format!("--scenario {}: {e}", path.display())))?;
     Scenario::from_toml_str(&text).map_err(|e| CliError::Input(format!("{}: {e}", path.display())))
 }
 
@@ -118,6 +118,7 @@ struct IterationRow<'a> {
 
 pub fn execute(args: RunArgs) -> Result<(), CliError> {
     let scenario = args.scenario()?;
+    prepare_out(&args.out)?;
     let bar = progress::bar(
         u64::from(scenario.swarm.iterations),
         &format!("cleaning {}", scenario.layout_name()),

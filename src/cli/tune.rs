@@ -51,25 +51,30 @@ pub struct TuneArgs {
     #[command(subcommand)]
     eval: Option<TuneCommand>,
     /// irace's budget (maxExperiments): cleaning runs in the whole race.
-    #[arg(long, value_name = "N", default_value_t = 4000, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 4000, value_parser = clap::value_parser!(u32).range(1..))]
     budget: u32,
     /// Decision intervals per run (Sect. 5.1: 50).
-    #[arg(long, value_name = "N", default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 50, value_parser = clap::value_parser!(u32).range(1..))]
     iterations: u32,
     /// Length T of one decision interval, seconds (Table 1: 40).
-    #[arg(long, value_name = "S", default_value_t = 40.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "S",
+        default_value_t = 40.0
+    )]
     interval_s: f64,
     /// Robots in every run.
-    #[arg(long, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     robots: u64,
     /// Training seeds per layout (instances: 4 × N).
-    #[arg(long, value_name = "N", default_value_t = 25, value_parser = clap::value_parser!(u32).range(2..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 25, value_parser = clap::value_parser!(u32).range(2..))]
     instances_per_layout: u32,
     /// Experiments irace runs at once.
-    #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..))]
     parallel: u32,
     /// irace's seed.
-    #[arg(long, value_name = "SEED", default_value_t = 1, value_parser = clap::value_parser!(u64).range(0..=i64::from(i32::MAX) as u64))]
+    #[arg(long, allow_negative_numbers = true, value_name = "SEED", default_value_t = 1, value_parser = clap::value_parser!(u64).range(0..=i64::from(i32::MAX) as u64))]
     seed: u64,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/tune")]
@@ -88,11 +93,26 @@ enum TuneCommand {
 /// cleaned) as its last line; a bad configuration or instance is an error on stderr, exit 2.
 #[derive(Debug, Args)]
 struct EvalArgs {
-    #[arg(long, value_name = "N", default_value_t = 10)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "N",
+        default_value_t = 10
+    )]
     robots: usize,
-    #[arg(long, value_name = "N", default_value_t = 50)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "N",
+        default_value_t = 50
+    )]
     iterations: u32,
-    #[arg(long, value_name = "S", default_value_t = 40.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "S",
+        default_value_t = 40.0
+    )]
     interval_s: f64,
     /// irace's configuration id.
     config_id: String,

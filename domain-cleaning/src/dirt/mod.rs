@@ -88,6 +88,7 @@ impl DirtGrid {
                 max_y: max.y,
             });
         }
+        params.check_grid(size.x, size.y)?;
         let cell_m = params.cell_m();
         let lattice = CellLattice {
             origin: min,

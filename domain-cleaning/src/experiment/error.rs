@@ -1,6 +1,7 @@
 use hh_swarm::facade::{FacadeError, LayoutError, PlacementError};
 use hh_swarm::swarm::SwarmError;
 
+use super::NotATable;
 use crate::CleaningError;
 
 /// Why a cleaning run could not be set up or finished. Messages name the field and value.
@@ -16,15 +17,17 @@ pub enum RunError {
     Facade(#[from] FacadeError),
     #[error(transparent)]
     Placement(#[from] PlacementError),
-    #[error("robots = 0: a run needs at least one robot")]
-    NoRobots,
     #[error("scenario: give either `layout` or `[facade]`, not {0}")]
     FacadeChoice(&'static str),
-    #[error("scenario line {line}, column {column} (`{source_line}`): {message}")]
+    #[error(transparent)]
+    NotATable(#[from] NotATable),
+    #[error("scenario line {line}, column {column} (`{source_line}`){table}: {message}")]
     Toml {
         line: usize,
         column: usize,
         source_line: String,
+        /// ` in [name]`: the table the line is in, empty at the top level.
+        table: String,
         message: String,
     },
 }

@@ -6,9 +6,11 @@ mod loop_functions;
 mod run;
 mod scenario;
 mod swarm_objective;
+mod toml_shape;
 
 pub use error::RunError;
 pub use loop_functions::CleaningLoop;
 pub use run::{CleaningIteration, CleaningOutcome, CleaningSummary, run_cleaning};
 pub use scenario::Scenario;
 pub use swarm_objective::CleaningObjective;
+pub use toml_shape::NotATable;

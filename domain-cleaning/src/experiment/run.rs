@@ -1,18 +1,13 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use hh_swarm::facade::{Facade, Placement, place_robots};
-use hh_swarm::sim::{Simulation, derive_seed};
+use hh_swarm::facade::Facade;
+use hh_swarm::sim::Simulation;
 use hh_swarm::swarm::{HyperHeuristicRobot, IterationRecord, SwarmRun};
 use serde::{Deserialize, Serialize};
 
 use super::{CleaningLoop, CleaningObjective, RunError, Scenario};
 use crate::dirt::DirtGrid;
-
-/// The seed stream for the start placement (robots use 1..=N, the radio 0).
-const PLACEMENT_STREAM: u64 = u64::MAX - 1;
-/// Free space kept between robots placed at the start, edge to edge, metres.
-const START_CLEARANCE_M: f64 = 0.1;
 
 /// The simulation a cleaning run drives.
 pub type CleaningSim = Simulation<HyperHeuristicRobot<CleaningObjective>>;
@@ -76,19 +71,8 @@ pub fn run_cleaning(
     mut on_iteration: impl FnMut(&CleaningIteration<'_>),
 ) -> Result<CleaningOutcome, RunError> {
     let started = Instant::now();
-    let facade = scenario.build_facade()?;
+    let (facade, starts) = scenario.prepare()?;
     let config = scenario.swarm_config();
-    let placement = scenario
-        .placement
-        .unwrap_or(Placement::OnSurface(facade.largest_surface()));
-    let starts = place_robots(
-        &facade,
-        scenario.robots,
-        config.robot.radius_m,
-        START_CLEARANCE_M,
-        placement,
-        derive_seed(scenario.seed, PLACEMENT_STREAM),
-    )?;
     let mut dirt = CleaningLoop::new(scenario.cleaning, &facade, &starts)?;
     let selector = config.effective_agent().selector.name().to_owned();
     let mut run = SwarmRun::new(

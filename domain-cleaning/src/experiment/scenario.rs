@@ -1,9 +1,16 @@
-use hh_swarm::facade::{Facade, FacadeSpec, Layout, Placement};
-use hh_swarm::swarm::SwarmConfig;
+use hh_swarm::controller::Pose;
+use hh_swarm::facade::{Facade, FacadeSpec, Layout, Placement, place_robots};
+use hh_swarm::sim::derive_seed;
+use hh_swarm::swarm::{SwarmConfig, check_robot_count};
 use serde::{Deserialize, Serialize};
 
-use super::RunError;
+use super::{RunError, toml_shape};
 use crate::CleaningParams;
+
+/// The seed stream for the start placement (robots use 1..=N, the radio 0).
+const PLACEMENT_STREAM: u64 = u64::MAX - 1;
+/// Free space kept between robots placed at the start, edge to edge, metres.
+const START_CLEARANCE_M: f64 = 0.1;
 
 /// Everything one cleaning run is made of, as plain data: the facade (one of the paper's
 /// layouts, generated from the seed, or a custom one), the robots, the swarm's and the dirt's
@@ -73,22 +80,22 @@ impl Scenario {
         }
     }
 
-    /// Parses a TOML scenario; unknown keys and bad values are errors naming the key.
+    /// Parses a TOML scenario; unknown keys, tables written as arrays and bad values are errors
+    /// naming the key (and for an unknown key its table and the valid keys).
     pub fn from_toml_str(text: &str) -> Result<Self, RunError> {
+        if let Ok(table) = text.parse::<toml::Table>() {
+            toml_shape::check_tables(&table)?;
+        }
         toml::from_str(text).map_err(|e| {
             let offset = e.span().map_or(0, |s| s.start).min(text.len());
             let before = &text[..offset];
             let line_start = before.rfind('\n').map_or(0, |i| i + 1);
             RunError::Toml {
-                source_line: text[line_start..]
-                    .lines()
-                    .next()
-                    .unwrap_or("")
-                    .trim()
-                    .to_owned(),
+                source_line: excerpt(text[line_start..].lines().next().unwrap_or("").trim()),
                 line: before.matches('\n').count() + 1,
-                column: before.len() - line_start + 1,
-                message: e.message().replace('\n', " "),
+                column: before.chars().count() - before[..line_start].chars().count() + 1,
+                table: enclosing_table(before),
+                message: shorten_quoted(&e.message().replace('\n', " ")),
             }
         })
     }
@@ -101,11 +108,10 @@ impl Scenario {
         }
     }
 
-    /// Checks everything that can be checked before the run is built.
+    /// Checks every field that can be checked without building the facade: the robot count
+    /// (1 to [`hh_swarm::swarm::MAX_ROBOTS`]), the dirt's and the swarm's parameters.
     pub fn validate(&self) -> Result<(), RunError> {
-        if self.robots == 0 {
-            return Err(RunError::NoRobots);
-        }
+        check_robot_count(self.robots)?;
         if self.layout.is_some() && self.facade.is_some() {
             return Err(RunError::FacadeChoice("both"));
         }
@@ -115,7 +121,7 @@ impl Scenario {
     }
 
     /// The facade: the custom one, validated, or the layout generated from the seed; every
-    /// surface must be at least a robot across.
+    /// surface must be at least a robot across, and the dirt grid over it within bounds.
     pub fn build_facade(&self) -> Result<Facade, RunError> {
         self.validate()?;
         let facade = match &self.facade {
@@ -123,7 +129,29 @@ impl Scenario {
             None => self.layout.unwrap_or(Layout::Flat).generate(self.seed)?,
         };
         facade.check_fits(self.swarm.robot.radius_m)?;
+        let bounds = facade.bounds();
+        self.cleaning
+            .check_grid(bounds.width_m(), bounds.height_m())?;
         Ok(facade)
+    }
+
+    /// The whole set-up of the run, checked: the facade ([`Self::build_facade`]) and the robots'
+    /// start poses on it (by default all on the largest surface, as in Sect. 5). Everything a
+    /// run can refuse is refused here, before anything runs.
+    pub fn prepare(&self) -> Result<(Facade, Vec<Pose>), RunError> {
+        let facade = self.build_facade()?;
+        let placement = self
+            .placement
+            .unwrap_or(Placement::OnSurface(facade.largest_surface()));
+        let starts = place_robots(
+            &facade,
+            self.robots,
+            self.swarm.robot.radius_m,
+            START_CLEARANCE_M,
+            placement,
+            derive_seed(self.seed, PLACEMENT_STREAM),
+        )?;
+        Ok((facade, starts))
     }
 
     /// The swarm configuration with the scenario's seed.
@@ -132,6 +160,49 @@ impl Scenario {
         config.sim.seed = self.seed;
         config
     }
+}
+
+/// The longest excerpt of a scenario line an error quotes, in characters.
+const EXCERPT_CHARS: usize = 60;
+
+/// `line`, cut to [`EXCERPT_CHARS`] characters with `…`.
+fn excerpt(line: &str) -> String {
+    match line.char_indices().nth(EXCERPT_CHARS) {
+        Some((cut, _)) => format!("{}…", &line[..cut]),
+        None => line.to_owned(),
+    }
+}
+
+/// `message` with every `quoted` part (an echo of the input) cut to [`EXCERPT_CHARS`].
+fn shorten_quoted(message: &str) -> String {
+    message
+        .split('`')
+        .enumerate()
+        .map(|(i, part)| {
+            if i % 2 == 1 {
+                excerpt(part)
+            } else {
+                part.to_owned()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("`")
+}
+
+/// The table the text before an error is in: ` in [swarm.sim]` after the last table header,
+/// empty at the top level.
+fn enclosing_table(before: &str) -> String {
+    before
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .and_then(|l| {
+            let name = l.trim_start_matches('[');
+            name.find(']')
+                .map(|end| format!(" in [{}]", excerpt(name[..end].trim())))
+        })
+        .unwrap_or_default()
 }
 
 #[cfg(test)]
@@ -156,6 +227,18 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(err.contains("robts"), "{err}");
+        let err = Scenario::from_toml_str("[swarm.sim.radio]\nloss_probabilty = 0.5\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("`loss_probabilty`")
+                && err.contains("in [swarm.sim.radio]")
+                && err.contains("`loss_probability`"),
+            "{err}"
+        );
+        let long = format!("layout = \"{}\"", "x".repeat(20_000));
+        let err = Scenario::from_toml_str(&long).unwrap_err().to_string();
+        assert!(err.len() < 20_000, "{}", err.len());
         let err = Scenario::from_toml_str("layout = \"moon\"")
             .unwrap_err()
             .to_string();

@@ -3,7 +3,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use hh_swarm::batch::{RunStore, run_parallel, write_atomic};
+use hh_swarm::batch::{MAX_THREADS, RunStore, run_parallel, write_atomic};
 use hh_swarm::behaviours::BehaviourKind;
 use hh_swarm::facade::Layout;
 use hh_swarm::swarm::SwarmConfig;
@@ -137,27 +137,40 @@ impl ProtocolConfig {
         if !(self.runs_scale.is_finite() && self.runs_scale > 0.0 && self.runs_scale <= 100.0) {
             return field("runs_scale", self.runs_scale, "a number in (0, 100]");
         }
-        if self.robots == 0 {
-            return field("robots", 0.0, "at least 1");
+        if self.iterations < 2 {
+            return field(
+                "iterations",
+                f64::from(self.iterations),
+                "at least 2 (the report fits a trend to the learning curve)",
+            );
         }
-        if self.iterations == 0 {
-            return field("iterations", 0.0, "at least 1");
+        if self.jobs > MAX_THREADS {
+            return field(
+                "jobs",
+                self.jobs as f64,
+                "at most 256 worker threads (0: one per core)",
+            );
         }
         if self.layouts.is_empty() {
             return field("layouts", 0.0, "at least one layout");
         }
-        let probe = RunKey {
-            layout: self.layouts[0],
-            arm: Arm::Roulette,
-            index: 0,
-        };
-        probe
-            .scenario(self)
-            .validate()
-            .map_err(|source| ProtocolError::Run {
-                key: probe.path(),
-                source,
-            })
+        // The first run of each layout, set up in full (facade, dirt grid, start placement):
+        // what every run of the batch would refuse is refused before anything is written.
+        for &layout in &self.layouts {
+            let probe = RunKey {
+                layout,
+                arm: Arm::Roulette,
+                index: 0,
+            };
+            probe
+                .scenario(self)
+                .prepare()
+                .map_err(|source| ProtocolError::Run {
+                    key: probe.path(),
+                    source,
+                })?;
+        }
+        Ok(())
     }
 
     /// The hyper-parameters every run takes, its learning arm being the roulette wheel.

@@ -6,7 +6,7 @@ use crate::experiment::RunError;
 /// Why the protocol could not run or report.
 #[derive(Debug, thiserror::Error)]
 pub enum ProtocolError {
-    #[error("{field} = {value} is invalid: expected {expected}")]
+    #[error("{field} = {value:?} is invalid: expected {expected}")]
     Field {
         field: &'static str,
         value: f64,

@@ -30,7 +30,7 @@ impl ChangeDetector for NoChangeDetection {
 
 /// The change detectors by name, for configuration.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum AnyDetector {
     #[default]
     None,

@@ -7,7 +7,12 @@ use crate::scoring::saturate;
 /// The Page–Hinkley test as used by DaCosta et al.'s dynamic multi-armed bandit: with
 /// `r̄_t` the running mean of the rewards, `m_t = Σ (r_t − r̄_t + δ)` and `M_t = max m`, a
 /// change (a drop in reward) is signalled when `M_t − m_t > λ`.
+///
+/// Deserialised through [`PageHinkleyState`]: a configuration names only `delta` and `lambda`
+/// (the running statistics start at zero), a checkpoint carries them too, and either way the
+/// parameters are checked as [`PageHinkley::new`] checks them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "PageHinkleyState")]
 pub struct PageHinkley {
     delta: f64,
     lambda: f64,
@@ -27,6 +32,47 @@ impl PageHinkley {
             mean: 0.0,
             cumulative: 0.0,
             max_cumulative: 0.0,
+        })
+    }
+}
+
+/// The serialised form of a [`PageHinkley`]: its parameters, and its running statistics, which
+/// a configuration leaves out.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PageHinkleyState {
+    delta: f64,
+    lambda: f64,
+    #[serde(default)]
+    count: u64,
+    #[serde(default)]
+    mean: f64,
+    #[serde(default)]
+    cumulative: f64,
+    #[serde(default)]
+    max_cumulative: f64,
+}
+
+impl TryFrom<PageHinkleyState> for PageHinkley {
+    type Error = ConfigError;
+
+    fn try_from(s: PageHinkleyState) -> Result<Self, ConfigError> {
+        let statistics = [
+            ("page_hinkley.mean", s.mean),
+            ("page_hinkley.cumulative", s.cumulative),
+            ("page_hinkley.max_cumulative", s.max_cumulative),
+        ];
+        for (field, value) in statistics {
+            if !value.is_finite() {
+                return Err(ConfigError::NotFinite { field, value });
+            }
+        }
+        Ok(Self {
+            count: s.count,
+            mean: s.mean,
+            cumulative: s.cumulative,
+            max_cumulative: s.max_cumulative,
+            ..Self::new(s.delta, s.lambda)?
         })
     }
 }
@@ -59,6 +105,46 @@ mod tests {
         assert!((0..100).all(|_| !ph.observe(1.0)));
         let detected_at = (0..100).position(|_| ph.observe(0.0));
         assert!(matches!(detected_at, Some(i) if i < 10), "{detected_at:?}");
+    }
+
+    #[test]
+    fn a_configuration_names_only_the_parameters_and_nan_is_refused() {
+        #[derive(Deserialize)]
+        struct Config {
+            change: super::super::AnyDetector,
+        }
+        let c: Config =
+            toml::from_str("change = { kind = \"page-hinkley\", delta = 0.1, lambda = 5.0 }")
+                .unwrap();
+        assert_eq!(
+            c.change,
+            super::super::AnyDetector::page_hinkley(0.1, 5.0).unwrap()
+        );
+        for bad in ["delta = nan, lambda = 5.0", "delta = 0.1, lambda = -1.0"] {
+            let text = format!("change = {{ kind = \"page-hinkley\", {bad} }}");
+            let err = toml::from_str::<Config>(&text)
+                .err()
+                .expect(bad)
+                .to_string();
+            assert!(err.contains("page_hinkley."), "{err}");
+        }
+        let err = toml::from_str::<Config>(
+            "change = { kind = \"page-hinkley\", delta = 0.1, lambda = 5.0, lamda = 1.0 }",
+        )
+        .err()
+        .unwrap()
+        .to_string();
+        assert!(err.contains("lamda"), "{err}");
+    }
+
+    #[test]
+    fn the_running_statistics_round_trip() {
+        let mut ph = PageHinkley::new(0.05, 2.0).unwrap();
+        for r in [1.0, 0.5, 2.0] {
+            ph.observe(r);
+        }
+        let json = serde_json::to_string(&ph).unwrap();
+        assert_eq!(serde_json::from_str::<PageHinkley>(&json).unwrap(), ph);
     }
 
     #[test]

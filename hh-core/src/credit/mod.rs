@@ -36,7 +36,7 @@ pub trait CreditAssignment {
 
 /// Which credit assignment an [`crate::Agent`] uses, as configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum CreditConfig {
     /// The choice function of Eq. 1: `α f_t + β f_t^{ij}` (Table 1: α 0.99, β 0.01).
     ChoiceFunction { alpha: f64, beta: f64 },

@@ -91,7 +91,7 @@ pub(crate) fn argmax_probabilities(scores: &[f64], out: &mut [f64]) {
 
 /// The selectors by name, for configuration files and the command line.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum AnySelector {
     Greedy,
     /// The paper's default.

@@ -17,7 +17,7 @@ use crate::avoidance::{Reaction, Twist};
 use hh_core::Heuristic;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct CirclingParams {
     /// Radius the spiral starts at, metres (default 0.8 m: just above v_max / ω_max = 0.76 m).
     pub spiral_initial_radius_m: f64,

@@ -11,7 +11,7 @@ use super::{BehaviourIo, BehaviourParams};
 use hh_core::Heuristic;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ExploringParams {
     /// Shortest and longest time a random heading is held, seconds (default 3–10 s: a few metres
     /// of travel at full speed).

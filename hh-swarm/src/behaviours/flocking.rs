@@ -22,7 +22,7 @@ use crate::controller::Neighbour;
 use hh_core::Heuristic;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct FlockingParams {
     /// S_x, metres (Table 1: 0.5).
     pub s_x: f64,

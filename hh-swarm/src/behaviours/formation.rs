@@ -34,7 +34,7 @@ use crate::controller::{GripperCommand, RobotId, Sensors};
 
 /// How structures are formed (shared by sweeping and bridging).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct DockingParams {
     /// Edge-to-edge gap between neighbouring slots, metres (default 0.01 m).
     pub slot_gap_m: f64,

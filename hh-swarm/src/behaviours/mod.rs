@@ -159,10 +159,15 @@ pub fn repository(params: &BehaviourParams) -> Vec<Box<dyn Behaviour>> {
 /// Every behaviour's parameters. `Default` is Table 1 where the paper gives a value (S_x, S_z,
 /// K_rise, K_ω, R_avoid) and Fig. 4 for the robot's limits; the rest are our choices, documented
 /// on each field.
+///
+/// The robot's own quantities (speed limits, body radius) are not behaviour parameters: a
+/// scenario sets them once, in `[swarm.robot]` ([`RobotParams`]), and [`Self::for_robot`] copies
+/// them here; they are not read from or written to a configuration file.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct BehaviourParams {
-    /// Fig. 4: 0.5 m/s, 0.66 rad/s.
+    /// Fig. 4: 0.5 m/s, 0.66 rad/s; always [`RobotParams`]' limits (see [`Self::for_robot`]).
+    #[serde(skip)]
     pub limits: SpeedLimits,
     /// Sect. 4.3, Table 1.
     pub avoidance: AvoidanceParams,
@@ -178,25 +183,25 @@ pub struct BehaviourParams {
 /// A [`BehaviourParams`] field with a value it cannot take.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum BehaviourParamsError {
-    #[error("behaviour parameter {field} must be positive and finite, got {value}")]
+    #[error("behaviours.{field} must be positive and finite, got {value:?}")]
     NotPositive { field: &'static str, value: f64 },
-    #[error("behaviour parameter {field} must be non-negative and finite, got {value}")]
+    #[error("behaviours.{field} must be non-negative and finite, got {value:?}")]
     Negative { field: &'static str, value: f64 },
-    #[error("behaviour parameter {field} must be an interval 0 < lo <= hi, got ({lo}, {hi})")]
+    #[error("behaviours.{field} must be an interval 0 < lo <= hi, got ({lo:?}, {hi:?})")]
     BadInterval {
         field: &'static str,
         lo: f64,
         hi: f64,
     },
-    #[error("behaviour parameter {field} must be in [0, 1], got {value}")]
+    #[error("behaviours.{field} must be in [0, 1], got {value:?}")]
     NotAFraction { field: &'static str, value: f64 },
-    #[error("behaviour parameter bridging.min_chain_length must be at least 2, got {0}")]
+    #[error("behaviours.bridging.min_chain_length must be at least 2, got {0}")]
     ChainTooShort(usize),
 }
 
 /// The heading controller every behaviour steers with.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SteeringParams {
     /// Turn rate per radian of heading error, 1/s (default 2.0: the 0.66 rad/s limit is reached
     /// beyond 0.33 rad of error).

@@ -26,7 +26,7 @@ use crate::controller::{Neighbour, RobotId, Sensors};
 
 /// When the members of a structure reverse.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ShuttleParams {
     /// A barrier closer than this (from the body's edge) ahead blocks the way, metres
     /// (default 0.2 m).

@@ -25,7 +25,7 @@ use crate::controller::GripperCommand;
 use hh_core::Heuristic;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SweepingParams {
     /// Speed of the line, m/s (default 0.5, the robots' limit).
     pub speed_mps: f64,

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 /// An axis-aligned rectangle on the facade, metres. `x` runs right, `y` up (the paper's `z`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Rect {
     pub x_min: f64,
     pub y_min: f64,
@@ -98,7 +99,7 @@ impl Rect {
 /// `{ shape = "disk", x = 1.0, y = 2.0, radius_m = 0.2 }` or
 /// `{ shape = "box", x = 1.0, y = 2.0, half_width_m = 0.2, half_height_m = 0.1 }`.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "shape", rename_all = "snake_case")]
+#[serde(tag = "shape", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Obstacle {
     /// A disk of the given radius (metres) centred at (x, y).
     Disk { x: f64, y: f64, radius_m: f64 },

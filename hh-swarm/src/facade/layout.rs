@@ -90,7 +90,7 @@ impl FromStr for Layout {
 /// default gap widths (0.3–0.9 m: a lone robot of diameter 0.6 m cannot cross the wider ones,
 /// and falls into any of them).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct LayoutParams {
     /// Facade width, metres.
     pub width_m: f64,
@@ -134,7 +134,7 @@ impl Default for LayoutParams {
 /// Why a layout could not be generated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LayoutError {
-    #[error("layout parameter {field} is invalid: {value}")]
+    #[error("layout parameter {field} is invalid: {value:?}")]
     InvalidParam { field: &'static str, value: f64 },
     #[error(
         "gap_count: only {made} of {requested} gaps fit with surfaces at least {min_surface_m} m across"

@@ -23,6 +23,8 @@ pub use placement::{Placement, PlacementError, place_robots};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
+use crate::range::{OutOfRange, Range};
+
 /// Plain-data description of a facade, as written in a scenario file.
 ///
 /// ```toml
@@ -67,22 +69,40 @@ fn default_barrier_thickness_m() -> f64 {
     0.2
 }
 
+/// The longest side a facade may have, metres: the simulator's grids (and a domain's dirt
+/// grid) cover the whole rectangle.
+pub const MAX_FACADE_SIDE_M: f64 = 100.0;
+/// The thickest barrier, metres.
+pub const MAX_BARRIER_THICKNESS_M: f64 = 10.0;
+/// The most surfaces a facade may have (their overlap check is pairwise).
+pub const MAX_SURFACES: usize = 1_000;
+/// The most obstacles a facade may have (a domain may check each against every cell of a grid).
+pub const MAX_OBSTACLES: usize = 500;
+
 /// Why a [`FacadeSpec`] is not a valid facade. Each variant names the offending field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FacadeError {
-    #[error("{field} must be finite, got {value}")]
+    #[error("{field} must be finite, got {value:?}")]
     NonFinite { field: String, value: f64 },
-    #[error("{field} must be positive, got {value}")]
+    #[error("{field} must be positive, got {value:?}")]
     NotPositive { field: String, value: f64 },
+    #[error(transparent)]
+    Range(#[from] OutOfRange),
+    #[error("{field}: {count} given, at most {max} allowed")]
+    TooMany {
+        field: &'static str,
+        count: usize,
+        max: usize,
+    },
     #[error("surfaces: a facade needs at least one surface")]
     NoSurfaces,
-    #[error("surfaces[{index}] is empty: {width_m} m × {height_m} m")]
+    #[error("surfaces[{index}] is empty: {width_m:?} m × {height_m:?} m")]
     EmptySurface {
         index: usize,
         width_m: f64,
         height_m: f64,
     },
-    #[error("surfaces[{index}] leaves the facade rectangle 0..{width_m} × 0..{height_m} m")]
+    #[error("surfaces[{index}] leaves the facade rectangle 0..{width_m:?} × 0..{height_m:?} m")]
     SurfaceOutOfBounds {
         index: usize,
         width_m: f64,
@@ -128,11 +148,28 @@ impl Facade {
     /// facade rectangle, positive obstacle sizes, every obstacle wholly over surfaces, barrier
     /// edges of surfaces that exist.
     pub fn from_spec(spec: FacadeSpec) -> Result<Self, FacadeError> {
-        positive_finite("width_m", spec.width_m)?;
-        positive_finite("height_m", spec.height_m)?;
-        positive_finite("barrier_thickness_m", spec.barrier_thickness_m)?;
+        let sizes = [
+            ("width_m", spec.width_m, MAX_FACADE_SIDE_M),
+            ("height_m", spec.height_m, MAX_FACADE_SIDE_M),
+            (
+                "barrier_thickness_m",
+                spec.barrier_thickness_m,
+                MAX_BARRIER_THICKNESS_M,
+            ),
+        ];
+        for (field, value, max) in sizes {
+            Range::positive(max).check(field, value)?;
+        }
         if spec.surfaces.is_empty() {
             return Err(FacadeError::NoSurfaces);
+        }
+        for (field, count, max) in [
+            ("surfaces", spec.surfaces.len(), MAX_SURFACES),
+            ("obstacles", spec.obstacles.len(), MAX_OBSTACLES),
+        ] {
+            if count > max {
+                return Err(FacadeError::TooMany { field, count, max });
+            }
         }
         let bounds = Rect::new(0.0, 0.0, spec.width_m, spec.height_m);
         for (index, s) in spec.surfaces.iter().enumerate() {

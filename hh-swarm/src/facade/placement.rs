@@ -5,6 +5,7 @@
 use nalgebra::Point2;
 use rand::RngExt;
 use rand::SeedableRng;
+use rand::seq::SliceRandom;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -27,14 +28,32 @@ pub enum Placement {
 pub enum PlacementError {
     #[error("placement: surface index {index} does not exist (the facade has {count} surfaces)")]
     NoSuchSurface { index: usize, count: usize },
-    #[error("placement: {field} must be positive and finite, got {value}")]
+    #[error("placement: {field} must be positive and finite, got {value:?}")]
     InvalidParam { field: &'static str, value: f64 },
-    #[error("placement: only {placed} of {requested} robots fit")]
-    NoRoom { requested: usize, placed: usize },
+    #[error(
+        "placement: {surfaces}: room for at most {capacity} robots of radius {radius_m} m kept {clearance_m} m apart, and {requested} were asked for"
+    )]
+    NoRoom {
+        /// Which surfaces: `surface 2 (3 m × 8 m)` or `the 5 surfaces`.
+        surfaces: String,
+        capacity: usize,
+        requested: usize,
+        radius_m: f64,
+        clearance_m: f64,
+    },
 }
 
+/// Random tries per robot before placement falls back to packing.
+const TRIES_PER_ROBOT: usize = 1000;
+
 /// Places `count` robots of radius `radius_m` (metres), at least `clearance_m` (metres) apart
-/// edge to edge and from obstacles. Rejection sampling with at most 1000 tries per robot.
+/// edge to edge and from obstacles.
+///
+/// First rejection sampling, at most 1000 tries per robot; if that leaves robots unplaced, a
+/// deterministic fallback packs the surfaces: the centres of a hexagonal lattice of pitch
+/// `2 radius_m + clearance_m` over each surface, clear of obstacles, taken in a seeded random
+/// order. It fails only when even the lattice cannot hold `count` robots, and the error then
+/// names the surfaces and how many they hold.
 pub fn place_robots(
     facade: &Facade,
     count: usize,
@@ -55,9 +74,12 @@ pub fn place_robots(
             value: clearance_m,
         });
     }
-    let surfaces: Vec<Rect> = match placement {
+    let (surfaces, described) = match placement {
         Placement::OnSurface(index) => match facade.surfaces().get(index) {
-            Some(s) => vec![*s],
+            Some(s) => (
+                vec![*s],
+                format!("surface {index} ({} m × {} m)", s.width_m(), s.height_m()),
+            ),
             None => {
                 return Err(PlacementError::NoSuchSurface {
                     index,
@@ -65,37 +87,50 @@ pub fn place_robots(
                 });
             }
         },
-        Placement::Scattered => facade.surfaces().to_vec(),
+        Placement::Scattered => (
+            facade.surfaces().to_vec(),
+            format!("the {} surfaces", facade.surfaces().len()),
+        ),
     };
     let usable: Vec<Rect> = surfaces
         .iter()
         .filter(|s| s.width_m() >= 2.0 * radius_m && s.height_m() >= 2.0 * radius_m)
         .copied()
         .collect();
-    let total_area: f64 = usable.iter().map(Rect::area_m2).sum();
-    if usable.is_empty() && count > 0 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    if count == 0 {
+        return Ok(Vec::new());
+    }
+    if let Some(poses) = sample(facade, &usable, count, radius_m, clearance_m, &mut rng) {
+        return Ok(poses);
+    }
+    let poses = pack(facade, &usable, count, radius_m, clearance_m, &mut rng);
+    if poses.len() < count {
         return Err(PlacementError::NoRoom {
+            surfaces: described,
+            capacity: poses.len(),
             requested: count,
-            placed: 0,
+            radius_m,
+            clearance_m,
         });
     }
-    let cell_m = 2.0 * radius_m + clearance_m;
-    let mut robots_near = Occupancy::new(facade.bounds(), cell_m);
-    let mut obstacles_near = Occupancy::new(facade.bounds(), 1.0);
-    for (i, o) in facade.obstacles().iter().enumerate() {
-        obstacles_near.insert(i, &o.bounds());
-    }
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut poses: Vec<Pose> = Vec::with_capacity(count);
-    let mut attempts = 0usize;
-    while poses.len() < count {
-        if attempts == 1000 * count {
-            return Err(PlacementError::NoRoom {
-                requested: count,
-                placed: poses.len(),
-            });
-        }
-        attempts += 1;
+    Ok(poses)
+}
+
+/// Rejection sampling: each try picks a surface with probability ∝ its area and a point on it.
+/// `None` if robots remain unplaced after [`TRIES_PER_ROBOT`] tries per robot.
+fn sample(
+    facade: &Facade,
+    usable: &[Rect],
+    count: usize,
+    radius_m: f64,
+    clearance_m: f64,
+    rng: &mut ChaCha8Rng,
+) -> Option<Vec<Pose>> {
+    let total_area: f64 = usable.iter().map(Rect::area_m2).sum();
+    let last = usable.last()?;
+    let mut spots = Spots::new(facade, count, radius_m, clearance_m);
+    for _ in 0..TRIES_PER_ROBOT * count {
         let mut pick = rng.random_range(0.0..total_area);
         let s = usable
             .iter()
@@ -103,29 +138,111 @@ pub fn place_robots(
                 pick -= s.area_m2();
                 pick < 0.0
             })
-            .unwrap_or(&usable[usable.len() - 1]);
+            .unwrap_or(last);
         let c = Point2::new(
             rng.random_range(s.x_min + radius_m..=s.x_max - radius_m),
             rng.random_range(s.y_min + radius_m..=s.y_max - radius_m),
         );
         let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+        spots.try_add(c, heading);
+        if spots.poses.len() == count {
+            return Some(spots.poses);
+        }
+    }
+    None
+}
+
+/// The packing fallback: hexagonal-lattice centres over every usable surface, in a seeded
+/// random order, each taken if it is clear; stops at `count` robots.
+fn pack(
+    facade: &Facade,
+    usable: &[Rect],
+    count: usize,
+    radius_m: f64,
+    clearance_m: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Pose> {
+    // A hair over the minimum gap, so that rounding never makes neighbours too close.
+    let pitch_m = (2.0 * radius_m + clearance_m) * (1.0 + 1e-9);
+    let row_pitch_m = pitch_m * 3f64.sqrt() / 2.0;
+    let mut centres = Vec::new();
+    for s in usable {
+        let (x0, x1) = (s.x_min + radius_m, s.x_max - radius_m);
+        let (y0, y1) = (s.y_min + radius_m, s.y_max - radius_m);
+        let rows = ((y1 - y0) / row_pitch_m).floor() as usize + 1;
+        for row in 0..rows {
+            let y = y0 + row as f64 * row_pitch_m;
+            let offset = if row % 2 == 1 { 0.5 * pitch_m } else { 0.0 };
+            let columns = ((x1 - x0 - offset) / pitch_m).floor();
+            if columns < 0.0 {
+                continue;
+            }
+            for column in 0..=columns as usize {
+                centres.push(Point2::new(x0 + offset + column as f64 * pitch_m, y));
+            }
+        }
+    }
+    centres.shuffle(rng);
+    let mut spots = Spots::new(facade, count, radius_m, clearance_m);
+    for c in centres {
+        let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+        spots.try_add(c, heading);
+        if spots.poses.len() == count {
+            break;
+        }
+    }
+    spots.poses
+}
+
+/// The robots placed so far, and the grids that find what is near a candidate spot.
+struct Spots<'a> {
+    facade: &'a Facade,
+    radius_m: f64,
+    clearance_m: f64,
+    robots_near: Occupancy,
+    obstacles_near: Occupancy,
+    poses: Vec<Pose>,
+}
+
+impl<'a> Spots<'a> {
+    fn new(facade: &'a Facade, count: usize, radius_m: f64, clearance_m: f64) -> Self {
+        let mut obstacles_near = Occupancy::new(facade.bounds(), 1.0);
+        for (i, o) in facade.obstacles().iter().enumerate() {
+            obstacles_near.insert(i, &o.bounds());
+        }
+        Self {
+            facade,
+            radius_m,
+            clearance_m,
+            robots_near: Occupancy::new(facade.bounds(), 2.0 * radius_m + clearance_m),
+            obstacles_near,
+            poses: Vec::with_capacity(count),
+        }
+    }
+
+    /// Places a robot at `c` if it keeps its clearance from obstacles and the robots placed.
+    fn try_add(&mut self, c: Point2<f64>, heading: f64) {
+        let (radius_m, clearance_m) = (self.radius_m, self.clearance_m);
         let point = Rect::new(c.x, c.y, c.x, c.y);
-        let hits_obstacle = obstacles_near.any_near(&point.inflated(radius_m + clearance_m), |i| {
-            facade.obstacles()[i].distance_to(c) < radius_m + clearance_m
-        });
+        let obstacles = self.facade.obstacles();
+        let hits_obstacle = self
+            .obstacles_near
+            .any_near(&point.inflated(radius_m + clearance_m), |i| {
+                obstacles[i].distance_to(c) < radius_m + clearance_m
+            });
         let min_gap = 2.0 * radius_m + clearance_m;
-        let hits_robot = robots_near.any_near(&point.inflated(min_gap), |i| {
+        let poses = &self.poses;
+        let hits_robot = self.robots_near.any_near(&point.inflated(min_gap), |i| {
             (poses[i].position - c).norm() < min_gap
         });
         if !hits_obstacle && !hits_robot {
-            robots_near.insert(poses.len(), &point);
-            poses.push(Pose {
+            self.robots_near.insert(self.poses.len(), &point);
+            self.poses.push(Pose {
                 position: c,
                 heading,
             });
         }
     }
-    Ok(poses)
 }
 
 #[cfg(test)]
@@ -167,10 +284,34 @@ mod tests {
     }
 
     #[test]
-    fn too_many_robots_is_an_error_not_a_hang() {
+    fn too_many_robots_is_an_error_naming_the_surface_and_its_capacity() {
         let facade = Layout::Flat.generate(0).unwrap();
         let err = place_robots(&facade, 500, 0.3, 0.1, Placement::OnSurface(0), 0).unwrap_err();
-        assert!(matches!(err, PlacementError::NoRoom { requested: 500, .. }));
+        let PlacementError::NoRoom { capacity, .. } = err else {
+            panic!("{err}");
+        };
+        // An 8 m × 8 m surface, centres 0.3 m from its edges 0.7 m apart: 13 rows of 11.
+        assert_eq!(capacity, 143);
+        assert!(
+            err.to_string()
+                .starts_with("placement: surface 0 (8 m × 8 m): room for at most 143 robots"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_surface_packed_to_its_capacity_is_placed_deterministically() {
+        let facade = Layout::Flat.generate(0).unwrap();
+        let place = |seed| place_robots(&facade, 143, 0.3, 0.1, Placement::OnSurface(0), seed);
+        let poses = place(4).unwrap();
+        assert_eq!(poses.len(), 143);
+        assert_eq!(poses, place(4).unwrap());
+        for (i, p) in poses.iter().enumerate() {
+            assert_eq!(facade.support(p.position, 0.3), 1.0);
+            for q in &poses[i + 1..] {
+                assert!((p.position - q.position).norm() >= 0.7 - 1e-9);
+            }
+        }
     }
 
     #[test]

@@ -2,12 +2,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::radio::{RadioConfig, RadioConfigError};
-use crate::robot::RobotParamsError;
+use crate::radio::RadioConfig;
+use crate::range::{OutOfRange, Range};
 
 /// How the simulation runs: tick length, radio, seed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct SimConfig {
     /// Length of one tick, seconds (Webots' basic time step: 32 ms).
     pub tick_s: f64,
@@ -35,17 +35,31 @@ impl Default for SimConfig {
 /// chain tests hold structures to within a centimetre) at about 20 % less cost per tick.
 pub const SOLVER_ITERATIONS: usize = 2;
 
+/// The shortest and longest tick, seconds: below 1 ms a run's tick count explodes, above 0.25 s
+/// a robot at top speed moves further in one tick than its IR range can warn it.
+pub const TICK_RANGE_S: Range = Range::closed(0.001, 0.25);
+
+/// The most solver substeps per tick (each costs a full contact solve).
+pub const MAX_SOLVER_ITERATIONS: usize = 16;
+
+impl SimConfig {
+    /// Checks the tick ([`TICK_RANGE_S`]), the solver substeps (1 to
+    /// [`MAX_SOLVER_ITERATIONS`]) and the radio.
+    pub fn validate(&self) -> Result<(), SimError> {
+        TICK_RANGE_S.check("sim.tick_s", self.tick_s)?;
+        Range::closed(1.0, MAX_SOLVER_ITERATIONS as f64)
+            .check_count("sim.solver_iterations", self.solver_iterations as u64)?;
+        self.radio.validate()?;
+        Ok(())
+    }
+}
+
 /// Why a simulation could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SimError {
-    #[error("tick_s must be positive and finite, got {0}")]
-    InvalidTick(f64),
-    #[error("solver_iterations must be at least 1, got {0}")]
-    InvalidSolverIterations(usize),
+    /// A robot, tick, solver or radio parameter out of its range.
     #[error(transparent)]
-    Robot(#[from] RobotParamsError),
-    #[error(transparent)]
-    Radio(#[from] RadioConfigError),
+    Config(#[from] OutOfRange),
     #[error("starts: {starts} start poses for {controllers} controllers")]
     CountMismatch { starts: usize, controllers: usize },
     #[error("starts[{index}] is not finite")]

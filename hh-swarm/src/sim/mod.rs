@@ -110,12 +110,7 @@ impl<C: Controller> Simulation<C> {
         mut controllers: Vec<C>,
     ) -> Result<Self, SimError> {
         params.validate()?;
-        if !(config.tick_s.is_finite() && config.tick_s > 0.0) {
-            return Err(SimError::InvalidTick(config.tick_s));
-        }
-        if config.solver_iterations == 0 {
-            return Err(SimError::InvalidSolverIterations(0));
-        }
+        config.validate()?;
         if starts.len() != controllers.len() {
             return Err(SimError::CountMismatch {
                 starts: starts.len(),

@@ -1,11 +1,30 @@
 use hh_core::{AgentConfig, AnySelector, ConfigError};
 use serde::{Deserialize, Serialize};
 
-use crate::behaviours::{BehaviourParams, Repository, RepositoryError};
+use crate::behaviours::{BehaviourParams, BehaviourParamsError, Repository, RepositoryError};
+use crate::range::{OutOfRange, Range};
 use crate::robot::RobotParams;
 use crate::sim::{SimConfig, SimError};
 use crate::swarm::FaultConfig;
 use crate::vote::VoteParams;
+
+/// The most robots a run may have: every tick checks each robot against its neighbours.
+pub const MAX_ROBOTS: usize = 500;
+/// The most decision intervals a run may have.
+pub const MAX_ITERATIONS: u32 = 10_000;
+/// The longest decision interval, seconds (an hour).
+pub const MAX_INTERVAL_S: f64 = 3600.0;
+/// The most ticks one decision interval may have (an hour at the default 32 ms tick).
+pub const MAX_TICKS_PER_INTERVAL: u64 = 120_000;
+/// The most ticks a whole run may have (`iterations × ticks per interval`): 160 times the
+/// paper's 50 × 1,250.
+pub const MAX_TICKS_PER_RUN: u64 = 10_000_000;
+
+/// Checks a robot count: at least one, at most [`MAX_ROBOTS`].
+pub fn check_robot_count(robots: usize) -> Result<(), SwarmError> {
+    Range::closed(1.0, MAX_ROBOTS as f64).check_count("robots", robots as u64)?;
+    Ok(())
+}
 
 /// Everything a swarm run needs besides the facade, the start poses and the objective.
 /// `Default` is the paper's setting: Table 1, T = 40 s, 50 iterations, roulette wheel, learning.
@@ -74,39 +93,51 @@ impl SwarmConfig {
         ((self.interval_s / self.sim.tick_s).round() as u64).max(1)
     }
 
-    /// Checks every field; the error names the first bad one.
+    /// The behaviours' parameters with the robot's own quantities (speed limits, radius, grip
+    /// range) taken from `robot`, the one place that holds them: what the robots run with.
+    pub fn behaviour_params(&self) -> BehaviourParams {
+        self.behaviours.for_robot(&self.robot)
+    }
+
+    /// Checks every field against its range, and what they imply together (the tick fits in
+    /// the interval, the ticks per interval and per run stay within [`MAX_TICKS_PER_INTERVAL`]
+    /// and [`MAX_TICKS_PER_RUN`]); the error names the first bad field and its range.
     pub fn validate(&self) -> Result<(), SwarmError> {
-        if self.iterations == 0 {
-            return Err(SwarmError::Field {
-                field: "iterations",
-                value: 0.0,
-                expected: "at least 1",
-            });
-        }
-        if !(self.interval_s.is_finite() && self.interval_s > 0.0) {
-            return Err(SwarmError::Field {
-                field: "interval_s",
-                value: self.interval_s,
-                expected: "seconds > 0",
-            });
-        }
-        if !(self.sim.tick_s.is_finite()
-            && self.sim.tick_s > 0.0
-            && self.sim.tick_s <= self.interval_s)
-        {
+        Range::closed(1.0, f64::from(MAX_ITERATIONS))
+            .check_count("iterations", u64::from(self.iterations))?;
+        Range::positive(MAX_INTERVAL_S).check("interval_s", self.interval_s)?;
+        self.sim.validate()?;
+        if self.sim.tick_s > self.interval_s {
             return Err(SwarmError::Field {
                 field: "sim.tick_s",
                 value: self.sim.tick_s,
-                expected: "seconds in (0, interval_s]",
+                expected: "seconds no longer than interval_s",
             });
         }
-        if self.beacon_period_ticks == Some(0) {
-            return Err(SwarmError::Field {
-                field: "beacon_period_ticks",
-                value: 0.0,
-                expected: "at least 1 tick",
+        let ticks = self.ticks_per_interval();
+        if ticks > MAX_TICKS_PER_INTERVAL {
+            return Err(SwarmError::Derived {
+                quantity: "interval_s / sim.tick_s",
+                value: ticks,
+                max: MAX_TICKS_PER_INTERVAL,
+                what: "ticks per interval",
             });
         }
+        let run_ticks = ticks * u64::from(self.iterations);
+        if run_ticks > MAX_TICKS_PER_RUN {
+            return Err(SwarmError::Derived {
+                quantity: "iterations × interval_s / sim.tick_s",
+                value: run_ticks,
+                max: MAX_TICKS_PER_RUN,
+                what: "ticks per run",
+            });
+        }
+        if let Some(period) = self.beacon_period_ticks {
+            Range::closed(1.0, ticks as f64)
+                .check_count("beacon_period_ticks", u64::from(period))?;
+        }
+        self.robot.validate()?;
+        self.behaviour_params().validate()?;
         self.repository.validate()?;
         hh_core::Agent::new(self.repository.len(), &self.effective_agent(), 0)?;
         self.vote.validate()?;
@@ -118,12 +149,23 @@ impl SwarmConfig {
 /// Why a swarm run could not be set up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SwarmError {
-    #[error("{field} = {value} is invalid: expected {expected}")]
+    #[error("{field} = {value:?} is invalid: expected {expected}")]
     Field {
         field: &'static str,
         value: f64,
         expected: &'static str,
     },
+    #[error("{quantity} gives {value} {what}, more than the {max} a run may have")]
+    Derived {
+        quantity: &'static str,
+        value: u64,
+        max: u64,
+        what: &'static str,
+    },
+    #[error(transparent)]
+    Range(#[from] OutOfRange),
+    #[error(transparent)]
+    Behaviours(#[from] BehaviourParamsError),
     #[error("repository: {0}")]
     Repository(#[from] RepositoryError),
     #[error(transparent)]
@@ -190,6 +232,64 @@ mod tests {
         assert_eq!(
             toml::from_str::<SwarmConfig>(&text).unwrap(),
             SwarmConfig::default()
+        );
+    }
+
+    #[test]
+    fn the_robots_limits_are_set_once_and_reach_the_behaviours() {
+        let c: SwarmConfig =
+            toml::from_str("[robot]\nmax_linear_mps = 0.3\nradius_m = 0.25\n").unwrap();
+        let p = c.behaviour_params();
+        assert_eq!(
+            (p.limits.linear_mps, p.limits.angular_radps),
+            (0.3, c.robot.max_angular_radps)
+        );
+        assert_eq!(p.avoidance.body_radius_m, 0.25);
+        for text in [
+            "[behaviours.limits]\nlinear_mps = -1.0\n",
+            "[behaviours.avoidance]\nbody_radius_m = 0.2\n",
+        ] {
+            let err = toml::from_str::<SwarmConfig>(text).unwrap_err().to_string();
+            assert!(err.contains("unknown field"), "{text}: {err}");
+        }
+    }
+
+    #[test]
+    fn every_number_has_bounds_named_in_the_message() {
+        let cases: [(&str, fn(&mut SwarmConfig)); 7] = [
+            ("iterations = 10000000", |c| c.iterations = 10_000_000),
+            ("interval_s = 1000000000 is out of range", |c| {
+                c.interval_s = 1e9
+            }),
+            ("sim.tick_s = 1e-9", |c| c.sim.tick_s = 1e-9),
+            ("sim.solver_iterations = 1000000000", |c| {
+                c.sim.solver_iterations = 1_000_000_000
+            }),
+            ("robot.max_linear_mps = -1", |c| {
+                c.robot.max_linear_mps = -1.0
+            }),
+            ("behaviours.flocking.s_x must", |c| {
+                c.behaviours.flocking.s_x = f64::NAN
+            }),
+            ("ticks per run", |c| {
+                c.iterations = 9000;
+                c.interval_s = 3000.0;
+            }),
+        ];
+        for (expected, set) in cases {
+            let mut c = SwarmConfig::default();
+            set(&mut c);
+            let err = c.validate().unwrap_err().to_string();
+            assert!(err.contains(expected), "{expected}: {err}");
+        }
+        let mut c = SwarmConfig::default();
+        c.sim.tick_s = 1e-9;
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .ends_with("in [0.001, 0.25]"),
+            "the range is in the message"
         );
     }
 

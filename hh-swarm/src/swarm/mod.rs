@@ -11,7 +11,10 @@ mod record;
 mod robot;
 mod run;
 
-pub use config::{SwarmConfig, SwarmError};
+pub use config::{
+    MAX_INTERVAL_S, MAX_ITERATIONS, MAX_ROBOTS, MAX_TICKS_PER_INTERVAL, MAX_TICKS_PER_RUN,
+    SwarmConfig, SwarmError, check_robot_count,
+};
 pub use faults::FaultConfig;
 pub use message::SwarmMessage;
 pub use objective::SwarmObjective;

@@ -75,7 +75,7 @@ impl<O: SwarmObjective> HyperHeuristicRobot<O> {
             agent: config.effective_agent(),
             vote: config.vote,
             repository: config.repository.clone(),
-            behaviours: config.behaviours,
+            behaviours: config.behaviour_params(),
             learning: config.learning,
             iterations: config.iterations,
             interval_s: config.interval_s,
