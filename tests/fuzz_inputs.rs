@@ -10,6 +10,7 @@ mod common;
 
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use common::{fresh_dir, text};
@@ -56,7 +57,8 @@ fn run_bounded(args: &[String]) -> Output {
 /// The contract: a run with its summary, or exit 2 with one line naming the problem and the
 /// output folder untouched.
 fn check_outcome(args: &[String], out: &Path, o: &Output) -> Result<(), TestCaseError> {
-    let stderr = text(&o.stderr);
+    let stderr: String = text(&o.stderr).chars().take(400).collect();
+    let args: Vec<String> = args.iter().map(|a| a.chars().take(80).collect()).collect();
     match o.status.code() {
         Some(0) => {
             prop_assert!(
@@ -240,10 +242,11 @@ fn run_with_any_scenario_and_flags_runs_or_refuses_cleanly() {
     let dir = fresh_dir("run");
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("scenario.toml");
-    let mut case = 0;
+    let case = AtomicUsize::new(0);
+    let runs = AtomicUsize::new(0);
     runner()
         .run(&(any_scenario(), run_flags()), |(scenario, flags)| {
-            case += 1;
+            let case = case.fetch_add(1, Ordering::Relaxed);
             std::fs::write(&file, &scenario).unwrap();
             let out = dir.join(format!("out-{case}"));
             let mut args: Vec<String> = ["run", "--scenario", file.to_str().unwrap()]
@@ -252,14 +255,21 @@ fn run_with_any_scenario_and_flags_runs_or_refuses_cleanly() {
             args.extend(flags);
             args.extend(["--out".to_owned(), out.to_str().unwrap().to_owned()]);
             let o = run_bounded(&args);
+            if o.status.success() {
+                runs.fetch_add(1, Ordering::Relaxed);
+            }
             check_outcome(&args, &out, &o).map_err(|e| {
-                TestCaseError::fail(format!("{e}\nscenario:\n{}", scenario.escape_debug()))
+                let shown: String = scenario.escape_debug().take(600).collect();
+                TestCaseError::fail(format!("{e}\nscenario (cut to 600 chars):\n{shown}"))
             })?;
             let _ = std::fs::remove_dir_all(&out);
             Ok(())
         })
         .unwrap();
     std::fs::remove_dir_all(dir).unwrap();
+    // The generators reach both sides of the contract.
+    let (runs, cases) = (runs.into_inner(), case.into_inner());
+    assert!(0 < runs && runs < cases, "{runs} of {cases} cases ran");
 }
 
 /// Flags of the batch commands, at least one of them bad, so that no batch runs.
@@ -295,10 +305,10 @@ fn bad_batch_flags() -> impl Strategy<Value = Vec<String>> {
 #[test]
 fn batch_commands_with_a_bad_flag_refuse_cleanly_and_write_nothing() {
     let dir = fresh_dir("batch");
-    let mut case = 0;
+    let case = AtomicUsize::new(0);
     runner()
         .run(&bad_batch_flags(), |flags| {
-            case += 1;
+            let case = case.fetch_add(1, Ordering::Relaxed);
             let out = dir.join(format!("out-{case}"));
             let mut args = flags;
             args.extend(["--out".to_owned(), out.to_str().unwrap().to_owned()]);

@@ -49,16 +49,19 @@ impl CliError {
     /// breaks and other control characters escaped, a longer message cut with `…`.
     pub fn one_line(&self) -> String {
         let mut line = String::new();
-        for (count, c) in self.to_string().chars().enumerate() {
-            if count == MAX_MESSAGE_CHARS {
+        let mut count = 0;
+        for c in self.to_string().chars() {
+            let escaped: Vec<char> = if c.is_control() {
+                c.escape_default().collect()
+            } else {
+                vec![c]
+            };
+            if count + escaped.len() > MAX_MESSAGE_CHARS {
                 line.push('…');
                 break;
             }
-            if c.is_control() {
-                line.extend(c.escape_default());
-            } else {
-                line.push(c);
-            }
+            count += escaped.len();
+            line.extend(escaped);
         }
         line
     }
@@ -72,8 +75,10 @@ mod tests {
     fn a_message_is_one_line_with_control_characters_escaped_and_cut_when_long() {
         let e = CliError::Input("bad `a\nb\u{1b}[31m`\r".into());
         assert_eq!(e.one_line(), "bad `a\\nb\\u{1b}[31m`\\r");
-        let long = CliError::Input("x".repeat(20_000)).one_line();
-        assert_eq!(long.chars().count(), MAX_MESSAGE_CHARS + 1);
-        assert!(long.ends_with('…'));
+        for long in ["x".repeat(20_000), "\u{7}".repeat(20_000)] {
+            let line = CliError::Input(long).one_line();
+            assert!(line.chars().count() <= MAX_MESSAGE_CHARS + 1, "{line}");
+            assert!(line.ends_with('…'));
+        }
     }
 }

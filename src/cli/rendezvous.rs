@@ -49,7 +49,7 @@ pub struct RendezvousArgs {
     )]
     seed: u64,
     /// The swarm has gathered when its diameter is at or below this, metres.
-    #[arg(long, allow_negative_numbers = true, value_name = "M", default_value_t = domain_rendezvous::DEFAULT_GATHER_THRESHOLD_M)]
+    #[arg(long, allow_hyphen_values = true, value_name = "M", default_value_t = domain_rendezvous::DEFAULT_GATHER_THRESHOLD_M)]
     gather_threshold: f64,
     /// Keep running after the swarm has gathered (by default a run stops then: the task is
     /// accomplished, Fig. 1's termination).

@@ -16,7 +16,7 @@ pub struct ReproduceArgs {
     /// per layout; 0.1 gives 5 and 20 for a quick look.
     #[arg(
         long,
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "X",
         default_value_t = 1.0
     )]

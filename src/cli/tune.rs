@@ -59,7 +59,7 @@ pub struct TuneArgs {
     /// Length T of one decision interval, seconds (Table 1: 40).
     #[arg(
         long,
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "S",
         default_value_t = 40.0
     )]
@@ -109,7 +109,7 @@ struct EvalArgs {
     iterations: u32,
     #[arg(
         long,
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "S",
         default_value_t = 40.0
     )]
