@@ -170,7 +170,17 @@ impl BatchConfig {
                 expected: "at most 256 worker threads (0: one per core)",
             });
         }
-        self.run.validate()
+        // The first run of each layout, set up in full (facade and placement): what the batch's
+        // runs would refuse is refused before anything is written.
+        for &layout in &self.layouts {
+            self.run_config(RunKey {
+                layout,
+                learning: true,
+                index: 0,
+            })
+            .validate()?;
+        }
+        Ok(())
     }
 }
 

@@ -6,7 +6,8 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use hh_core::AnySelector;
-use hh_swarm::facade::{Layout, Placement, place_robots};
+use hh_swarm::controller::Pose;
+use hh_swarm::facade::{Facade, Layout, Placement, place_robots};
 use hh_swarm::sim::derive_seed;
 use hh_swarm::swarm::{IterationRecord, MAX_ROBOTS, SwarmConfig, SwarmRun};
 use nalgebra::Point2;
@@ -78,9 +79,10 @@ impl Default for RendezvousRunConfig {
 }
 
 impl RendezvousRunConfig {
-    /// Checks every field; the error names the first bad one.
+    /// Checks every field and the set-up they make ([`Self::prepare`]); the error names the
+    /// first bad one.
     pub fn validate(&self) -> Result<(), RendezvousError> {
-        self.swarm_config().map(|_| ())
+        self.prepare().map(|_| ())
     }
 
     /// The swarm configuration the run uses: `swarm` with the named fields applied, validated.
@@ -124,6 +126,23 @@ impl RendezvousRunConfig {
         swarm.beacon_period_ticks = Some(period.min(f64::from(u32::MAX)) as u32);
         swarm.validate()?;
         Ok(swarm)
+    }
+
+    /// The whole set-up of the run, checked: the swarm configuration, the facade generated
+    /// from the seed and the robots scattered over it. Everything a run can refuse is refused
+    /// here, before anything runs.
+    pub fn prepare(&self) -> Result<(SwarmConfig, Facade, Vec<Pose>), RendezvousError> {
+        let swarm = self.swarm_config()?;
+        let facade = self.layout.generate(self.seed)?;
+        let starts = place_robots(
+            &facade,
+            self.robots,
+            swarm.robot.radius_m,
+            START_CLEARANCE_M,
+            Placement::Scattered,
+            derive_seed(self.seed, PLACEMENT_STREAM),
+        )?;
+        Ok((swarm, facade, starts))
     }
 
     /// The objective every robot carries.
@@ -177,16 +196,7 @@ pub fn run_rendezvous_with(
     mut on_iteration: impl FnMut(&IterationRecord, f64),
 ) -> Result<RendezvousSummary, RendezvousError> {
     let started = Instant::now();
-    let swarm = config.swarm_config()?;
-    let facade = config.layout.generate(config.seed)?;
-    let starts = place_robots(
-        &facade,
-        config.robots,
-        swarm.robot.radius_m,
-        START_CLEARANCE_M,
-        Placement::Scattered,
-        derive_seed(config.seed, PLACEMENT_STREAM),
-    )?;
+    let (swarm, facade, starts) = config.prepare()?;
     let positions: Vec<Point2<f64>> = starts.iter().map(|p| p.position).collect();
     let mut diameters = vec![swarm_diameter(&positions)];
     let selector = swarm.effective_agent().selector.name().to_owned();

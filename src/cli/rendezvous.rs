@@ -201,7 +201,11 @@ fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), 
         scenario: args.scenario_name(),
     };
     config.validate().map_err(CliError::input)?;
-    template.cleaning.validate().map_err(CliError::input)?;
+    for &layout in &config.layouts {
+        cleaning_scenario(&config, template.cleaning, layout, 0)
+            .prepare()
+            .map_err(|e| CliError::Input(format!("the cleaning runs on {layout}: {e}")))?;
+    }
     prepare_out(&args.out)?;
     config
         .claim()
@@ -222,6 +226,29 @@ fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), 
         args.out.join("REPORT.md").display()
     );
     Ok(())
+}
+
+/// The cleaning run of the usage contrast on `layout` with the batch's seed `index`: the batch's
+/// robots, hyper-parameters and selector, with learning.
+fn cleaning_scenario(
+    config: &BatchConfig,
+    cleaning: CleaningParams,
+    layout: Layout,
+    index: usize,
+) -> Scenario {
+    let mut scenario = Scenario::paper(
+        layout,
+        config.run.robots,
+        derive_seed(config.seed, index as u64),
+    );
+    scenario.swarm = config.run.swarm.clone();
+    scenario.cleaning = cleaning;
+    scenario.swarm.iterations = config.run.iterations;
+    scenario.swarm.interval_s = config.run.interval_s;
+    scenario.swarm.learning = true;
+    scenario.swarm.agent.selector = config.run.selector;
+    scenario.map_iterations.clear();
+    scenario
 }
 
 /// The cleaning task's heuristic usage on the batch's layouts, robots and seeds (learning, the
@@ -246,18 +273,7 @@ fn cleaning_usage(
         config.jobs,
         |&(layout, index)| {
             let key = format!("{layout}-{index:03}");
-            let mut scenario = Scenario::paper(
-                layout,
-                config.run.robots,
-                derive_seed(config.seed, index as u64),
-            );
-            scenario.swarm = config.run.swarm.clone();
-            scenario.cleaning = cleaning;
-            scenario.swarm.iterations = config.run.iterations;
-            scenario.swarm.interval_s = config.run.interval_s;
-            scenario.swarm.learning = true;
-            scenario.swarm.agent.selector = config.run.selector;
-            scenario.map_iterations.clear();
+            let scenario = cleaning_scenario(config, cleaning, layout, index);
             if let Some(done) = store.load::<CleaningSummary>(&key) {
                 let own = done.seed == scenario.seed
                     && done.robots == scenario.robots

@@ -34,7 +34,7 @@ pub enum PlacementError {
         "placement: {surfaces}: room for at most {capacity} robots of radius {radius_m} m kept {clearance_m} m apart, and {requested} were asked for"
     )]
     NoRoom {
-        /// Which surfaces: `surface 2 (3 m × 8 m)` or `the 5 surfaces`.
+        /// Which surfaces: `surface 2 (3 m × 8 m)` or `the facade's 5 surfaces`.
         surfaces: String,
         capacity: usize,
         requested: usize,
@@ -89,7 +89,10 @@ pub fn place_robots(
         },
         Placement::Scattered => (
             facade.surfaces().to_vec(),
-            format!("the {} surfaces", facade.surfaces().len()),
+            match facade.surfaces().len() {
+                1 => "the facade's one surface".to_owned(),
+                n => format!("the facade's {n} surfaces"),
+            },
         ),
     };
     let usable: Vec<Rect> = surfaces

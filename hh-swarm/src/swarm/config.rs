@@ -256,7 +256,8 @@ mod tests {
 
     #[test]
     fn every_number_has_bounds_named_in_the_message() {
-        let cases: [(&str, fn(&mut SwarmConfig)); 7] = [
+        type Change = fn(&mut SwarmConfig);
+        let cases: [(&str, Change); 7] = [
             ("iterations = 10000000", |c| c.iterations = 10_000_000),
             ("interval_s = 1000000000 is out of range", |c| {
                 c.interval_s = 1e9
