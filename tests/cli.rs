@@ -86,29 +86,42 @@ fn maps_and_a_trace_are_written_when_asked() {
 }
 
 #[test]
-fn bad_input_is_one_line_exit_code_2_and_nothing_written() {
-    let cases: [&[&str]; 6] = [
-        &["run", "--layout", "moon"],
-        &["run", "--robots", "0"],
-        &["run", "--scenario", "does-not-exist.toml"],
-        &["run", "--iterations", "0"],
-        &["reproduce", "--runs-scale", "NaN"],
-        &["reproduce", "--runs-scale", "-1"],
+fn bad_input_is_one_line_exit_code_2_naming_the_flag_or_field_and_nothing_written() {
+    let cases: [(&[&str], &str); 11] = [
+        (&["run", "--layout", "moon"], "'--layout <LAYOUT>'"),
+        (&["run", "--robots", "0"], "robots = 0"),
+        (
+            &["run", "--scenario", "does-not-exist.toml"],
+            "--scenario does-not-exist.toml",
+        ),
+        (&["run", "--iterations", "0"], "iterations = 0"),
+        (&["reproduce", "--runs-scale", "NaN"], "runs_scale = NaN"),
+        (&["reproduce", "--runs-scale", "-1"], "runs_scale = -1"),
+        (&["run", "--robots", "-1"], "'--robots <N>'"),
+        (&["run", "--robots", "18446744073709551615"], "robots = "),
+        (&["run", "--robots", "1000000000"], "in [1, 500]"),
+        (
+            &["reproduce", "--robots", "2", "--iterations", "1"],
+            "iterations = 1",
+        ),
+        (&["reproduce", "--jobs", "1000000000"], "jobs = 1000000000"),
     ];
-    for args in cases {
+    for (args, named) in cases {
         let out = fresh_dir("bad");
         let mut full: Vec<&str> = args.to_vec();
         full.extend(["--out", out.to_str().unwrap()]);
         let o = swarm_hh(&full);
-        assert_eq!(o.status.code(), Some(2), "{args:?}");
         let stderr = text(&o.stderr);
-        assert!(stderr.starts_with("error"), "{args:?}: {stderr}");
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.starts_with("error: "), "{args:?}: {stderr}");
+        assert!(stderr.contains(named), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
         assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
 }
 
 #[test]
-fn a_malformed_scenario_names_the_problem() {
+fn a_malformed_or_hostile_scenario_names_the_problem_and_its_bound() {
     let dir = fresh_dir("scenario");
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("bad.toml");
@@ -118,6 +131,38 @@ fn a_malformed_scenario_names_the_problem() {
         (
             "[facade]\nwidth_m = 8.0\nheight_m = 8.0\nsurfaces = []",
             "surfaces",
+        ),
+        (
+            "[swarm.sim.radio]\nloss_probabilty = 0.5",
+            "`loss_probability`",
+        ),
+        ("swarm = [1]", "`swarm` must be a table"),
+        (
+            "[swarm.behaviours.limits]\nlinear_mps = -1.0",
+            "unknown field `limits`",
+        ),
+        (
+            "[swarm.robot]\nmax_linear_mps = -1.0",
+            "robot.max_linear_mps = -1",
+        ),
+        (
+            "[swarm.behaviours.flocking]\ns_x = nan",
+            "behaviours.flocking.s_x",
+        ),
+        (
+            "[swarm]\ninterval_s = 1e9",
+            "interval_s = 1000000000 is out of range",
+        ),
+        ("[swarm.sim]\ntick_s = 1e-9", "[0.001, 0.25]"),
+        ("[swarm.sim]\nsolver_iterations = 1000000000", "[1, 16]"),
+        ("[cleaning]\nswath_width_m = 5e-324", "swath_width_m"),
+        (
+            "[facade]\nwidth_m = 1e308\nheight_m = 8.0\nsurfaces = [{ x_min = 0.0, y_min = 0.0, x_max = 8.0, y_max = 8.0 }]",
+            "width_m = 1e308 is out of range: expected a finite number in (0, 100]",
+        ),
+        (
+            "[swarm.agent]\nchange_detection = { kind = \"page-hinkley\", delta = nan, lambda = 5.0 }",
+            "page_hinkley.delta = NaN",
         ),
     ] {
         std::fs::write(&file, scenario).unwrap();
@@ -315,85 +360,6 @@ fn every_example_scenario_runs() {
         std::fs::remove_dir_all(out).unwrap();
     }
     assert!(seen >= 4, "{seen} scenarios");
-}
-
-#[test]
-fn hostile_values_are_refused_up_front_naming_the_flag_or_field_and_its_bound() {
-    let dir = fresh_dir("hostile");
-    std::fs::create_dir_all(&dir).unwrap();
-    let file = dir.join("hostile.toml");
-    let scenarios = [
-        (
-            "[swarm.sim.radio]\nloss_probabilty = 0.5",
-            "`loss_probability`",
-        ),
-        ("swarm = [1]", "`swarm` must be a table"),
-        (
-            "[swarm.behaviours.limits]\nlinear_mps = -1.0",
-            "unknown field `limits`",
-        ),
-        (
-            "[swarm.robot]\nmax_linear_mps = -1.0",
-            "robot.max_linear_mps = -1",
-        ),
-        (
-            "[swarm.behaviours.flocking]\ns_x = nan",
-            "behaviours.flocking.s_x",
-        ),
-        (
-            "[swarm]\ninterval_s = 1e9",
-            "interval_s = 1000000000 is out of range",
-        ),
-        ("[swarm.sim]\ntick_s = 1e-9", "[0.001, 0.25]"),
-        ("[swarm.sim]\nsolver_iterations = 1000000000", "[1, 16]"),
-        ("[cleaning]\nswath_width_m = 5e-324", "swath_width_m"),
-        (
-            "[facade]\nwidth_m = 1e308\nheight_m = 8.0\nsurfaces = [{ x_min = 0.0, y_min = 0.0, x_max = 8.0, y_max = 8.0 }]",
-            "width_m = 1e308 is out of range: expected a finite number in (0, 100]",
-        ),
-        (
-            "[swarm.agent]\nchange_detection = { kind = \"page-hinkley\", delta = nan, lambda = 5.0 }",
-            "page_hinkley.delta = NaN",
-        ),
-    ];
-    for (scenario, named) in scenarios {
-        std::fs::write(&file, scenario).unwrap();
-        let out = dir.join("out");
-        let o = swarm_hh(&[
-            "run",
-            "--scenario",
-            file.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]);
-        let stderr = text(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{scenario}: {stderr}");
-        assert!(stderr.contains(named), "{scenario}: {stderr}");
-        assert_eq!(stderr.lines().count(), 1, "{stderr}");
-        assert!(!out.exists());
-    }
-    let flags: [(&[&str], &str); 5] = [
-        (&["run", "--robots", "-1"], "'--robots <N>'"),
-        (&["run", "--robots", "18446744073709551615"], "robots = "),
-        (&["run", "--robots", "1000000000"], "in [1, 500]"),
-        (
-            &["reproduce", "--robots", "2", "--iterations", "1"],
-            "iterations = 1",
-        ),
-        (&["reproduce", "--jobs", "1000000000"], "jobs = 1000000000"),
-    ];
-    for (args, named) in flags {
-        let out = dir.join("out");
-        let mut full = args.to_vec();
-        full.extend(["--out", out.to_str().unwrap()]);
-        let o = swarm_hh(&full);
-        let stderr = text(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(stderr.contains(named), "{args:?}: {stderr}");
-        assert_eq!(stderr.lines().count(), 1, "{stderr}");
-        assert!(!out.exists(), "{args:?} wrote {}", out.display());
-    }
-    std::fs::remove_dir_all(dir).unwrap();
 }
 
 #[test]

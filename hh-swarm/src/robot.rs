@@ -68,11 +68,11 @@ pub type RobotParamsError = OutOfRange;
 impl RobotParams {
     /// Checks every field against its range: lengths, speeds and the mass finite and positive
     /// (`cliff_probe_ahead_m` and `cliff_probe_bearing_rad` may be 0), support a fraction, and
-    /// upper bounds that keep a body a robot (at most 2 m across is 1 m of radius; at most 64
+    /// bounds that keep a body a robot (5 cm to 1 m of radius; at most 64
     /// IR rays, 8 gripper links).
     pub fn validate(&self) -> Result<(), RobotParamsError> {
-        let real = [
-            ("robot.radius_m", self.radius_m, Range::positive(1.0)),
+        let fields = [
+            ("robot.radius_m", self.radius_m, Range::closed(0.05, 1.0)),
             (
                 "robot.max_linear_mps",
                 self.max_linear_mps,
@@ -115,25 +115,25 @@ impl RobotParams {
                 self.fall_below_support,
                 Range::closed(0.0, 1.0),
             ),
-        ];
-        for (field, value, range) in real {
-            range.check(field, value)?;
-        }
-        let counts = [
+            // Counts, as numbers (every bound is far below 2^53).
             (
                 "robot.ir_ray_count",
-                self.ir_ray_count,
+                self.ir_ray_count as f64,
                 Range::closed(1.0, 64.0),
             ),
-            ("robot.max_links", self.max_links, Range::closed(0.0, 8.0)),
+            (
+                "robot.max_links",
+                self.max_links as f64,
+                Range::closed(0.0, 8.0),
+            ),
             (
                 "robot.max_unsupported_links",
-                self.max_unsupported_links,
+                self.max_unsupported_links as f64,
                 Range::closed(0.0, 64.0),
             ),
         ];
-        for (field, value, range) in counts {
-            range.check_count(field, value as u64)?;
+        for (field, value, range) in fields {
+            range.check(field, value)?;
         }
         Ok(())
     }

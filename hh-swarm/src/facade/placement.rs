@@ -95,19 +95,25 @@ pub fn place_robots(
             },
         ),
     };
-    let usable: Vec<Rect> = surfaces
-        .iter()
-        .filter(|s| s.width_m() >= 2.0 * radius_m && s.height_m() >= 2.0 * radius_m)
-        .copied()
-        .collect();
+    let request = Request {
+        facade,
+        usable: surfaces
+            .iter()
+            .filter(|s| s.width_m() >= 2.0 * radius_m && s.height_m() >= 2.0 * radius_m)
+            .copied()
+            .collect(),
+        count,
+        radius_m,
+        clearance_m,
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     if count == 0 {
         return Ok(Vec::new());
     }
-    if let Some(poses) = sample(facade, &usable, count, radius_m, clearance_m, &mut rng) {
+    if let Some(poses) = request.sample(&mut rng) {
         return Ok(poses);
     }
-    let poses = pack(facade, &usable, count, radius_m, clearance_m, &mut rng);
+    let poses = request.pack(&mut rng);
     if poses.len() < count {
         return Err(PlacementError::NoRoom {
             surfaces: described,
@@ -120,81 +126,87 @@ pub fn place_robots(
     Ok(poses)
 }
 
-/// Rejection sampling: each try picks a surface with probability ∝ its area and a point on it.
-/// `None` if robots remain unplaced after [`TRIES_PER_ROBOT`] tries per robot.
-fn sample(
-    facade: &Facade,
-    usable: &[Rect],
+/// One placement to make: `count` robots of `radius_m`, `clearance_m` apart (metres), on the
+/// `usable` surfaces of `facade` (those at least a robot across).
+struct Request<'a> {
+    facade: &'a Facade,
+    usable: Vec<Rect>,
     count: usize,
     radius_m: f64,
     clearance_m: f64,
-    rng: &mut ChaCha8Rng,
-) -> Option<Vec<Pose>> {
-    let total_area: f64 = usable.iter().map(Rect::area_m2).sum();
-    let last = usable.last()?;
-    let mut spots = Spots::new(facade, count, radius_m, clearance_m);
-    for _ in 0..TRIES_PER_ROBOT * count {
-        let mut pick = rng.random_range(0.0..total_area);
-        let s = usable
-            .iter()
-            .find(|s| {
-                pick -= s.area_m2();
-                pick < 0.0
-            })
-            .unwrap_or(last);
-        let c = Point2::new(
-            rng.random_range(s.x_min + radius_m..=s.x_max - radius_m),
-            rng.random_range(s.y_min + radius_m..=s.y_max - radius_m),
-        );
-        let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-        spots.try_add(c, heading);
-        if spots.poses.len() == count {
-            return Some(spots.poses);
-        }
-    }
-    None
 }
 
-/// The packing fallback: hexagonal-lattice centres over every usable surface, in a seeded
-/// random order, each taken if it is clear; stops at `count` robots.
-fn pack(
-    facade: &Facade,
-    usable: &[Rect],
-    count: usize,
-    radius_m: f64,
-    clearance_m: f64,
-    rng: &mut ChaCha8Rng,
-) -> Vec<Pose> {
-    // A hair over the minimum gap, so that rounding never makes neighbours too close.
-    let pitch_m = (2.0 * radius_m + clearance_m) * (1.0 + 1e-9);
-    let row_pitch_m = pitch_m * 3f64.sqrt() / 2.0;
-    let mut centres = Vec::new();
-    for s in usable {
-        let (x0, x1) = (s.x_min + radius_m, s.x_max - radius_m);
-        let (y0, y1) = (s.y_min + radius_m, s.y_max - radius_m);
-        let rows = ((y1 - y0) / row_pitch_m).floor() as usize + 1;
-        for row in 0..rows {
-            let y = y0 + row as f64 * row_pitch_m;
-            let offset = if row % 2 == 1 { 0.5 * pitch_m } else { 0.0 };
-            let columns = ((x1 - x0 - offset) / pitch_m).floor();
-            if columns < 0.0 {
-                continue;
-            }
-            for column in 0..=columns as usize {
-                centres.push(Point2::new(x0 + offset + column as f64 * pitch_m, y));
+impl Request<'_> {
+    /// Rejection sampling: each try picks a surface with probability ∝ its area and a point on
+    /// it. `None` if robots remain unplaced after [`TRIES_PER_ROBOT`] tries per robot.
+    fn sample(&self, rng: &mut ChaCha8Rng) -> Option<Vec<Pose>> {
+        let r = self.radius_m;
+        let total_area: f64 = self.usable.iter().map(Rect::area_m2).sum();
+        let last = self.usable.last()?;
+        let mut spots = self.spots();
+        for _ in 0..TRIES_PER_ROBOT * self.count {
+            let mut pick = rng.random_range(0.0..total_area);
+            let s = self
+                .usable
+                .iter()
+                .find(|s| {
+                    pick -= s.area_m2();
+                    pick < 0.0
+                })
+                .unwrap_or(last);
+            let c = Point2::new(
+                rng.random_range(s.x_min + r..=s.x_max - r),
+                rng.random_range(s.y_min + r..=s.y_max - r),
+            );
+            let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            spots.try_add(c, heading);
+            if spots.poses.len() == self.count {
+                return Some(spots.poses);
             }
         }
+        None
     }
-    centres.shuffle(rng);
-    let mut spots = Spots::new(facade, count, radius_m, clearance_m);
-    for c in centres {
-        let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
-        spots.try_add(c, heading);
-        if spots.poses.len() == count {
-            break;
+
+    /// The packing fallback: hexagonal-lattice centres over every usable surface, in a seeded
+    /// random order, each taken if it is clear; stops at `count` robots.
+    fn pack(&self, rng: &mut ChaCha8Rng) -> Vec<Pose> {
+        let r = self.radius_m;
+        // A hair over the minimum gap, so that rounding never makes neighbours too close.
+        let pitch_m = (2.0 * r + self.clearance_m) * (1.0 + 1e-9);
+        let row_pitch_m = pitch_m * 3f64.sqrt() / 2.0;
+        let mut centres = Vec::new();
+        for s in &self.usable {
+            let (x0, x1) = (s.x_min + r, s.x_max - r);
+            let (y0, y1) = (s.y_min + r, s.y_max - r);
+            let rows = ((y1 - y0) / row_pitch_m).floor() as usize + 1;
+            for row in 0..rows {
+                let y = y0 + row as f64 * row_pitch_m;
+                let offset = if row % 2 == 1 { 0.5 * pitch_m } else { 0.0 };
+                let columns = ((x1 - x0 - offset) / pitch_m).floor();
+                if columns < 0.0 {
+                    continue;
+                }
+                for column in 0..=columns as usize {
+                    centres.push(Point2::new(x0 + offset + column as f64 * pitch_m, y));
+                }
+            }
         }
+        centres.shuffle(rng);
+        let mut spots = self.spots();
+        for c in centres {
+            let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            spots.try_add(c, heading);
+            if spots.poses.len() == self.count {
+                break;
+            }
+        }
+        spots.poses
     }
-    spots.poses
+
+    /// No robot placed yet.
+    fn spots(&self) -> Spots<'_> {
+        Spots::new(self.facade, self.count, self.radius_m, self.clearance_m)
+    }
 }
 
 /// The robots placed so far, and the grids that find what is near a candidate spot.

@@ -115,22 +115,29 @@ impl SwarmConfig {
             });
         }
         let ticks = self.ticks_per_interval();
-        if ticks > MAX_TICKS_PER_INTERVAL {
-            return Err(SwarmError::Derived {
-                quantity: "interval_s / sim.tick_s",
-                value: ticks,
-                max: MAX_TICKS_PER_INTERVAL,
-                what: "ticks per interval",
-            });
-        }
-        let run_ticks = ticks * u64::from(self.iterations);
-        if run_ticks > MAX_TICKS_PER_RUN {
-            return Err(SwarmError::Derived {
-                quantity: "iterations × interval_s / sim.tick_s",
-                value: run_ticks,
-                max: MAX_TICKS_PER_RUN,
-                what: "ticks per run",
-            });
+        let derived = [
+            (
+                "interval_s / sim.tick_s",
+                ticks,
+                MAX_TICKS_PER_INTERVAL,
+                "ticks per interval",
+            ),
+            (
+                "iterations × interval_s / sim.tick_s",
+                ticks * u64::from(self.iterations),
+                MAX_TICKS_PER_RUN,
+                "ticks per run",
+            ),
+        ];
+        for (quantity, value, max, what) in derived {
+            if value > max {
+                return Err(SwarmError::Derived {
+                    quantity,
+                    value,
+                    max,
+                    what,
+                });
+            }
         }
         if let Some(period) = self.beacon_period_ticks {
             Range::closed(1.0, ticks as f64)
