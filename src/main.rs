@@ -12,7 +12,15 @@ use clap::error::ErrorKind;
 fn main() -> ExitCode {
     let result = match cli::Cli::try_parse() {
         Ok(args) => cli::execute(args),
-        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+        // Help and version as clap prints them (no subcommand: the help, exit 2).
+        Err(e)
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) =>
+        {
             e.exit()
         }
         Err(e) => Err(cli::CliError::usage(&e)),

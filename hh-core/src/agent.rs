@@ -291,6 +291,30 @@ mod tests {
     use crate::scoring::RewardScale;
 
     #[test]
+    fn a_key_beside_a_kind_that_does_not_take_it_is_refused() {
+        for (text, key) in [
+            ("credit = { kind = \"mean-reward\", alpha = 0.5 }", "alpha"),
+            (
+                "change_detection = { kind = \"none\", delta = 0.1 }",
+                "delta",
+            ),
+            ("selector = { kind = \"greedy\", epsilon = 0.1 }", "epsilon"),
+            ("learning = { thetta = 0.3 }", "thetta"),
+        ] {
+            let err = toml::from_str::<AgentConfig>(text).unwrap_err().to_string();
+            assert!(
+                err.contains(&format!("unknown field `{key}`")),
+                "{text}: {err}"
+            );
+        }
+        let ok: AgentConfig = toml::from_str(
+            "credit = { kind = \"mean-reward\" }\nchange_detection = { kind = \"none\" }",
+        )
+        .unwrap();
+        assert_eq!(ok.credit, CreditConfig::MeanReward);
+    }
+
+    #[test]
     fn paper_is_table_1_literally() {
         let paper = AgentConfig::paper();
         assert_eq!(

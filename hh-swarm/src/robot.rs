@@ -68,20 +68,20 @@ pub type RobotParamsError = OutOfRange;
 impl RobotParams {
     /// Checks every field against its range: lengths, speeds and the mass finite and positive
     /// (`cliff_probe_ahead_m` and `cliff_probe_bearing_rad` may be 0), support a fraction, and
-    /// bounds that keep a body a robot (5 cm to 1 m of radius; at most 64
-    /// IR rays, 8 gripper links).
+    /// bounds that keep a body a robot (5 cm to 1 m of radius, top speeds of 0.01 to 10 m/s and
+    /// rad/s, at most 64 IR rays and 8 gripper links).
     pub fn validate(&self) -> Result<(), RobotParamsError> {
         let fields = [
             ("robot.radius_m", self.radius_m, Range::closed(0.05, 1.0)),
             (
                 "robot.max_linear_mps",
                 self.max_linear_mps,
-                Range::positive(10.0),
+                Range::closed(0.01, 10.0),
             ),
             (
                 "robot.max_angular_radps",
                 self.max_angular_radps,
-                Range::positive(10.0),
+                Range::closed(0.01, 10.0),
             ),
             ("robot.mass_kg", self.mass_kg, Range::positive(1000.0)),
             ("robot.ir_range_m", self.ir_range_m, Range::positive(10.0)),

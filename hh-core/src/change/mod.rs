@@ -30,11 +30,29 @@ impl ChangeDetector for NoChangeDetection {
 
 /// The change detectors by name, for configuration.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "kebab-case", from = "DetectorForm")]
 pub enum AnyDetector {
     #[default]
     None,
     PageHinkley(PageHinkley),
+}
+
+/// How an [`AnyDetector`] is read: the same tags, `none` a table of its own, so that a key
+/// beside `kind = "none"` is an error (serde ignores any key beside the tag of a unit variant).
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum DetectorForm {
+    None {},
+    PageHinkley(PageHinkley),
+}
+
+impl From<DetectorForm> for AnyDetector {
+    fn from(form: DetectorForm) -> Self {
+        match form {
+            DetectorForm::None {} => Self::None,
+            DetectorForm::PageHinkley(ph) => Self::PageHinkley(ph),
+        }
+    }
 }
 
 impl AnyDetector {

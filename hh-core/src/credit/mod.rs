@@ -36,7 +36,7 @@ pub trait CreditAssignment {
 
 /// Which credit assignment an [`crate::Agent`] uses, as configuration.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "kebab-case", from = "CreditForm")]
 pub enum CreditConfig {
     /// The choice function of Eq. 1: `α f_t + β f_t^{ij}` (Table 1: α 0.99, β 0.01).
     ChoiceFunction { alpha: f64, beta: f64 },
@@ -49,6 +49,25 @@ impl Default for CreditConfig {
         Self::ChoiceFunction {
             alpha: ChoiceFunction::PAPER_ALPHA,
             beta: ChoiceFunction::PAPER_BETA,
+        }
+    }
+}
+
+/// How a [`CreditConfig`] is read: the same tags, every variant a table, so that a key beside
+/// `kind` that the variant does not take is an error (serde ignores any key beside the tag of a
+/// unit variant).
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum CreditForm {
+    ChoiceFunction { alpha: f64, beta: f64 },
+    MeanReward {},
+}
+
+impl From<CreditForm> for CreditConfig {
+    fn from(form: CreditForm) -> Self {
+        match form {
+            CreditForm::ChoiceFunction { alpha, beta } => Self::ChoiceFunction { alpha, beta },
+            CreditForm::MeanReward {} => Self::MeanReward,
         }
     }
 }

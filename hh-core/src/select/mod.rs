@@ -91,7 +91,7 @@ pub(crate) fn argmax_probabilities(scores: &[f64], out: &mut [f64]) {
 
 /// The selectors by name, for configuration files and the command line.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+#[serde(tag = "kind", rename_all = "kebab-case", from = "SelectorForm")]
 pub enum AnySelector {
     Greedy,
     /// The paper's default.
@@ -104,6 +104,31 @@ pub enum AnySelector {
     Softmax {
         temperature: f64,
     },
+}
+
+/// How an [`AnySelector`] is read: the same tags, every variant a table, so that a key beside
+/// `kind` that the selector does not take is an error (serde ignores any key beside the tag of
+/// a unit variant).
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum SelectorForm {
+    Greedy {},
+    Roulette {},
+    Random {},
+    EpsilonGreedy { epsilon: f64 },
+    Softmax { temperature: f64 },
+}
+
+impl From<SelectorForm> for AnySelector {
+    fn from(form: SelectorForm) -> Self {
+        match form {
+            SelectorForm::Greedy {} => Self::Greedy,
+            SelectorForm::Roulette {} => Self::Roulette,
+            SelectorForm::Random {} => Self::Random,
+            SelectorForm::EpsilonGreedy { epsilon } => Self::EpsilonGreedy { epsilon },
+            SelectorForm::Softmax { temperature } => Self::Softmax { temperature },
+        }
+    }
 }
 
 impl AnySelector {
@@ -203,6 +228,43 @@ mod tests {
         assert_eq!("greedy".parse::<AnySelector>(), Ok(AnySelector::Greedy));
         assert_eq!("random".parse::<AnySelector>(), Ok(AnySelector::Random));
         assert!("best".parse::<AnySelector>().unwrap_err().contains("best"));
+    }
+
+    #[test]
+    fn a_key_the_selector_does_not_take_is_refused() {
+        #[derive(Debug, Deserialize)]
+        struct Config {
+            selector: AnySelector,
+        }
+        let read = |text: &str| toml::from_str::<Config>(text).map(|c| c.selector);
+        assert_eq!(
+            read("selector = { kind = \"softmax\", temperature = 0.5 }").unwrap(),
+            AnySelector::Softmax { temperature: 0.5 }
+        );
+        assert_eq!(
+            read("selector = { kind = \"roulette\" }").unwrap(),
+            AnySelector::Roulette
+        );
+        for bad in [
+            "selector = { kind = \"roulette\", temprature = 1.0 }",
+            "selector = { kind = \"softmax\", temperature = 0.5, epsilon = 0.1 }",
+        ] {
+            let err = read(bad).unwrap_err().to_string();
+            assert!(err.contains("unknown field"), "{bad}: {err}");
+        }
+        for selector in [
+            AnySelector::Greedy,
+            AnySelector::Roulette,
+            AnySelector::Random,
+            AnySelector::EpsilonGreedy { epsilon: 0.1 },
+            AnySelector::Softmax { temperature: 2.0 },
+        ] {
+            let json = serde_json::to_string(&selector).unwrap();
+            assert_eq!(
+                serde_json::from_str::<AnySelector>(&json).unwrap(),
+                selector
+            );
+        }
     }
 
     #[test]
