@@ -82,17 +82,26 @@ fn check_outcome(args: &[String], out: &Path, o: &Output) -> Result<(), TestCase
                 "{args:?}: {} chars",
                 line.len()
             );
-            prop_assert!(
-                ["`", "--", "=", "scenario", "placement", "surface"]
-                    .iter()
-                    .any(|s| line.contains(s)),
-                "{args:?}: names nothing: {line}"
-            );
+            prop_assert!(names_something(line), "{args:?}: names nothing: {line}");
             prop_assert!(!out.exists(), "{args:?} failed but wrote {}", out.display());
         }
         code => prop_assert!(false, "{args:?}: exit {code:?}: {stderr}"),
     }
     Ok(())
+}
+
+/// Whether an error line names what it refuses: a flag, a quoted key or value, an assignment,
+/// a field (`sim.tick_s`, `removal_fraction`) or the scenario, surface or placement.
+fn names_something(line: &str) -> bool {
+    let field = |w: &str| {
+        w.chars().next().is_some_and(char::is_alphabetic) && (w.contains('_') || w.contains('.'))
+    };
+    ["`", "--", " = ", "scenario", "placement", "surface"]
+        .iter()
+        .any(|s| line.contains(s))
+        || line
+            .split(|c: char| !(c.is_alphanumeric() || c == '_' || c == '.'))
+            .any(|w| field(w.trim_end_matches('.')))
 }
 
 /// A small valid scenario: a few robots, one short interval.
@@ -164,10 +173,12 @@ fn mutated_scenario() -> impl Strategy<Value = String> {
                         lines[i] = format!("{key} = {number}");
                     }
                 }
-                // A key misspelt.
+                // A key or a table name misspelt.
                 1 => {
                     if let Some((key, value)) = lines[i].split_once(" = ") {
                         lines[i] = format!("{key}x = {value}");
+                    } else if let Some(name) = lines[i].strip_suffix(']') {
+                        lines[i] = format!("{name}x]");
                     }
                 }
                 // A table written as an array.
