@@ -14,7 +14,9 @@ const START_CLEARANCE_M: f64 = 0.1;
 
 /// Everything one cleaning run is made of, as plain data: the facade (one of the paper's
 /// layouts, generated from the seed, or a custom one), the robots, the swarm's and the dirt's
-/// parameters. A TOML scenario file is this struct; every field is optional.
+/// parameters. A TOML scenario file is this struct; every field is optional, and an unknown
+/// key, a table written as an array or a number out of its range is an error naming it
+/// ([`Scenario::from_toml_str`], [`Scenario::prepare`]).
 ///
 /// ```toml
 /// layout = "gaps"        # flat | obstacles | gaps | gaps-obstacles; or a [facade] table instead

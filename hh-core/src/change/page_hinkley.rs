@@ -8,7 +8,7 @@ use crate::scoring::saturate;
 /// `r̄_t` the running mean of the rewards, `m_t = Σ (r_t − r̄_t + δ)` and `M_t = max m`, a
 /// change (a drop in reward) is signalled when `M_t − m_t > λ`.
 ///
-/// Deserialised through [`PageHinkleyState`]: a configuration names only `delta` and `lambda`
+/// Deserialised through `PageHinkleyState`: a configuration names only `delta` and `lambda`
 /// (the running statistics start at zero), a checkpoint carries them too, and either way the
 /// parameters are checked as [`PageHinkley::new`] checks them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -42,7 +42,9 @@ mod config;
 mod kill;
 mod view;
 
-pub use config::{SOLVER_ITERATIONS, SimConfig, SimError, derive_seed};
+pub use config::{
+    MAX_SOLVER_ITERATIONS, SOLVER_ITERATIONS, SimConfig, SimError, TICK_RANGE_S, derive_seed,
+};
 pub use view::{LoopFunctions, RobotView, WorldView};
 
 use nalgebra::{Point2, Vector2};
