@@ -107,7 +107,7 @@ impl Tune {
         self.settings
             .fixed
             .base()
-            .validate()
+            .prepare()
             .map_err(|e| TuneError::Input(e.to_string()))?;
         irace::check_installed()?;
         let path = self.out.join(SETTINGS_FILE);
