@@ -2,13 +2,14 @@
 
 use std::path::PathBuf;
 
+use hh_swarm::range::number;
 use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
 
 /// Everything that can go wrong in the cleaning domain's building blocks.
 #[derive(Debug, thiserror::Error)]
 pub enum CleaningError {
     /// A [`crate::CleaningParams`] field (or another numeric input) is out of its range.
-    #[error("`{field}` = {value:?} is invalid: expected {expected}")]
+    #[error("`{field}` = {} is invalid: expected {expected}", number(*.value))]
     InvalidParameter {
         field: &'static str,
         value: f64,

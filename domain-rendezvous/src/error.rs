@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use hh_swarm::facade::{LayoutError, PlacementError};
+use hh_swarm::range::number;
 use hh_swarm::swarm::SwarmError;
 use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
 
@@ -10,7 +11,7 @@ use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
 #[derive(Debug, thiserror::Error)]
 pub enum RendezvousError {
     /// A configuration field is out of its range.
-    #[error("`{field}` = {value:?} is invalid: expected {expected}")]
+    #[error("`{field}` = {} is invalid: expected {expected}", number(*.value))]
     Field {
         field: &'static str,
         value: f64,

@@ -73,7 +73,7 @@ impl std::fmt::Display for Range {
 
 /// `value` as a message shows it: a whole number as one (`500`), anything else in Rust's
 /// shortest round-trip form, with an exponent when very large or small (`1e308`, `5e-324`).
-fn number(value: f64) -> String {
+pub fn number(value: f64) -> String {
     if value.fract() == 0.0 && value.abs() < 1e15 {
         format!("{value:.0}")
     } else {

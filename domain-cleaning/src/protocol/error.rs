@@ -1,12 +1,14 @@
 use std::path::PathBuf;
 
+use hh_swarm::range::number;
+
 use crate::CleaningError;
 use crate::experiment::RunError;
 
 /// Why the protocol could not run or report.
 #[derive(Debug, thiserror::Error)]
 pub enum ProtocolError {
-    #[error("{field} = {value:?} is invalid: expected {expected}")]
+    #[error("{field} = {} is invalid: expected {expected}", number(*.value))]
     Field {
         field: &'static str,
         value: f64,

@@ -2,7 +2,7 @@ use hh_core::{AgentConfig, AnySelector, ConfigError};
 use serde::{Deserialize, Serialize};
 
 use crate::behaviours::{BehaviourParams, BehaviourParamsError, Repository, RepositoryError};
-use crate::range::{OutOfRange, Range};
+use crate::range::{OutOfRange, Range, number};
 use crate::robot::RobotParams;
 use crate::sim::{SimConfig, SimError};
 use crate::swarm::FaultConfig;
@@ -156,7 +156,7 @@ impl SwarmConfig {
 /// Why a swarm run could not be set up.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SwarmError {
-    #[error("{field} = {value:?} is invalid: expected {expected}")]
+    #[error("{field} = {} is invalid: expected {expected}", number(*.value))]
     Field {
         field: &'static str,
         value: f64,
