@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 use common::{fresh_dir, text};
 use proptest::prelude::*;
-use proptest::test_runner::{Config, FileFailurePersistence, TestRunner};
+use proptest::test_runner::{Config, TestRunner};
 
 /// Longest a single case may take: the valid scenarios are one short interval.
 const CASE_TIMEOUT: Duration = Duration::from_secs(60);
@@ -30,7 +30,9 @@ fn cases() -> u32 {
 fn runner() -> TestRunner {
     TestRunner::new(Config {
         cases: cases(),
-        failure_persistence: Some(Box::new(FileFailurePersistence::WithSource("regressions"))),
+        // A runner built by hand knows no source file to keep regressions beside; a failure
+        // prints its minimal case instead.
+        failure_persistence: None,
         ..Config::default()
     })
 }
