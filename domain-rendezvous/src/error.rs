@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use hh_swarm::facade::{LayoutError, PlacementError};
+use hh_swarm::facade::{FacadeError, LayoutError, PlacementError};
 use hh_swarm::range::number;
 use hh_swarm::swarm::SwarmError;
 use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
@@ -19,6 +19,8 @@ pub enum RendezvousError {
     },
     #[error(transparent)]
     Layout(#[from] LayoutError),
+    #[error(transparent)]
+    Facade(#[from] FacadeError),
     #[error(transparent)]
     Placement(#[from] PlacementError),
     #[error(transparent)]

@@ -129,11 +129,12 @@ impl RendezvousRunConfig {
     }
 
     /// The whole set-up of the run, checked: the swarm configuration, the facade generated
-    /// from the seed and the robots scattered over it. Everything a run can refuse is refused
+    /// from the seed (every surface at least a robot across) and the robots scattered over it. Everything a run can refuse is refused
     /// here, before anything runs.
     pub fn prepare(&self) -> Result<(SwarmConfig, Facade, Vec<Pose>), RendezvousError> {
         let swarm = self.swarm_config()?;
         let facade = self.layout.generate(self.seed)?;
+        facade.check_fits(swarm.robot.radius_m)?;
         let starts = place_robots(
             &facade,
             self.robots,
