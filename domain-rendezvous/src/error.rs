@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use hh_swarm::facade::{LayoutError, PlacementError};
+use hh_swarm::facade::{FacadeError, LayoutError, PlacementError};
+use hh_swarm::range::number;
 use hh_swarm::swarm::SwarmError;
 use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
 
@@ -10,7 +11,7 @@ use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
 #[derive(Debug, thiserror::Error)]
 pub enum RendezvousError {
     /// A configuration field is out of its range.
-    #[error("`{field}` = {value} is invalid: expected {expected}")]
+    #[error("`{field}` = {} is invalid: expected {expected}", number(*.value))]
     Field {
         field: &'static str,
         value: f64,
@@ -18,6 +19,8 @@ pub enum RendezvousError {
     },
     #[error(transparent)]
     Layout(#[from] LayoutError),
+    #[error(transparent)]
+    Facade(#[from] FacadeError),
     #[error(transparent)]
     Placement(#[from] PlacementError),
     #[error(transparent)]

@@ -6,9 +6,10 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use hh_core::AnySelector;
-use hh_swarm::facade::{Layout, Placement, place_robots};
+use hh_swarm::controller::Pose;
+use hh_swarm::facade::{Facade, Layout, Placement, place_robots};
 use hh_swarm::sim::derive_seed;
-use hh_swarm::swarm::{IterationRecord, SwarmConfig, SwarmRun};
+use hh_swarm::swarm::{IterationRecord, MAX_ROBOTS, SwarmConfig, SwarmRun};
 use hh_swarm::trace::{RunLabel, TraceHeader, TraceMetric, TraceTo, TraceWriter};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
@@ -79,9 +80,10 @@ impl Default for RendezvousRunConfig {
 }
 
 impl RendezvousRunConfig {
-    /// Checks every field; the error names the first bad one.
+    /// Checks every field and the set-up they make ([`Self::prepare`]); the error names the
+    /// first bad one.
     pub fn validate(&self) -> Result<(), RendezvousError> {
-        self.swarm_config().map(|_| ())
+        self.prepare().map(|_| ())
     }
 
     /// The swarm configuration the run uses: `swarm` with the named fields applied, validated.
@@ -93,8 +95,8 @@ impl RendezvousRunConfig {
                 expected,
             })
         };
-        if self.robots < 2 {
-            return field("robots", self.robots as f64, "at least 2 robots");
+        if !(2..=MAX_ROBOTS).contains(&self.robots) {
+            return field("robots", self.robots as f64, "2 to 500 robots");
         }
         if self.iterations == 0 {
             return field("iterations", 0.0, "at least 1");
@@ -125,6 +127,24 @@ impl RendezvousRunConfig {
         swarm.beacon_period_ticks = Some(period.min(f64::from(u32::MAX)) as u32);
         swarm.validate()?;
         Ok(swarm)
+    }
+
+    /// The whole set-up of the run, checked: the swarm configuration, the facade generated
+    /// from the seed (every surface at least a robot across) and the robots scattered over it. Everything a run can refuse is refused
+    /// here, before anything runs.
+    pub fn prepare(&self) -> Result<(SwarmConfig, Facade, Vec<Pose>), RendezvousError> {
+        let swarm = self.swarm_config()?;
+        let facade = self.layout.generate(self.seed)?;
+        facade.check_fits(swarm.robot.radius_m)?;
+        let starts = place_robots(
+            &facade,
+            self.robots,
+            swarm.robot.radius_m,
+            START_CLEARANCE_M,
+            Placement::Scattered,
+            derive_seed(self.seed, PLACEMENT_STREAM),
+        )?;
+        Ok((swarm, facade, starts))
     }
 
     /// The objective every robot carries.
@@ -197,16 +217,7 @@ fn run(
     mut on_iteration: impl FnMut(&IterationRecord, f64),
 ) -> Result<RendezvousSummary, RendezvousError> {
     let started = Instant::now();
-    let swarm = config.swarm_config()?;
-    let facade = config.layout.generate(config.seed)?;
-    let starts = place_robots(
-        &facade,
-        config.robots,
-        swarm.robot.radius_m,
-        START_CLEARANCE_M,
-        Placement::Scattered,
-        derive_seed(config.seed, PLACEMENT_STREAM),
-    )?;
+    let (swarm, facade, starts) = config.prepare()?;
     let positions: Vec<Point2<f64>> = starts.iter().map(|p| p.position).collect();
     let mut diameters = vec![swarm_diameter(&positions)];
     let selector = swarm.effective_agent().selector.name().to_owned();

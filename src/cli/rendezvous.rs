@@ -19,7 +19,7 @@ use hh_swarm::sim::derive_seed;
 use hh_swarm::trace::TraceTo;
 use serde::Serialize;
 
-use super::output::{write_csv, write_json};
+use super::output::{prepare_out, write_csv, write_json};
 use super::replays::{self, Replay};
 use super::trace_file::{self, TraceArgs};
 use super::{CliError, progress};
@@ -32,10 +32,10 @@ pub struct RendezvousArgs {
     layout: Option<Layout>,
     /// Number of robots (at least 2), scattered over all surfaces at the start [default: 10, or
     /// the scenario's].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     robots: Option<usize>,
     /// Decision intervals of 40 s [default: 50, or the scenario's].
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
     /// Heuristic selection with learning: roulette, greedy or random [default: roulette, or the
     /// scenario's `swarm.agent.selector`].
@@ -45,10 +45,15 @@ pub struct RendezvousArgs {
     #[arg(long)]
     no_learning: bool,
     /// Seed of the run, or of the batch.
-    #[arg(long, value_name = "SEED", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "SEED",
+        default_value_t = 0
+    )]
     seed: u64,
     /// The swarm has gathered when its diameter is at or below this, metres.
-    #[arg(long, value_name = "M", default_value_t = domain_rendezvous::DEFAULT_GATHER_THRESHOLD_M)]
+    #[arg(long, allow_hyphen_values = true, value_name = "M", default_value_t = domain_rendezvous::DEFAULT_GATHER_THRESHOLD_M)]
     gather_threshold: f64,
     /// Keep running after the swarm has gathered (by default a run stops then: the task is
     /// accomplished, Fig. 1's termination).
@@ -56,10 +61,15 @@ pub struct RendezvousArgs {
     run_all: bool,
     /// Run a batch of this many seeds per layout, with and without learning, and write REPORT.md
     /// and rendezvous.json (resumable: run again on the same folder).
-    #[arg(long, value_name = "N")]
+    #[arg(long, allow_negative_numbers = true, value_name = "N")]
     runs: Option<usize>,
     /// Worker threads for a batch (0: one per core). Results do not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "N",
+        default_value_t = 0
+    )]
     jobs: usize,
     /// Output folder.
     #[arg(long, value_name = "DIR", default_value = "out/rendezvous")]
@@ -88,6 +98,11 @@ impl RendezvousArgs {
         if template.facade.is_some() {
             return Err(CliError::Input(
                 "rendezvous runs the paper's layouts: remove [facade] from the scenario (choose the layout with --layout)".into(),
+            ));
+        }
+        if template.placement.is_some() {
+            return Err(CliError::Input(
+                "rendezvous scatters the robots over every surface: remove `placement` from the scenario".into(),
             ));
         }
         Ok(template)
@@ -141,6 +156,7 @@ pub fn execute(args: RendezvousArgs) -> Result<(), CliError> {
 fn one_run(args: &RendezvousArgs, template: &Scenario) -> Result<(), CliError> {
     let config = args.run_config(template);
     config.validate().map_err(CliError::input)?;
+    prepare_out(&args.out)?;
     let s = if args.trace.trace {
         let run = |to: TraceTo<'_>| run_rendezvous_traced(&config, to, |_, _| {});
         trace_file::traced(&args.out, args.trace.trace_every, run, |e| match e {
@@ -210,7 +226,12 @@ fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), 
         scenario: args.scenario_name(),
     };
     config.validate().map_err(CliError::input)?;
-    template.cleaning.validate().map_err(CliError::input)?;
+    for &layout in &config.layouts {
+        cleaning_scenario(&config, template.cleaning, layout, 0)
+            .prepare()
+            .map_err(|e| CliError::Input(format!("the cleaning runs on {layout}: {e}")))?;
+    }
+    prepare_out(&args.out)?;
     config
         .claim()
         .map_err(|e| CliError::Failed(e.to_string()))?;
@@ -253,6 +274,29 @@ fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), 
     Ok(())
 }
 
+/// The cleaning run of the usage contrast on `layout` with the batch's seed `index`: the batch's
+/// robots, hyper-parameters and selector, with learning.
+fn cleaning_scenario(
+    config: &BatchConfig,
+    cleaning: CleaningParams,
+    layout: Layout,
+    index: usize,
+) -> Scenario {
+    let mut scenario = Scenario::paper(
+        layout,
+        config.run.robots,
+        derive_seed(config.seed, index as u64),
+    );
+    scenario.swarm = config.run.swarm.clone();
+    scenario.cleaning = cleaning;
+    scenario.swarm.iterations = config.run.iterations;
+    scenario.swarm.interval_s = config.run.interval_s;
+    scenario.swarm.learning = true;
+    scenario.swarm.agent.selector = config.run.selector;
+    scenario.map_iterations.clear();
+    scenario
+}
+
 /// The cleaning task's heuristic usage on the batch's layouts, robots and seeds (learning, the
 /// same selector and hyper-parameters): what the swarm chooses when only the objective differs.
 /// Each cleaning run is stored under `cleaning/` and reused when the batch is run again (the
@@ -275,18 +319,7 @@ fn cleaning_usage(
         config.jobs,
         |&(layout, index)| {
             let key = format!("{layout}-{index:03}");
-            let mut scenario = Scenario::paper(
-                layout,
-                config.run.robots,
-                derive_seed(config.seed, index as u64),
-            );
-            scenario.swarm = config.run.swarm.clone();
-            scenario.cleaning = cleaning;
-            scenario.swarm.iterations = config.run.iterations;
-            scenario.swarm.interval_s = config.run.interval_s;
-            scenario.swarm.learning = true;
-            scenario.swarm.agent.selector = config.run.selector;
-            scenario.map_iterations.clear();
+            let scenario = cleaning_scenario(config, cleaning, layout, index);
             if let Some(done) = store.load::<CleaningSummary>(&key) {
                 let own = done.seed == scenario.seed
                     && done.robots == scenario.robots

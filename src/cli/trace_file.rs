@@ -23,7 +23,7 @@ pub struct TraceArgs {
     #[arg(long)]
     pub trace: bool,
     /// Ticks (32 ms) between trace frames.
-    #[arg(long, value_name = "TICKS", default_value_t = DEFAULT_EVERY_TICKS, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, allow_negative_numbers = true, value_name = "TICKS", default_value_t = DEFAULT_EVERY_TICKS, value_parser = clap::value_parser!(u64).range(1..))]
     pub trace_every: u64,
 }
 

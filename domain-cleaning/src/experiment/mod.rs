@@ -6,6 +6,7 @@ mod loop_functions;
 mod run;
 mod scenario;
 mod swarm_objective;
+mod toml_shape;
 mod trace;
 
 pub use error::RunError;
@@ -15,3 +16,4 @@ pub use run::{
 };
 pub use scenario::Scenario;
 pub use swarm_objective::CleaningObjective;
+pub use toml_shape::NotATable;

@@ -28,7 +28,7 @@ use crate::controller::Sensors;
 
 /// How the bridging leader searches for an edge.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ScoutParams {
     /// Driving speed, m/s (default 0.3: the joiners, at up to the 0.5 m/s limit, keep up).
     pub speed_mps: f64,

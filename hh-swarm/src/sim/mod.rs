@@ -42,7 +42,9 @@ mod config;
 mod kill;
 mod view;
 
-pub use config::{SOLVER_ITERATIONS, SimConfig, SimError, derive_seed};
+pub use config::{
+    MAX_SOLVER_ITERATIONS, SOLVER_ITERATIONS, SimConfig, SimError, TICK_RANGE_S, derive_seed,
+};
 pub use view::{LoopFunctions, RobotView, WorldView};
 
 use nalgebra::{Point2, Vector2};
@@ -119,12 +121,7 @@ impl<C: Controller> Simulation<C> {
         mut controllers: Vec<C>,
     ) -> Result<Self, SimError> {
         params.validate()?;
-        if !(config.tick_s.is_finite() && config.tick_s > 0.0) {
-            return Err(SimError::InvalidTick(config.tick_s));
-        }
-        if config.solver_iterations == 0 {
-            return Err(SimError::InvalidSolverIterations(0));
-        }
+        config.validate()?;
         if starts.len() != controllers.len() {
             return Err(SimError::CountMismatch {
                 starts: starts.len(),
