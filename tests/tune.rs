@@ -324,6 +324,6 @@ fn a_tiny_real_race_ships_a_scenario_run_and_reproduce_accept_resumes_and_shows_
         .unwrap();
     assert!(!o.status.success());
     let all = text(&o.stdout) + &text(&o.stderr);
-    assert!(all.contains("a run needs at least one robot"), "{all}");
+    assert!(all.contains("robots = 0 is out of range"), "{all}");
     let _ = std::fs::remove_dir_all(&out);
 }
