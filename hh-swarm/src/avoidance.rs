@@ -325,6 +325,26 @@ pub fn obstacle_readings<'a>(
     })
 }
 
+/// Half-width of the cone in which an IR reading lies ahead of a travel bearing (50°: the rays
+/// at ±45° count).
+pub const AHEAD_HALF_ANGLE_RAD: f64 = 50.0 * PI / 180.0;
+
+/// Whether an IR reading not ending on an `exempt` neighbour lies within `within_m` of the body's
+/// edge and within [`AHEAD_HALF_ANGLE_RAD`] of `travel_bearing` (relative to the heading: 0 when
+/// driving forwards, π when backing). The docking structures' test for a way blocked.
+pub fn obstacle_ahead(
+    sensors: &Sensors,
+    body_radius_m: f64,
+    exempt: impl Fn(&Neighbour) -> bool,
+    within_m: f64,
+    travel_bearing: f64,
+) -> bool {
+    obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
+        o.distance_m <= within_m
+            && wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
+    })
+}
+
 /// The gap rule of Sect. 4.3: "if a gap is detected, the robot will rotate in a random direction
 /// until it orients away from the gap, and continue to move".
 ///

@@ -138,6 +138,16 @@ pub struct Sensors {
     pub domain_reading: f64,
 }
 
+impl Sensors {
+    /// Each docked partner with its support (`docked_to` beside `partner_support`).
+    pub fn partners(&self) -> impl Iterator<Item = (RobotId, f64)> + '_ {
+        self.docked_to
+            .iter()
+            .copied()
+            .zip(self.partner_support.iter().copied())
+    }
+}
+
 impl Default for Pose {
     fn default() -> Self {
         Self::new(0.0, 0.0, 0.0)

@@ -60,14 +60,14 @@
 use nalgebra::{Point2, Vector2};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use std::f64::consts::PI;
 
 use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming};
-use super::scout::{Scout, ScoutParams};
+use super::scout::{Scout, ScoutParams, grid_heading};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
-use crate::avoidance::{Exemptions, FULL_SUPPORT, Twist, obstacle_readings, wrap_angle};
+use crate::avoidance::{Exemptions, FULL_SUPPORT, Twist, obstacle_ahead, wrap_angle};
 use crate::controller::{GripperCommand, RobotId, Sensors};
 use hh_core::Heuristic;
 
@@ -136,10 +136,7 @@ enum Crossing {
     OverGap {
         entering: Vector2<f64>,
         from: Point2<f64>,
-        /// The least support since then, and the most since that low, with where it was.
-        low: f64,
-        peak: f64,
-        peak_at: Point2<f64>,
+        support: SupportTrack,
     },
     /// Full support regained at `line` while travelling `direction` (unit, facade frame): a
     /// robot whose centre is past that line along `direction` is across.
@@ -149,43 +146,54 @@ enum Crossing {
     },
 }
 
+/// A member's support over a gap: the least since it lost full support, and the most since that
+/// low, with where it was.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct SupportTrack {
+    low: f64,
+    peak: f64,
+    peak_at: Point2<f64>,
+}
+
+impl SupportTrack {
+    fn at(support: f64, position: Point2<f64>) -> Self {
+        Self {
+            low: support,
+            peak: support,
+            peak_at: position,
+        }
+    }
+
+    fn observe(&mut self, support: f64, position: Point2<f64>) {
+        if support < self.low {
+            *self = Self::at(support, position);
+        } else if support > self.peak {
+            (self.peak, self.peak_at) = (support, position);
+        }
+    }
+
+    /// Whether the support has risen from its low: the far side is under the member.
+    fn rising(&self) -> bool {
+        self.peak - self.low >= RISE
+    }
+}
+
 impl Crossing {
     fn update(&mut self, sensors: &Sensors) {
         let full = sensors.support >= FULL_SUPPORT;
         let travel = sensors.pose.forward() * sensors.speed_mps.signum();
         let (support, position) = (sensors.support, sensors.pose.position);
+        if let Self::OverGap { support: track, .. } = self
+            && !full
+        {
+            track.observe(support, position);
+            return;
+        }
         *self = match *self {
             Self::Before | Self::Across { .. } if !full => Self::OverGap {
                 entering: travel,
                 from: position,
-                low: support,
-                peak: support,
-                peak_at: position,
-            },
-            Self::OverGap {
-                entering,
-                from,
-                low,
-                ..
-            } if !full && support < low => Self::OverGap {
-                entering,
-                from,
-                low: support,
-                peak: support,
-                peak_at: position,
-            },
-            Self::OverGap {
-                entering,
-                from,
-                low,
-                peak,
-                ..
-            } if !full && support > peak => Self::OverGap {
-                entering,
-                from,
-                low,
-                peak: support,
-                peak_at: position,
+                support: SupportTrack::at(support, position),
             },
             // Full support regained the way the member entered: it is across. Regained after
             // the chain reversed, it has only backed off onto the surface it came from.
@@ -215,17 +223,14 @@ impl Crossing {
             Self::OverGap {
                 entering,
                 from,
-                low,
-                peak,
-                peak_at,
+                support,
             } => {
-                let rising = peak - low >= RISE;
                 let too_deep = sensors.support < HANGING_SUPPORT
-                    && !rising
+                    && !support.rising()
                     && (position - from).dot(&entering) >= hold_reach_m;
-                let no_landing = rising
+                let no_landing = support.rising()
                     && sensors.support < FULL_SUPPORT
-                    && (position - peak_at).dot(&entering) >= LANDING_M;
+                    && (position - support.peak_at).dot(&entering) >= LANDING_M;
                 (too_deep || no_landing).then_some(entering)
             }
             _ => None,
@@ -236,11 +241,9 @@ impl Crossing {
     /// over it (below [`HANGING_SUPPORT`]).
     fn holds_over_gap(&self, sensors: &Sensors) -> bool {
         sensors
-            .docked_to
-            .iter()
-            .zip(&sensors.partner_support)
-            .filter(|(_, support)| **support < HANGING_SUPPORT)
-            .filter_map(|(id, _)| sensors.neighbours.iter().find(|n| n.id == *id))
+            .partners()
+            .filter(|(_, support)| *support < HANGING_SUPPORT)
+            .filter_map(|(id, _)| sensors.neighbours.iter().find(|n| n.id == id))
             .any(|n| self.is_behind(n.offset))
     }
 
@@ -357,30 +360,26 @@ const ANCHOR_STILL_RAD: f64 = 0.003;
 /// How long an anchor must have stood still before a joiner grips it, seconds.
 const ANCHOR_STILL_S: f64 = 0.5;
 
-/// Whether a barrier or obstacle (not a robot) lies within `distance_m` of the body's edge,
-/// straight ahead the way the robot travels.
-fn barrier_ahead(sensors: &Sensors, body_radius_m: f64, distance_m: f64) -> bool {
-    let travel_bearing = if sensors.speed_mps < 0.0 { PI } else { 0.0 };
-    obstacle_readings(sensors, body_radius_m, |_| true).any(|o| {
-        o.distance_m <= distance_m && wrap_angle(o.bearing - travel_bearing).abs() <= FRAC_PI_4
-    })
-}
-
 /// The heading a leader gives its chain: along the facade's grid (the nearest of 0, ±π/2, π),
 /// pointing away from the robots it sees, so that the chain grows back towards them, over the
 /// surface they stand on, rather than off an edge behind the leader.
 fn lead_heading(sensors: &Sensors) -> f64 {
-    let away = -sensors
-        .neighbours
-        .iter()
-        .map(|n| n.offset)
-        .sum::<Vector2<f64>>();
+    let away = away_from_others(sensors);
     let heading = if away.norm() > 1e-9 {
         away.y.atan2(away.x)
     } else {
         sensors.pose.heading
     };
-    (heading / FRAC_PI_2).round() * FRAC_PI_2
+    grid_heading(heading)
+}
+
+/// The sum of the offsets to the robots in sight, reversed: away from them.
+fn away_from_others(sensors: &Sensors) -> Vector2<f64> {
+    -sensors
+        .neighbours
+        .iter()
+        .map(|n| n.offset)
+        .sum::<Vector2<f64>>()
 }
 
 /// For this long after `begin`, seconds, motion of the structure is not taken as a sign that
@@ -477,11 +476,7 @@ impl Bridging {
             );
             return;
         }
-        let away = -sensors
-            .neighbours
-            .iter()
-            .map(|n| n.offset)
-            .sum::<Vector2<f64>>();
+        let away = away_from_others(sensors);
         let scout = self
             .scout
             .get_or_insert_with(|| Scout::new(lead_heading(sensors)));
@@ -545,18 +540,19 @@ impl Bridging {
         // Only a member wholly on a surface lets go, and only of a partner across.
         let supported = |id: RobotId| {
             sensors
-                .docked_to
-                .iter()
-                .zip(&sensors.partner_support)
-                .any(|(p, &support)| *p == id && support >= FULL_SUPPORT)
+                .partners()
+                .any(|(p, support)| p == id && support >= FULL_SUPPORT)
         };
         // A member across that meets a barrier lets go of a partner behind it that stands
         // wholly on the far surface too, short of its line: the far surface is too shallow for
         // the chain to go on.
-        let walled = barrier_ahead(
+        // A barrier or obstacle (not a robot) just ahead the way the member travels.
+        let walled = obstacle_ahead(
             sensors,
             self.body_radius_m,
+            |_| true,
             self.params.shuttle.reverse_distance_m,
+            if sensors.speed_mps < 0.0 { PI } else { 0.0 },
         );
         let released = sensors
             .neighbours
@@ -664,7 +660,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         let anchor_still = self.anchor_watch.update(io.id, sensors);
         let leader_heading = self.leader_heading;
         let behind_anchor = move |heading: f64| {
-            let heading = leader_heading.unwrap_or((heading / FRAC_PI_2).round() * FRAC_PI_2);
+            let heading = leader_heading.unwrap_or(grid_heading(heading));
             Shape {
                 axis: -Vector2::new(heading.cos(), heading.sin()),
                 two_sided: false,

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::steering::Steering;
-use crate::avoidance::{Twist, obstacle_readings, wrap_angle};
+use crate::avoidance::{Twist, obstacle_ahead, wrap_angle};
 use crate::controller::Sensors;
 
 /// How the bridging leader searches for an edge.
@@ -70,9 +70,6 @@ pub struct Scout {
 
 /// Heading error within which the scout drives rather than turns, radians.
 const DRIVE_HEADING_RAD: f64 = 0.02;
-
-/// Half-width of the cone in which an IR reading lies ahead (the rays at ±45° count).
-const AHEAD_HALF_ANGLE_RAD: f64 = 50.0 * PI / 180.0;
 
 /// The grid heading (0, ±π/2, π) nearest `heading`.
 pub fn grid_heading(heading: f64) -> f64 {
@@ -139,12 +136,16 @@ impl Scout {
             self.heading = grid_heading(self.heading + turn);
             return Twist::STOP;
         }
-        let ahead = |o: &crate::controller::ObstacleReading| {
-            o.distance_m <= params.blocked_distance_m && o.bearing.abs() <= AHEAD_HALF_ANGLE_RAD
+        let ahead = |exempt_robots: bool| {
+            obstacle_ahead(
+                sensors,
+                body_radius_m,
+                |_| exempt_robots,
+                params.blocked_distance_m,
+                0.0,
+            )
         };
-        let static_ahead = obstacle_readings(sensors, body_radius_m, |_| true).any(|o| ahead(&o));
-        let anything_ahead =
-            obstacle_readings(sensors, body_radius_m, |_| false).any(|o| ahead(&o));
+        let (static_ahead, anything_ahead) = (ahead(true), ahead(false));
         let robot_ahead = anything_ahead && !static_ahead;
         if robot_ahead {
             let since = *self.robot_ahead_since_s.get_or_insert(sensors.time_s);

@@ -21,7 +21,7 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use crate::avoidance::{FULL_SUPPORT, Twist, obstacle_readings, wrap_angle};
+use crate::avoidance::{FULL_SUPPORT, Twist, obstacle_ahead, wrap_angle};
 use crate::controller::{Neighbour, RobotId, Sensors};
 
 /// When the members of a structure reverse.
@@ -176,10 +176,13 @@ impl Shuttle {
         };
         let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing || !leg.robots_block;
         let barrier_at = |travel_bearing: f64| {
-            obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
-                o.distance_m <= params.reverse_distance_m
-                    && wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
-            })
+            obstacle_ahead(
+                sensors,
+                body_radius_m,
+                exempt,
+                params.reverse_distance_m,
+                travel_bearing,
+            )
         };
         let front_blocked = gap_front || barrier_at(0.0);
         let back_blocked = gap_back || barrier_at(PI);
@@ -216,9 +219,6 @@ impl Shuttle {
         Twist::new(self.direction * facing * speed_mps, turn)
     }
 }
-
-/// Half-width of the cone in which an IR reading lies "ahead" (50°: the rays at ±45° count).
-const AHEAD_HALF_ANGLE_RAD: f64 = 50.0 * PI / 180.0;
 
 #[cfg(test)]
 mod tests {

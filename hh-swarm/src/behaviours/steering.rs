@@ -103,7 +103,7 @@ impl Driver {
         if sensors.docked_to.is_empty()
             || (still
                 && stands(sensors.support)
-                && sensors.partner_support.iter().all(|&s| stands(s)))
+                && sensors.partners().all(|(_, support)| stands(support)))
         {
             return None;
         }
@@ -111,11 +111,9 @@ impl Driver {
             return Some(Twist::STOP);
         }
         let best = sensors
-            .docked_to
-            .iter()
-            .zip(&sensors.partner_support)
-            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(a.0)))
-            .map(|(id, _)| *id);
+            .partners()
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+            .map(|(id, _)| id);
         let towards = sensors
             .neighbours
             .iter()

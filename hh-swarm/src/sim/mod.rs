@@ -371,12 +371,14 @@ impl<C: Controller> Simulation<C> {
     }
 
     fn falls(&mut self) {
-        let mut any_weak = false;
+        let (mut any_weak, mut any_hanging) = (false, false);
+        let fall_below = self.params.fall_below_support;
         for r in self.robots.iter_mut().filter(|r| r.alive) {
             r.support = self.facade.support(r.pose.position, self.params.radius_m);
-            any_weak |= r.support < self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
+            any_weak |= r.support < fall_below;
+            any_hanging |= r.support < fall_below + SOLE_SUPPORT_MARGIN;
         }
-        self.mark_sole_supports(any_weak);
+        self.mark_sole_supports(any_hanging);
         if !any_weak {
             return;
         }
@@ -407,8 +409,8 @@ impl<C: Controller> Simulation<C> {
     /// Marks the robots that are the sole support of a robot that hangs (below
     /// `fall_below_support` plus [`SOLE_SUPPORT_MARGIN`]): the load the structure's links carry,
     /// as its members feel it.
-    fn mark_sole_supports(&mut self, any_weak: bool) {
-        if !(any_weak && self.links.any()) {
+    fn mark_sole_supports(&mut self, any_hanging: bool) {
+        if !(any_hanging && self.links.any()) {
             for r in &mut self.robots {
                 r.sole_support = false;
             }
