@@ -210,15 +210,16 @@ impl AvoidanceParams {
 
 /// Neighbours and readings the avoidance must not react to.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Exemptions {
+pub struct Exemptions<'a> {
     /// A neighbour the robot is deliberately approaching to dock with.
     pub docking_target: Option<RobotId>,
     /// The robot is part of a bridge: gap readings are expected and must not turn it.
     pub ignore_gaps: bool,
-    /// The robot is taking a slot in a structure, among its members and the robots queueing
-    /// for it: robots in contact are read by the IR ring alone (as further out), not by the
-    /// range-and-bearing sensor, whose exact contact would stall it beside them.
-    pub joining: bool,
+    /// The members of the structure the robot is taking a slot in: in contact they are read by
+    /// the IR ring alone (as further out), not by the range-and-bearing sensor, whose exact
+    /// contact would stall it beside them. Other robots — those queueing for the structure
+    /// too — stay exact obstacles: a joiner does not shove them (over an edge, at worst).
+    pub joining: &'a [RobotId],
 }
 
 /// The nearest IR reading in the front half (|θ_obs| < π/2) that does not come from an exempt
@@ -230,27 +231,22 @@ pub struct Exemptions {
 /// ring is coarse (8 rays), and an obstacle between the rays at 0 and +π/4 taken as dead ahead
 /// would make the law turn into it.
 ///
-/// With `robot_contacts`, robots in contact are also read from the range-and-bearing sensor
-/// (see [`robot_readings`]).
+/// Robots in contact are also read from the range-and-bearing sensor (see [`robot_readings`]),
+/// except those in `ring_only`.
 pub fn nearest_obstacle_ahead(
     sensors: &Sensors,
     body_radius_m: f64,
     docking_target: Option<RobotId>,
-    robot_contacts: bool,
+    ring_only: &[RobotId],
 ) -> Option<ObstacleReading> {
     let exempt = move |n: &Neighbour| n.docked || Some(n.id) == docking_target;
-    let contact_range_m = if robot_contacts {
-        ROBOT_READING_RANGE_M
-    } else {
-        -1.0
-    };
     let ahead = || {
         obstacle_readings(sensors, body_radius_m, exempt)
             .chain(robot_readings(
                 sensors,
                 body_radius_m,
-                contact_range_m,
-                exempt,
+                ROBOT_READING_RANGE_M,
+                move |n: &Neighbour| exempt(n) || ring_only.contains(&n.id),
             ))
             .filter(|o| o.bearing.abs() < FRAC_PI_2)
     };
@@ -520,7 +516,7 @@ impl Avoidance {
             sensors,
             self.params.body_radius_m,
             exemptions.docking_target,
-            !exemptions.joining,
+            exemptions.joining,
         ) {
             Some(o) if self.params.acts_on(o, desired) => {
                 (self.params.avoid(Some(o), desired), Reaction::Obstacle(o))
@@ -596,7 +592,7 @@ mod tests {
             ir: vec![ray(0.0, 0.164), ray(FRAC_PI_4, 0.165), ray(-FRAC_PI_4, 0.3)],
             ..Sensors::default()
         };
-        let o = nearest_obstacle_ahead(&sensors, 0.3, None, true).unwrap();
+        let o = nearest_obstacle_ahead(&sensors, 0.3, None, &[]).unwrap();
         assert_eq!(o.distance_m, 0.164);
         assert!((o.bearing - FRAC_PI_4 / 2.0).abs() < 1e-12);
         assert!(
@@ -666,11 +662,11 @@ mod tests {
             ..Sensors::default()
         };
         assert_eq!(
-            nearest_obstacle_ahead(&sensors, 0.3, None, false),
+            nearest_obstacle_ahead(&sensors, 0.3, None, &[RobotId(1)]),
             Some(reading(0.05, 0.0))
         );
         assert_eq!(
-            nearest_obstacle_ahead(&sensors, 0.3, Some(RobotId(2)), false),
+            nearest_obstacle_ahead(&sensors, 0.3, Some(RobotId(2)), &[RobotId(1)]),
             Some(reading(0.4, -FRAC_PI_4))
         );
     }
@@ -788,10 +784,13 @@ mod tests {
             neighbours: vec![neighbour(1, offset, false)],
             ..Sensors::default()
         };
-        let o = nearest_obstacle_ahead(&sensors, 0.3, None, true).unwrap();
+        let o = nearest_obstacle_ahead(&sensors, 0.3, None, &[]).unwrap();
         assert!(o.distance_m < 1e-9, "{o:?}");
-        let joining = nearest_obstacle_ahead(&sensors, 0.3, None, false).unwrap();
-        assert_eq!(joining.distance_m, 0.062, "a joiner reads the ring alone");
+        let joining = nearest_obstacle_ahead(&sensors, 0.3, None, &[RobotId(1)]).unwrap();
+        assert_eq!(
+            joining.distance_m, 0.062,
+            "a joiner reads its structure's members by the ring alone"
+        );
         let out = AvoidanceParams::default().avoid(Some(o), Twist::new(0.5, 0.0));
         assert!(out.linear_mps.abs() < 1e-9, "does not push it: {out:?}");
     }

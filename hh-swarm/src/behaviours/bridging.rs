@@ -62,7 +62,9 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming};
+use super::formation::{
+    Approach, DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming,
+};
 use super::scout::{Scout, ScoutParams, grid_heading};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
@@ -407,6 +409,10 @@ const HOLD_MARGIN_M: f64 = 0.1;
 /// How long a released partner is let drive off just ahead of the chain, seconds.
 const RELEASE_GRACE_S: f64 = 3.0;
 
+/// A released partner nearer than this to a member (edge to edge, metres) is not driving off:
+/// it has stopped — at the far edge of a shallow surface, say — and blocks the way again.
+const PASSING_CLEARANCE_M: f64 = 0.02;
+
 /// A partner this far past a member's line at most is across that member's gap, metres.
 const ACROSS_FOR_M: f64 = 1.0;
 
@@ -535,7 +541,12 @@ impl Bridging {
         ];
         let passing = self
             .released
-            .filter(|&(_, at_s)| now_s - at_s < RELEASE_GRACE_S)
+            .filter(|&(id, at_s)| {
+                now_s - at_s < RELEASE_GRACE_S
+                    && sensors.neighbours.iter().any(|n| {
+                        n.id == id && n.distance_m - 2.0 * self.body_radius_m > PASSING_CLEARANCE_M
+                    })
+            })
             .map(|(id, _)| id);
         // Only a member wholly on a surface lets go, and only of a partner across.
         let supported = |id: RobotId| {
@@ -590,19 +601,31 @@ impl Bridging {
         // further and that partner falls.
         let last_hold =
             (sensors.sole_support && sensors.cliff.any()).then(|| sensors.pose.forward());
+        let braced_behind = dependent_behind(sensors);
+        let mut unsafe_towards = [Vector2::zeros(); 5];
+        let mut ways = 0;
+        for way in [
+            self.crossing.beyond_hold(sensors, hold_reach_m),
+            alongside,
+            holding_back,
+            last_hold,
+            braced_behind,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            unsafe_towards[ways] = way;
+            ways += 1;
+        }
         let leg = Leg {
             axis_heading,
             speed_mps: self.params.speed_mps,
             gaps_block: false,
-            unsafe_towards: self
-                .crossing
-                .beyond_hold(sensors, hold_reach_m)
-                .or(alongside)
-                .or(holding_back)
-                .or(last_hold),
+            unsafe_towards: &unsafe_towards[..ways],
             passing,
-            robots_block: !holding,
+            robots_block: true,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
+            full_mps: self.driver.steering.limits.linear_mps,
         };
         let twist =
             self.shuttle
@@ -613,6 +636,23 @@ impl Bridging {
             released.map_or(GripperCommand::Hold, GripperCommand::Undock),
         );
     }
+}
+
+/// For the sole support of a hanging robot (`Sensors::sole_support`), the direction (facade
+/// frame) of a partner behind it that does not stand wholly on a surface: the hanging robot
+/// rests on this member through that partner, so the edge lies between them, the way this
+/// member's probes do not look, and any step that way may be its last.
+fn dependent_behind(sensors: &Sensors) -> Option<Vector2<f64>> {
+    if !sensors.sole_support {
+        return None;
+    }
+    let forward = sensors.pose.forward();
+    sensors
+        .partners()
+        .filter(|&(_, support)| support < FULL_SUPPORT)
+        .filter_map(|(id, _)| sensors.neighbours.iter().find(|n| n.id == id))
+        .map(|n| n.offset.normalize())
+        .find(|way| forward.dot(way) < 0.0)
 }
 
 impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
@@ -740,8 +780,11 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                 io,
                 &self.docking,
                 r,
-                &role,
-                anchor_still,
+                Approach {
+                    role: &role,
+                    structure: self.formation.occupants(),
+                    may_grip: anchor_still,
+                },
                 rng,
             ),
         }

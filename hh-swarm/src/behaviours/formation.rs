@@ -177,6 +177,11 @@ pub struct Formation {
 }
 
 impl Formation {
+    /// The robots in the structure's slots at the last survey, the anchor first.
+    pub fn occupants(&self) -> &[RobotId] {
+        &self.occupants
+    }
+
     /// Reads the structure from `sensors` as robot `id`, for a structure of `shape` (given the
     /// anchor's heading) made of disks of `body_radius_m`.
     pub fn survey(
@@ -454,30 +459,44 @@ pub fn join_command(
     }
 }
 
+/// How a robot takes its slot: its role, the structure it joins and whether it may grip.
+#[derive(Clone, Copy, Debug)]
+pub struct Approach<'a> {
+    pub role: &'a Role,
+    /// The structure's members ([`Formation::occupants`]): in contact they are read by the IR
+    /// ring alone (see [`Exemptions::joining`]).
+    pub structure: &'a [RobotId],
+    /// Whether the structure stands still: unless it does, the robot neither grips nor exempts
+    /// the member it docks to, and follows its slot without pushing a structure on the move.
+    pub may_grip: bool,
+}
+
 /// [`join_command`] through the avoidance (exempting the member it docks to on the final
-/// approach), written to `io.motion`. Unless `may_grip` (the structure stands still), the robot
-/// neither grips nor exempts the member: it follows its slot without pushing a structure that
-/// is still moving.
+/// approach, when [`Approach::may_grip`]), written to `io.motion`.
 pub fn drive_to_slot(
     driver: &mut Driver,
     io: &mut BehaviourIo<'_>,
     params: &DockingParams,
     body_radius_m: f64,
-    role: &Role,
-    may_grip: bool,
+    approach: Approach<'_>,
     rng: &mut dyn Rng,
 ) {
-    let (twist, gripper, docking_target) =
-        join_command(params, &driver.steering, io.sensors, body_radius_m, role);
+    let (twist, gripper, docking_target) = join_command(
+        params,
+        &driver.steering,
+        io.sensors,
+        body_radius_m,
+        approach.role,
+    );
     let (gripper, docking_target) = match gripper {
-        _ if may_grip => (gripper, docking_target),
+        _ if approach.may_grip => (gripper, docking_target),
         GripperCommand::Dock(_) => (GripperCommand::Hold, None),
         _ => (gripper, None),
     };
     let exemptions = Exemptions {
         docking_target,
         ignore_gaps: false,
-        joining: true,
+        joining: approach.structure,
     };
     driver.drive(io, twist, gripper, exemptions, rng);
 }

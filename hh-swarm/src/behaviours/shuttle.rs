@@ -121,7 +121,7 @@ impl Shuttle {
 
 /// What a member of a structure reads and commands in one tick of shuttling.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Leg {
+pub struct Leg<'a> {
     /// Heading of the structure's axis of travel, facade frame, radians.
     pub axis_heading: f64,
     /// Commanded speed of the structure, m/s (> 0).
@@ -135,12 +135,19 @@ pub struct Leg {
     /// holds a partner still over the gap does not turn back for them (that would take the
     /// partner back over the gap with nobody on the surface it came from): it pushes on.
     pub robots_block: bool,
-    /// A direction (facade frame) in which this member judges going on unsafe — a bridging
-    /// member hanging as far over a gap as its chain can hold it: it does not drive that way.
-    pub unsafe_towards: Option<Vector2<f64>>,
+    /// Directions (facade frame) in which this member judges going on unsafe — a bridging
+    /// member hanging as far over a gap as its chain can hold it, say: it does not drive that
+    /// way.
+    pub unsafe_towards: &'a [Vector2<f64>],
     /// Turn rate per radian a member is off the axis, 1/s.
     pub heading_gain_per_s: f64,
+    /// The member's top wheel speed, m/s: it brakes with it (see [`Shuttle::member_command`]).
+    pub full_mps: f64,
 }
+
+/// The structure drifting faster than this towards a way a member finds blocked, m/s, is braced
+/// against.
+const BRACE_DRIFT_MPS: f64 = 0.005;
 
 impl Shuttle {
     /// One member's wheel command: the member faces along the axis one way or the other and
@@ -152,7 +159,7 @@ impl Shuttle {
         params: &ShuttleParams,
         sensors: &Sensors,
         body_radius_m: f64,
-        leg: Leg,
+        leg: Leg<'_>,
     ) -> Twist {
         let facing = if (sensors.pose.heading - leg.axis_heading).cos() >= 0.0 {
             1.0
@@ -190,7 +197,8 @@ impl Shuttle {
         let blocked = |direction: f64| {
             let unsafe_way = leg
                 .unsafe_towards
-                .is_some_and(|u| (forward * (direction * facing)).dot(&u) > 0.0);
+                .iter()
+                .any(|u| (forward * (direction * facing)).dot(u) > 0.0);
             unsafe_way
                 || if direction * facing > 0.0 {
                     front_blocked
@@ -205,6 +213,17 @@ impl Shuttle {
             sensors.speed_mps * facing,
             leg.speed_mps,
         );
+        // Every member steers its own heading back to the axis: a structure turned askew while
+        // its members disagreed (during a reversal) straightens out again.
+        let facing_heading = leg.axis_heading + if facing > 0.0 { 0.0 } else { PI };
+        let turn = leg.heading_gain_per_s * wrap_angle(facing_heading - sensors.pose.heading);
+        // The structure drifting towards a blocked way, carried on by the other members'
+        // commands: brake, driving against the drift at full speed. Standing is not enough —
+        // the structure moves with the mean of its members' commands.
+        let drift_mps = sensors.speed_mps * facing;
+        if drift_mps.abs() > BRACE_DRIFT_MPS && blocked(drift_mps.signum()) {
+            return Twist::new(-drift_mps.signum() * facing * leg.full_mps, turn);
+        }
         // Blocked both ways: stand (reversing every tick would shake the structure, and whatever
         // the other members command then drags it on, over the edge).
         let speed_mps = if blocked(self.direction) {
@@ -212,10 +231,6 @@ impl Shuttle {
         } else {
             leg.speed_mps
         };
-        // Every member steers its own heading back to the axis: a structure turned askew while
-        // its members disagreed (during a reversal) straightens out again.
-        let facing_heading = leg.axis_heading + if facing > 0.0 { 0.0 } else { PI };
-        let turn = leg.heading_gain_per_s * wrap_angle(facing_heading - sensors.pose.heading);
         Twist::new(self.direction * facing * speed_mps, turn)
     }
 }
@@ -252,15 +267,16 @@ mod tests {
         assert_eq!(s.direction, -1.0);
     }
 
-    fn leg() -> Leg {
+    fn leg() -> Leg<'static> {
         Leg {
             axis_heading: 0.0,
             speed_mps: 0.5,
             gaps_block: true,
             passing: None,
             robots_block: true,
-            unsafe_towards: None,
+            unsafe_towards: &[],
             heading_gain_per_s: 2.0,
+            full_mps: 0.5,
         }
     }
 

@@ -16,7 +16,9 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_4, PI};
 
-use super::formation::{DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming};
+use super::formation::{
+    Approach, DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming,
+};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::Driver;
 use super::{BehaviourIo, BehaviourParams};
@@ -142,8 +144,9 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     gaps_block: true,
                     passing: None,
                     robots_block: true,
-                    unsafe_towards: None,
+                    unsafe_towards: &[],
                     heading_gain_per_s: self.driver.steering.heading_gain_per_s,
+                    full_mps: self.driver.steering.limits.linear_mps,
                 };
                 let twist = self
                     .shuttle
@@ -162,8 +165,11 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     io,
                     &self.docking,
                     r,
-                    &survey.role,
-                    true,
+                    Approach {
+                        role: &survey.role,
+                        structure: self.formation.occupants(),
+                        may_grip: true,
+                    },
                     rng,
                 );
             }
