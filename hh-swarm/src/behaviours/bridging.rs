@@ -21,7 +21,8 @@
 //!   `begin` is only the previous behaviour's motion). The chain drives straight ahead. Its
 //!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
 //!   barriers, obstacles and other robots ([`super::shuttle`]), except a partner released in the
-//!   last few seconds, which drives off just ahead. A member also goes no further
+//!   last few seconds, which drives off just ahead (until it stops: at the far edge of a shallow
+//!   surface it blocks the way again). A member also goes no further
 //!   - when it hangs as far into a gap as the chain can hold it (two links' length) with no far
 //!     side under it yet, or its support rose over the far side and stopped short of full (a
 //!     corner: nowhere to land);
@@ -30,7 +31,11 @@
 //!   - when it is the *sole support* of a hanging robot (`Sensors::sole_support`: the only
 //!     robot on a surface within the hold's reach of it) and its probes see an edge: one step
 //!     on and that robot falls;
+//!   - towards a partner behind it that does not stand wholly on a surface, when it is the sole
+//!     support of a hanging robot: the edge lies between them, where its probes do not look;
 //!   - back, when it has crossed and holds a partner still over the gap.
+//!
+//!   A member that the structure carries a way it finds blocked brakes ([`super::shuttle`]).
 //! - **Undocking on the far surface**: a member notes where it regained full support after losing
 //!   some, travelling the way it entered the gap (it has crossed, and the far edge is behind it;
 //!   regained after the chain reversed, it has only backed off). Standing wholly on the surface
@@ -589,12 +594,13 @@ impl Bridging {
             && !sensors.cliff.any()
             && sensors.speed_mps.abs() > 0.05)
             .then_some(travel);
-        // Across, holding a partner still over the gap: never back, whoever is in the way
-        // (backing takes the partner back over the gap, and this member off the surface that
-        // holds it).
-        let holding = self.crossing.holds_over_gap(sensors);
+        // Across, holding a partner still over the gap: never back (backing takes the partner
+        // back over the gap, and this member off the surface that holds it); blocked ahead too,
+        // by a robot say, it stands and brakes.
         let holding_back = match self.crossing {
-            Crossing::Across { direction, .. } if holding => Some(-direction),
+            Crossing::Across { direction, .. } if self.crossing.holds_over_gap(sensors) => {
+                Some(-direction)
+            }
             _ => None,
         };
         // The only robot on a surface that a hanging partner rests on, at an edge: one step
@@ -623,7 +629,6 @@ impl Bridging {
             gaps_block: false,
             unsafe_towards: &unsafe_towards[..ways],
             passing,
-            robots_block: true,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
             full_mps: self.driver.steering.limits.linear_mps,
         };

@@ -16,6 +16,10 @@
 //!    commanded direction for `follow_after_s` (some members have reversed, or the structure is
 //!    stuck) — but not within `refractory_s` of its last reversal or of setting off, the time
 //!    the others need to follow.
+//!
+//! A member that the structure carries towards a way it finds blocked — the others have not
+//! followed yet, or it may not go that way at all — brakes: it drives against the drift at its
+//! top speed, since standing still only slows the structure by its share.
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -131,10 +135,6 @@ pub struct Leg<'a> {
     /// A robot that does not block the way: a partner just released, driving off just ahead of
     /// the chain. Every other robot does (a structure must not shove free robots into gaps).
     pub passing: Option<RobotId>,
-    /// Whether free robots ahead block the way at all. A bridging member that has crossed and
-    /// holds a partner still over the gap does not turn back for them (that would take the
-    /// partner back over the gap with nobody on the surface it came from): it pushes on.
-    pub robots_block: bool,
     /// Directions (facade frame) in which this member judges going on unsafe — a bridging
     /// member hanging as far over a gap as its chain can hold it, say: it does not drive that
     /// way.
@@ -181,7 +181,7 @@ impl Shuttle {
         } else {
             (false, false)
         };
-        let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing || !leg.robots_block;
+        let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing;
         let barrier_at = |travel_bearing: f64| {
             obstacle_ahead(
                 sensors,
@@ -273,7 +273,6 @@ mod tests {
             speed_mps: 0.5,
             gaps_block: true,
             passing: None,
-            robots_block: true,
             unsafe_towards: &[],
             heading_gain_per_s: 2.0,
             full_mps: 0.5,
@@ -300,6 +299,41 @@ mod tests {
         let mut s = Shuttle::start(0.0);
         let twist = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg());
         assert_eq!(twist.linear_mps, 0.0, "{twist:?}");
+    }
+
+    #[test]
+    fn a_member_carried_towards_a_blocked_way_brakes_at_full_speed() {
+        use crate::controller::{CliffReading, IrRay};
+        // Blocked both ways, as above, while the others push the structure on at 0.2 m/s, then
+        // back at 0.2 m/s: the member drives against each drift at its top speed.
+        let mut sensors = Sensors {
+            cliff: CliffReading {
+                left: false,
+                centre: true,
+                right: false,
+            },
+            ir: vec![IrRay {
+                bearing: PI,
+                distance_m: Some(0.1),
+            }],
+            support: 1.0,
+            speed_mps: 0.2,
+            ..Sensors::default()
+        };
+        let leg = Leg {
+            speed_mps: 0.3,
+            ..leg()
+        };
+        let mut s = Shuttle::start(0.0);
+        let forward = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg);
+        assert_eq!(forward.linear_mps, -0.5, "{forward:?}");
+        sensors.speed_mps = -0.2;
+        let back = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg);
+        assert_eq!(back.linear_mps, 0.5, "{back:?}");
+        // Only one way blocked, drifting the open way: no brake, it drives on that way.
+        sensors.ir.clear();
+        let open = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg);
+        assert_eq!(open.linear_mps, -0.3, "{open:?}");
     }
 
     #[test]

@@ -143,7 +143,6 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     speed_mps: self.params.speed_mps,
                     gaps_block: true,
                     passing: None,
-                    robots_block: true,
                     unsafe_towards: &[],
                     heading_gain_per_s: self.driver.steering.heading_gain_per_s,
                     full_mps: self.driver.steering.limits.linear_mps,
