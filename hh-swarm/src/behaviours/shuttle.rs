@@ -17,9 +17,10 @@
 //!    stuck) — but not within `refractory_s` of its last reversal or of setting off, the time
 //!    the others need to follow.
 //!
-//! A member that the structure carries towards a way it finds blocked — the others have not
-//! followed yet, or it may not go that way at all — brakes: it drives against the drift at its
-//! top speed, since standing still only slows the structure by its share.
+//! A member that the structure carries towards a way it finds blocked brakes, since standing
+//! still only slows the structure by its share: the others have not followed its reversal yet,
+//! and it backs off at top speed; or it is blocked both ways, and it adds up the drift it feels
+//! into a counter-command that settles on cancelling the others' push.
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -66,6 +67,8 @@ pub struct Shuttle {
     slow_since_s: Option<f64>,
     /// Support at the last tick, to tell a growing overhang.
     last_support: f64,
+    /// Blocked both ways: the wheel speed along the axis with which the member brakes, m/s.
+    brake_mps: f64,
 }
 
 impl Default for Shuttle {
@@ -75,6 +78,7 @@ impl Default for Shuttle {
             last_reversal_s: f64::NEG_INFINITY,
             slow_since_s: None,
             last_support: 1.0,
+            brake_mps: 0.0,
         }
     }
 }
@@ -217,17 +221,22 @@ impl Shuttle {
         // its members disagreed (during a reversal) straightens out again.
         let facing_heading = leg.axis_heading + if facing > 0.0 { 0.0 } else { PI };
         let turn = leg.heading_gain_per_s * wrap_angle(facing_heading - sensors.pose.heading);
-        // The structure drifting towards a blocked way, carried on by the other members'
-        // commands: brake, driving against the drift at full speed. Standing is not enough —
-        // the structure moves with the mean of its members' commands.
+        // The structure's drift along the axis, and what the member does about it: the
+        // structure moves with the mean of its members' commands, so standing still only slows
+        // it by the member's share.
         let drift_mps = sensors.speed_mps * facing;
-        if drift_mps.abs() > BRACE_DRIFT_MPS && blocked(drift_mps.signum()) {
-            return Twist::new(-drift_mps.signum() * facing * leg.full_mps, turn);
+        if blocked(self.direction) {
+            // Blocked both ways (reversing every tick would shake the structure): stand, and
+            // brake against whatever drift the others' commands give it — integrating, so that
+            // the brake settles on cancelling their push rather than overshooting into it.
+            self.brake_mps = (self.brake_mps - drift_mps).clamp(-leg.full_mps, leg.full_mps);
+            return Twist::new(self.brake_mps * facing, turn);
         }
-        // Blocked both ways: stand (reversing every tick would shake the structure, and whatever
-        // the other members command then drags it on, over the edge).
-        let speed_mps = if blocked(self.direction) {
-            0.0
+        self.brake_mps = 0.0;
+        // Carried towards the blocked way (the others have not followed the reversal yet): back
+        // off it at top speed.
+        let speed_mps = if drift_mps.abs() > BRACE_DRIFT_MPS && blocked(drift_mps.signum()) {
+            leg.full_mps
         } else {
             leg.speed_mps
         };
@@ -302,10 +311,10 @@ mod tests {
     }
 
     #[test]
-    fn a_member_carried_towards_a_blocked_way_brakes_at_full_speed() {
+    fn a_member_carried_towards_a_blocked_way_brakes() {
         use crate::controller::{CliffReading, IrRay};
-        // Blocked both ways, as above, while the others push the structure on at 0.2 m/s, then
-        // back at 0.2 m/s: the member drives against each drift at its top speed.
+        // Blocked both ways, as above, while the others push the structure on at 0.2 m/s: the
+        // member's brake grows against the drift, and holds once the drift is gone.
         let mut sensors = Sensors {
             cliff: CliffReading {
                 left: false,
@@ -324,16 +333,33 @@ mod tests {
             speed_mps: 0.3,
             ..leg()
         };
+        let p = ShuttleParams::default();
         let mut s = Shuttle::start(0.0);
-        let forward = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg);
-        assert_eq!(forward.linear_mps, -0.5, "{forward:?}");
-        sensors.speed_mps = -0.2;
-        let back = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg);
-        assert_eq!(back.linear_mps, 0.5, "{back:?}");
-        // Only one way blocked, drifting the open way: no brake, it drives on that way.
+        let first = s.member_command(&p, &sensors, 0.3, leg);
+        let second = s.member_command(&p, &sensors, 0.3, leg);
+        assert!((first.linear_mps + 0.2).abs() < 1e-12, "{first:?}");
+        assert!((second.linear_mps + 0.4).abs() < 1e-12, "{second:?}");
+        sensors.speed_mps = 0.0;
+        let held = s.member_command(&p, &sensors, 0.3, leg);
+        assert_eq!(held.linear_mps, second.linear_mps, "{held:?}");
+        let strong = Sensors {
+            speed_mps: 1.0,
+            ..sensors.clone()
+        };
+        let most = s.member_command(&p, &strong, 0.3, leg);
+        assert_eq!(most.linear_mps, -0.5, "at most its top speed: {most:?}");
+        // Only the way ahead blocked, carried towards it: it backs off at top speed.
         sensors.ir.clear();
-        let open = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg);
-        assert_eq!(open.linear_mps, -0.3, "{open:?}");
+        sensors.speed_mps = 0.2;
+        let mut s = Shuttle::start(0.0);
+        let off = s.member_command(&p, &sensors, 0.3, leg);
+        assert_eq!(off.linear_mps, -0.5, "{off:?}");
+        sensors.speed_mps = -0.2;
+        let on = s.member_command(&p, &sensors, 0.3, leg);
+        assert_eq!(
+            on.linear_mps, -0.3,
+            "drifting the open way, at its speed: {on:?}"
+        );
     }
 
     #[test]
