@@ -158,7 +158,7 @@ impl Heuristic<Packing> for PackBatch {
         self.rule.name()
     }
 
-    fn apply(&mut self, packing: &mut Packing, _rng: &mut dyn rand::Rng) {
+    fn apply(&mut self, packing: &mut Packing, _rng: &mut dyn hh_core::rand::Rng) {
         let end = (packing.next_item + self.batch).min(packing.items.len());
         for i in packing.next_item..end {
             let size = packing.items[i];
@@ -167,13 +167,6 @@ impl Heuristic<Packing> for PackBatch {
         }
         packing.next_item = end;
     }
-}
-
-fn repository(batch: usize) -> Vec<Box<dyn Heuristic<Packing>>> {
-    Rule::ALL
-        .into_iter()
-        .map(|rule| Box::new(PackBatch { rule, batch }) as Box<dyn Heuristic<Packing>>)
-        .collect()
 }
 
 /// The objective f_t: minus the waste the iteration added, in bins (higher is better).
@@ -191,12 +184,15 @@ fn waste_added() -> impl FnMut(&Packing) -> f64 {
 fn run_agent(config: &AgentConfig, seed: u64, options: &Options) -> (usize, Vec<u64>) {
     let mut packing = Packing::new(item_stream(options.items, seed));
     let iterations = options.items.div_ceil(options.batch) as u64;
-    let mut engine = Engine::new(repository(options.batch), waste_added(), config, seed)
-        .expect("the configurations compared here are valid")
-        .terminate_when(MaxIterations(iterations));
-    let report = engine
-        .run(&mut packing)
-        .expect("a termination criterion is set");
+    let batch = options.batch;
+    let mut engine = Engine::builder(waste_added())
+        .heuristics(Rule::ALL.map(|rule| PackBatch { rule, batch }))
+        .config(config.clone())
+        .seed(seed)
+        .terminate_when(MaxIterations(iterations))
+        .build()
+        .expect("the configurations compared here are valid");
+    let report = engine.run(&mut packing);
     debug_assert!(packing.done());
     (packing.bins.len(), report.counts)
 }

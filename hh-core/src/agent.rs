@@ -29,12 +29,16 @@ use crate::select::{AnySelector, Selector};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AgentConfig {
+    /// θ, γ, ĥ_0 and the reward scale of Eq. 1–3.
     #[serde(default)]
     pub learning: LearningParams,
+    /// The performance term of Eq. 1 (the choice function's α, β, or UCB1's mean reward).
     #[serde(default)]
     pub credit: CreditConfig,
+    /// The selection rule run on the scores (Sect. 3.2).
     #[serde(default)]
     pub selector: AnySelector,
+    /// Whether, and how, a change in the rewards restarts the statistics (DaCosta et al.).
     #[serde(default)]
     pub change_detection: AnyDetector,
 }
@@ -48,7 +52,7 @@ impl Default for AgentConfig {
     /// and keeps revisiting them, but exploits.
     ///
     /// Measured (2026-12-15; Table 1 / this default / simple random; the commands print them):
-    /// - MAX-SAT (`cargo run --release --example maxsat`, 30 seeds, mean best unsatisfied
+    /// - MAX-SAT (`cargo run --release -p hh-core --example maxsat`, 30 seeds, mean best unsatisfied
     ///   clauses, lower is better): 1.13 / 0.93 / 1.70.
     /// - online bin packing with a mid-run shift (`--example binpacking`, 30 seeds, mean bins,
     ///   lower is better): 4006 / 3974 / 4073; the best rule alone, best fit, 3930.
@@ -90,8 +94,14 @@ impl AgentConfig {
         Self { selector, ..self }
     }
 
-    /// Plain UCB1, assembled from the same parts: mean reward + `c·sqrt(2 ln Σn / n_i)`, no
-    /// smoothing (θ = 1), greedy selection.
+    /// Plain UCB1, assembled from the same parts: mean reward + `c·sqrt(2 ln Σn / n_i)` (Eq. 1
+    /// with the mean reward as its performance term, Eq. 2), no smoothing (θ = 1), greedy
+    /// selection.
+    ///
+    /// `c` ≥ 0 weighs exploration against the mean reward, which the default
+    /// [`crate::RewardScale::RunningMax`] puts in [−1, 1]: on that scale `c` = 1 is Auer et
+    /// al.'s UCB1, 0.1–0.5 exploits more. It is γ of [`LearningParams`], so a negative or
+    /// non-finite `c` is refused when the agent is built.
     pub fn ucb1(c: f64) -> Self {
         Self {
             learning: LearningParams {
@@ -107,6 +117,17 @@ impl AgentConfig {
 
     /// DaCosta et al.'s dynamic multi-armed bandit: UCB1 whose statistics restart when the
     /// Page–Hinkley test (tolerance `ph_delta`, threshold `ph_lambda`) detects a change.
+    ///
+    /// The three parameters live on two scales:
+    /// - `c` weighs the bandit term against the *scaled* reward, as in [`AgentConfig::ucb1`]
+    ///   (with the default [`crate::RewardScale::RunningMax`], rewards in [−1, 1]; try 0.5);
+    /// - `ph_delta` and `ph_lambda` are in the *objective's own units*: the Page–Hinkley test
+    ///   watches the raw `f_t` ([`crate::PageHinkley`]). `ph_delta` is the drift tolerated per
+    ///   iteration, `ph_lambda` the accumulated drop that signals a change; DaCosta et al.
+    ///   suggest δ ≈ 0.1 and λ ≈ 5 for rewards of order 1, so scale both with your objective
+    ///   (e.g. ×100 for an objective of order 100).
+    ///
+    /// Both must be finite and ≥ 0, or this is an error naming the field.
     pub fn dynamic_mab(c: f64, ph_delta: f64, ph_lambda: f64) -> Result<Self, ConfigError> {
         Ok(Self {
             change_detection: AnyDetector::page_hinkley(ph_delta, ph_lambda)?,
@@ -214,10 +235,12 @@ impl<S: Selector, C: CreditAssignment, D: ChangeDetector> Agent<S, C, D> {
         self.restarts
     }
 
+    /// The selection rule.
     pub fn selector(&self) -> &S {
         &self.selector
     }
 
+    /// The credit assignment (what is remembered of the objective values).
     pub fn credit(&self) -> &C {
         &self.credit
     }
@@ -261,9 +284,14 @@ impl<S: Selector, C: CreditAssignment, D: ChangeDetector> Agent<S, C, D> {
     /// Takes the group's choice as the heuristic for the next interval.
     pub fn commit(&mut self, heuristic: usize) -> Result<(), ConfigError> {
         self.check_index("committed heuristic", heuristic)?;
+        self.advance(heuristic);
+        Ok(())
+    }
+
+    /// [`Agent::commit`] for an index known to be valid (the agent's own proposal).
+    pub(crate) fn advance(&mut self, heuristic: usize) {
         self.previous = Some(self.current);
         self.current = heuristic;
-        Ok(())
     }
 
     /// Writes the selector's probability of choosing each heuristic now into `out`.

@@ -10,22 +10,34 @@ pub enum ConfigError {
         "{field} = {value:?} is out of range: it must be a finite number in [{min:?}, {max:?}]"
     )]
     OutOfRange {
+        /// The parameter's name.
         field: &'static str,
+        /// The value given.
         value: f64,
+        /// The smallest value allowed.
         min: f64,
+        /// The largest value allowed.
         max: f64,
     },
     /// `field` must be a finite number.
     #[error("{field} = {value:?} is not a finite number")]
-    NotFinite { field: &'static str, value: f64 },
+    NotFinite {
+        /// The parameter's name.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// The repository must hold at least one heuristic.
     #[error("the heuristic repository is empty: at least one heuristic is needed")]
     NoHeuristics,
     /// A heuristic index is not in the repository.
     #[error("{field} = {index} is not a heuristic index (the repository holds {count})")]
     UnknownHeuristic {
+        /// What the index was given as.
         field: &'static str,
+        /// The index given.
         index: usize,
+        /// The repository's size.
         count: usize,
     },
     /// A run needs at least one termination criterion.
@@ -34,8 +46,11 @@ pub enum ConfigError {
     /// Two parts of one agent disagree on the repository size.
     #[error("{field} expects {found} heuristics but the agent has {expected}")]
     SizeMismatch {
+        /// The part that disagrees.
         field: &'static str,
+        /// The agent's repository size.
         expected: usize,
+        /// The part's repository size.
         found: usize,
     },
 }
@@ -43,10 +58,54 @@ pub enum ConfigError {
 /// The objective returned a value the learning cannot use. The score table is left untouched.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 pub enum ObjectiveError {
+    /// NaN or ±∞.
     #[error(
         "objective value {value} at iteration {iteration} is not finite; the scores were not updated"
     )]
-    NotFinite { iteration: u64, value: f64 },
+    NotFinite {
+        /// The 1-based iteration whose value it was.
+        iteration: u64,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// A selector name that [`crate::AnySelector`]'s `FromStr` cannot read.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ParseSelectorError {
+    /// No selector has this name.
+    #[error(
+        "unknown selector `{name}`: expected roulette, greedy, random, epsilon-greedy:ε or softmax:τ"
+    )]
+    Unknown {
+        /// The name given.
+        name: String,
+    },
+    /// A parametrised selector was named without its parameter.
+    #[error("selector `{name}` needs its parameter after a colon, e.g. `{example}`")]
+    MissingParameter {
+        /// The selector's name.
+        name: String,
+        /// A valid spelling.
+        example: &'static str,
+    },
+    /// The parameter is not a number.
+    #[error("the parameter `{value}` of selector `{name}` is not a number")]
+    BadParameter {
+        /// The selector's name.
+        name: String,
+        /// The text after the colon.
+        value: String,
+    },
+    /// A selector without parameters was given one.
+    #[error("selector `{name}` takes no parameter")]
+    UnexpectedParameter {
+        /// The selector's name.
+        name: String,
+    },
+    /// The parameter is a number out of the selector's range.
+    #[error(transparent)]
+    Invalid(#[from] ConfigError),
 }
 
 /// Checks `min <= value <= max` and finiteness.

@@ -9,7 +9,24 @@ use rand::Rng;
 /// move. In the swarm `C` is one robot's sensors and actuators, and the heuristic is a behaviour
 /// applied every control tick for a whole decision interval.
 ///
-/// The random source is passed in so that a run stays a pure function of its seed.
+/// The random source is passed in so that a run stays a pure function of its seed. Name its
+/// trait through hh-core's re-export, `hh_core::rand::Rng`: then the `rand` your own crate
+/// depends on (any version, or none) cannot break the signature.
+///
+/// ```
+/// use hh_core::Heuristic;
+/// use hh_core::rand::{Rng, RngExt};
+///
+/// /// Adds a random amount in `0..=max` to a counter.
+/// struct Nudge { max: i64 }
+///
+/// impl Heuristic<i64> for Nudge {
+///     fn name(&self) -> &str { "nudge" }
+///     fn apply(&mut self, x: &mut i64, rng: &mut dyn Rng) {
+///         *x += rng.random_range(0..=self.max);
+///     }
+/// }
+/// ```
 pub trait Heuristic<C: ?Sized> {
     /// A short, stable name (used in reports, traces and votes).
     fn name(&self) -> &str;
@@ -20,4 +37,20 @@ pub trait Heuristic<C: ?Sized> {
 
     /// Apply the heuristic once.
     fn apply(&mut self, context: &mut C, rng: &mut dyn Rng);
+}
+
+/// A boxed heuristic is a heuristic, so a repository built elsewhere as
+/// `Vec<Box<dyn Heuristic<C>>>` can be handed to [`crate::EngineBuilder::heuristics`] as it is.
+impl<C: ?Sized, H: Heuristic<C> + ?Sized> Heuristic<C> for Box<H> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+
+    fn begin(&mut self, context: &mut C, rng: &mut dyn Rng) {
+        (**self).begin(context, rng);
+    }
+
+    fn apply(&mut self, context: &mut C, rng: &mut dyn Rng) {
+        (**self).apply(context, rng);
+    }
 }

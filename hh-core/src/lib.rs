@@ -1,19 +1,22 @@
-//! hh-core: a domain-free hyper-heuristic engine with online learning, after Yu et al.,
-//! "Hyper-heuristic Online Learning for Self-assembling Swarm Robots" (Sect. 3).
+#![doc = include_str!("../README.md")]
 //!
-//! The folders name the concepts of the paper's Fig. 1:
+//! # The crate's rooms
+//!
+//! The folders name the concepts of the paper's Fig. 1 (Yu et al., "Hyper-heuristic Online
+//! Learning for Self-assembling Swarm Robots", Sect. 3):
 //! - [`heuristic`]: the low-level heuristics of the repository;
 //! - [`objective`]: turns an interval into `f_t`;
 //! - [`credit`], [`scoring`]: what is remembered and learned (Eq. 1–3);
 //! - [`select`]: greedy, roulette wheel, simple random, ε-greedy, softmax;
 //! - [`change`]: change detection (Page–Hinkley) for dynamic bandits;
-//! - [`accept`]: always-accept and the group threshold δ;
+//! - [`accept`]: the group threshold δ;
 //! - [`agent`]: the unit each robot carries (observe, propose, vote, commit);
 //! - [`engine`]: the single-agent loop with termination, observers and checkpoints.
 //!
 //! The paper's choice function, plain UCB1 and DaCosta et al.'s dynamic multi-armed bandit are
 //! three configurations of the same parts ([`AgentConfig::paper`], [`AgentConfig::ucb1`],
 //! [`AgentConfig::dynamic_mab`]): no engine code differs between them.
+#![deny(missing_docs)]
 
 pub mod accept;
 pub mod agent;
@@ -26,22 +29,21 @@ pub mod objective;
 pub mod scoring;
 pub mod select;
 
-pub use accept::{Acceptance, AlwaysAccept, GroupThreshold, Tally};
+/// The `rand` hh-core is built with. Name the random source of [`Heuristic`] and [`Selector`]
+/// as `hh_core::rand::Rng` (and its helpers as `hh_core::rand::RngExt`), and your crate builds
+/// whatever version of `rand` it depends on itself.
+pub use rand;
+
+pub use accept::{Acceptance, GroupThreshold, Tally};
 pub use agent::{Agent, AgentConfig};
-pub use change::{AnyDetector, ChangeDetector, NoChangeDetection, PageHinkley};
+pub use change::{AnyDetector, ChangeDetector, PageHinkley};
 pub use credit::{AnyCredit, ChoiceFunction, CreditAssignment, CreditConfig, MeanReward};
 pub use engine::{
-    Checkpoint, Engine, IterationEvent, MaxIterations, Observer, RunReport, Status, StopReason,
-    TargetValue, Termination, Until, WallTime,
+    Checkpoint, Engine, EngineBuilder, IterationEvent, MaxIterations, Observer, RunReport, Status,
+    StopReason, TargetValue, Termination, Until, WallTime,
 };
-pub use error::{ConfigError, ObjectiveError};
+pub use error::{ConfigError, ObjectiveError, ParseSelectorError};
 pub use heuristic::Heuristic;
-pub use objective::Objective;
+pub use objective::{HeuristicRun, Objective, with_heuristic};
 pub use scoring::{LearningParams, RewardScale, ScoreTable};
-pub use select::{
-    AnySelector, EpsilonGreedy, Greedy, RouletteWheel, Selector, SimpleRandom, Softmax,
-};
-
-#[doc = include_str!("../../README.md")]
-#[cfg(doctest)]
-pub struct ReadmeDoctests;
+pub use select::{AnySelector, EpsilonGreedy, Greedy, Random, Roulette, Selector, Softmax};

@@ -32,7 +32,10 @@ use crate::error::{ConfigError, check_finite, check_range};
 pub struct LearningParams {
     /// Learning rate θ of Eq. 3, in [0, 1] (Table 1: 0.29). Higher favours recent knowledge.
     pub theta: f64,
-    /// Weight γ of the bandit term in Eq. 1 (Table 1: 0.9). 0 switches the term off.
+    /// Weight γ ≥ 0 of the bandit term in Eq. 1 (Table 1: 0.9). 0 switches the term off. The
+    /// bandit term is of order 1, so γ weighs exploring against the performance term on the
+    /// scale [`RewardScale`] gives it: with the default running max, γ 0.1
+    /// ([`crate::AgentConfig::default`]) exploits, γ 0.9 explores nearly as much as random.
     pub gamma: f64,
     /// ĥ_0: the score every heuristic starts with (no prior knowledge: all equal).
     pub initial_score: f64,
@@ -63,6 +66,7 @@ pub enum RewardScale {
 }
 
 impl LearningParams {
+    /// Table 1: θ 0.29, γ 0.9; ĥ_0 = 0, margin 1, rewards on the running-max scale.
     pub const PAPER: Self = Self {
         theta: 0.29,
         gamma: 0.9,
@@ -129,7 +133,8 @@ pub struct ScoreTable {
 }
 
 impl ScoreTable {
-    /// A fresh table for `k ≥ 1` heuristics, all at ĥ_0.
+    /// A fresh table for `k ≥ 1` heuristics, all at ĥ_0; `params` are checked
+    /// ([`LearningParams::validate`]).
     pub fn new(k: usize, params: LearningParams) -> Result<Self, ConfigError> {
         params.validate()?;
         if k == 0 {
@@ -146,6 +151,7 @@ impl ScoreTable {
         })
     }
 
+    /// The hyper-parameters it was built with.
     pub fn params(&self) -> &LearningParams {
         &self.params
     }
@@ -160,7 +166,6 @@ impl ScoreTable {
         &self.counts
     }
 
-    /// Counts one more run of `heuristic`.
     /// Counts one more run of `heuristic`, which earned the finite objective value `value`.
     pub fn count_run(&mut self, heuristic: usize, value: f64) {
         self.counts[heuristic] += 1;

@@ -6,11 +6,11 @@ mod common;
 use std::ops::ControlFlow;
 
 use common::{config, drive, objective_value};
+use hh_core::rand::{Rng, RngExt};
 use hh_core::{
     Agent, AgentConfig, Checkpoint, Engine, Heuristic, IterationEvent, MaxIterations, RunReport,
 };
 use proptest::prelude::*;
-use rand::{Rng, RngExt};
 
 /// A toy domain: `x` is nudged by random steps, halved or reset. Stateless heuristics, so the
 /// whole run state is `x` plus the engine's checkpoint.
@@ -59,23 +59,26 @@ fn run(
     checkpoint: Option<Checkpoint>,
 ) -> (RunReport, Checkpoint, Trace) {
     let mut trace = Vec::new();
-    let heuristics: Vec<Box<dyn Heuristic<f64>>> = vec![
-        Box::new(Move::Nudge(3.0)),
-        Box::new(Move::Nudge(30.0)),
-        Box::new(Move::Halve),
-        Box::new(Move::Reset),
-    ];
-    let mut engine = Engine::new(heuristics, objective, config, seed)
-        .unwrap()
+    let mut engine = Engine::builder(objective)
+        .heuristics([
+            Move::Nudge(3.0),
+            Move::Nudge(30.0),
+            Move::Halve,
+            Move::Reset,
+        ])
+        .config(config.clone())
+        .seed(seed)
         .terminate_when(MaxIterations(iterations))
         .observe_with(|ev: &IterationEvent<'_>| {
             trace.push((ev.heuristic, ev.next));
             ControlFlow::Continue(())
-        });
+        })
+        .build()
+        .unwrap();
     if let Some(checkpoint) = checkpoint {
         engine.restore(checkpoint).unwrap();
     }
-    let report = engine.run(x).unwrap();
+    let report = engine.run(x);
     let checkpoint = engine.checkpoint();
     drop(engine);
     (report, checkpoint, trace)

@@ -3,7 +3,7 @@
 mod common;
 
 use common::{scores, selector};
-use hh_core::{AnySelector, Greedy, RouletteWheel, Selector};
+use hh_core::{AnySelector, Greedy, Roulette, Selector};
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -46,14 +46,14 @@ proptest! {
 
     #[test]
     fn roulette_probabilities_sum_to_one_for_any_finite_scores(scores in scores(1024)) {
-        assert_distribution(&probabilities(&RouletteWheel, &scores))?;
+        assert_distribution(&probabilities(&Roulette, &scores))?;
     }
 
     #[test]
     fn roulette_follows_the_shifted_scores(
         scores in prop::collection::vec(-1e6..1e6f64, 1..64),
     ) {
-        let p = probabilities(&RouletteWheel, &scores);
+        let p = probabilities(&Roulette, &scores);
         let w = documented_roulette_weights(&scores);
         let total: f64 = w.iter().sum();
         for (p, w) in p.iter().zip(&w) {
@@ -63,7 +63,7 @@ proptest! {
 
     #[test]
     fn roulette_gives_a_higher_score_at_least_the_same_probability(scores in scores(64)) {
-        let p = probabilities(&RouletteWheel, &scores);
+        let p = probabilities(&Roulette, &scores);
         for i in 0..scores.len() {
             for j in 0..scores.len() {
                 if scores[i] > scores[j] {
@@ -75,7 +75,7 @@ proptest! {
 
     #[test]
     fn roulette_gives_every_heuristic_a_chance(scores in scores(64)) {
-        let p = probabilities(&RouletteWheel, &scores);
+        let p = probabilities(&Roulette, &scores);
         // Only when all scores are positive can a tiny one round to a zero weight.
         if scores.iter().any(|&s| s <= 0.0) {
             prop_assert!(p.iter().all(|&x| x > 0.0), "{scores:?} → {p:?}");

@@ -18,13 +18,15 @@ impl GroupThreshold {
     /// Table 1: δ = 0.5.
     pub const PAPER_DELTA: f64 = 0.5;
 
-    /// `delta` must lie in [0, 1].
+    /// `delta` is a fraction of the decisions received, in [0, 1]: 0.5 (Table 1) is a simple
+    /// majority-or-tie, 1 unanimity, 0 accepts on any answer.
     pub fn new(delta: f64) -> Result<Self, ConfigError> {
         Ok(Self {
             delta: check_range("delta", delta, 0.0, 1.0)?,
         })
     }
 
+    /// δ, the share of accepts needed.
     pub fn delta(&self) -> f64 {
         self.delta
     }

@@ -11,29 +11,20 @@ use crate::error::ConfigError;
 
 /// Watches the stream of rewards; `observe` returns true when a change is detected.
 pub trait ChangeDetector {
+    /// Takes one reward (an agent passes the raw objective value `f_t`).
     fn observe(&mut self, reward: f64) -> bool;
     /// Forget everything seen (called after a detected change restarts the statistics).
     fn reset(&mut self);
-}
-
-/// Never detects a change: the paper's setting.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct NoChangeDetection;
-
-impl ChangeDetector for NoChangeDetection {
-    fn observe(&mut self, _reward: f64) -> bool {
-        false
-    }
-
-    fn reset(&mut self) {}
 }
 
 /// The change detectors by name, for configuration.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", from = "DetectorForm")]
 pub enum AnyDetector {
+    /// Never detects a change: the paper's setting.
     #[default]
     None,
+    /// The Page–Hinkley test.
     PageHinkley(PageHinkley),
 }
 
@@ -56,7 +47,8 @@ impl From<DetectorForm> for AnyDetector {
 }
 
 impl AnyDetector {
-    /// Page–Hinkley with tolerance `delta` and threshold `lambda` (both ≥ 0).
+    /// Page–Hinkley with tolerance `delta` and threshold `lambda`, both ≥ 0 and in the
+    /// objective's units (see [`PageHinkley::new`] for suggested values).
     pub fn page_hinkley(delta: f64, lambda: f64) -> Result<Self, ConfigError> {
         PageHinkley::new(delta, lambda).map(Self::PageHinkley)
     }

@@ -23,7 +23,11 @@ pub struct PageHinkley {
 }
 
 impl PageHinkley {
-    /// `delta` (tolerance) and `lambda` (threshold) must be finite and ≥ 0.
+    /// `delta` (tolerance: the drift in reward tolerated per observation) and `lambda`
+    /// (threshold: the accumulated drop that signals a change) must be finite and ≥ 0. Both are
+    /// in the units of the rewards the detector is given, which for an [`crate::Agent`] are the
+    /// objective's raw `f_t` (not the scaled reward of [`crate::RewardScale`]). For rewards of
+    /// order 1, δ ≈ 0.1 and λ ≈ 1–5 (DaCosta et al.); scale both with your objective.
     pub fn new(delta: f64, lambda: f64) -> Result<Self, ConfigError> {
         Ok(Self {
             delta: check_range("page_hinkley.delta", delta, 0.0, f64::MAX)?,

@@ -29,7 +29,9 @@ impl ChoiceFunction {
     /// Table 1: β = 0.01.
     pub const PAPER_BETA: f64 = 0.01;
 
-    /// A memory for `k ≥ 1` heuristics with finite weights α and β.
+    /// A memory for `k ≥ 1` heuristics with finite weights α and β (no unit: they weigh `f`,
+    /// whatever its units; Table 1: α 0.99, β 0.01, [`Self::PAPER_ALPHA`], [`Self::PAPER_BETA`]).
+    /// α + β = 1 keeps the credit on the scale of `f`.
     pub fn new(k: usize, alpha: f64, beta: f64) -> Result<Self, ConfigError> {
         let k = check_count(k)?;
         Ok(Self {

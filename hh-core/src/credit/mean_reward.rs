@@ -12,6 +12,7 @@ pub struct MeanReward {
 }
 
 impl MeanReward {
+    /// A memory for `k ≥ 1` heuristics; it has no parameters.
     pub fn new(k: usize) -> Result<Self, ConfigError> {
         let k = check_count(k)?;
         Ok(Self {

@@ -39,7 +39,12 @@ pub trait CreditAssignment {
 #[serde(tag = "kind", rename_all = "kebab-case", from = "CreditForm")]
 pub enum CreditConfig {
     /// The choice function of Eq. 1: `α f_t + β f_t^{ij}` (Table 1: α 0.99, β 0.01).
-    ChoiceFunction { alpha: f64, beta: f64 },
+    ChoiceFunction {
+        /// α, the weight of the last value `f_t^i` (finite; Table 1: 0.99).
+        alpha: f64,
+        /// β, the weight of the pair value `f_t^{ij}` (finite; Table 1: 0.01).
+        beta: f64,
+    },
     /// The empirical mean of the rewards (UCB1).
     MeanReward,
 }
@@ -87,7 +92,9 @@ impl CreditConfig {
 /// Either built-in credit assignment, chosen at run time.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum AnyCredit {
+    /// The paper's choice function.
     ChoiceFunction(ChoiceFunction),
+    /// UCB1's mean reward.
     MeanReward(MeanReward),
 }
 

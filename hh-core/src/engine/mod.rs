@@ -1,25 +1,34 @@
 //! The single-agent engine: the loop of Fig. 1 over a classic domain.
 //!
 //! initialise a heuristic → act (apply it) → termination? → evaluate (the objective) → update
-//! the scores → select from the repository → accept (always, for one agent) → act again.
+//! the scores (Eq. 1–3) → select from the repository → accept → act again. With one agent the
+//! acceptance is the robotic move acceptance of Sect. 3.2: its own proposal is always taken.
+//!
+//! An engine is assembled with [`Engine::builder`]; every configuration error (an empty
+//! repository, a bad parameter, no termination criterion) is found by
+//! [`EngineBuilder::build`], so [`Engine::run`] cannot fail.
 //!
 //! ```
+//! use hh_core::rand::Rng;
 //! use hh_core::{AgentConfig, Engine, Heuristic, MaxIterations};
 //!
 //! struct Add(i64);
 //! impl Heuristic<i64> for Add {
 //!     fn name(&self) -> &str { "add" }
-//!     fn apply(&mut self, x: &mut i64, _rng: &mut dyn rand::Rng) { *x += self.0; }
+//!     fn apply(&mut self, x: &mut i64, _rng: &mut dyn Rng) { *x += self.0; }
 //! }
 //!
-//! let heuristics: Vec<Box<dyn Heuristic<i64>>> = vec![Box::new(Add(1)), Box::new(Add(-1))];
 //! let mut last = 0;
 //! let objective = move |x: &i64| { let f = (*x - last) as f64; last = *x; f };
-//! let mut engine = Engine::new(heuristics, objective, &AgentConfig::default(), 42)
-//!     .unwrap()
-//!     .terminate_when(MaxIterations(100));
+//! let mut engine = Engine::builder(objective)
+//!     .heuristics([Add(1), Add(-1)])
+//!     .config(AgentConfig::default())
+//!     .seed(42)
+//!     .terminate_when(MaxIterations(100))
+//!     .build()
+//!     .unwrap();
 //! let mut x = 0;
-//! let report = engine.run(&mut x).unwrap();
+//! let report = engine.run(&mut x);
 //! assert_eq!(report.iterations, 100);
 //! assert!(x > 0, "learning prefers the heuristic that raises x");
 //! ```
@@ -44,7 +53,7 @@ use crate::change::{AnyDetector, ChangeDetector};
 use crate::credit::{AnyCredit, CreditAssignment};
 use crate::error::ConfigError;
 use crate::heuristic::Heuristic;
-use crate::objective::Objective;
+use crate::objective::{HeuristicRun, Objective};
 use crate::select::{AnySelector, Selector};
 
 /// The engine's own running state besides the agent.
@@ -58,6 +67,21 @@ struct Progress {
     rejected_values: u64,
 }
 
+impl Progress {
+    /// A run not yet started; the heuristics' random source is stream 1 of `seed`.
+    fn start(seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(1);
+        Self {
+            rng,
+            iteration: 0,
+            last_value: None,
+            best_value: None,
+            rejected_values: 0,
+        }
+    }
+}
+
 /// Everything needed to resume a run exactly where it was (the domain's own solution state
 /// excepted: that belongs to the caller).
 ///
@@ -66,6 +90,7 @@ struct Progress {
 /// then drifts from the uninterrupted one.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint<S = AnySelector, C = AnyCredit, D = AnyDetector> {
+    /// The agent's learning and decision state.
     pub agent: Agent<S, C, D>,
     progress: Progress,
 }
@@ -73,9 +98,13 @@ pub struct Checkpoint<S = AnySelector, C = AnyCredit, D = AnyDetector> {
 /// How a run ended.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunReport {
+    /// Why it stopped.
     pub reason: StopReason,
+    /// Iterations completed (over the whole run, across a restored checkpoint).
     pub iterations: u64,
+    /// The highest finite objective value seen.
     pub best_value: Option<f64>,
+    /// The last finite objective value seen.
     pub last_value: Option<f64>,
     /// Iterations whose objective value was NaN or infinite (reported, not learned from).
     pub rejected_values: u64,
@@ -83,7 +112,7 @@ pub struct RunReport {
     pub counts: Vec<u64>,
 }
 
-/// The Fig. 1 loop for one agent. Build it, add termination criteria and observers, run it.
+/// The Fig. 1 loop for one agent. Assemble it with [`Engine::builder`], then [`Engine::run`].
 pub struct Engine<'a, Ctx: ?Sized, O, S = AnySelector, C = AnyCredit, D = AnyDetector> {
     heuristics: Vec<Box<dyn Heuristic<Ctx> + 'a>>,
     objective: O,
@@ -93,63 +122,67 @@ pub struct Engine<'a, Ctx: ?Sized, O, S = AnySelector, C = AnyCredit, D = AnyDet
     progress: Progress,
 }
 
+/// Assembles an [`Engine`]: the repository, the agent's configuration, the seed, termination
+/// criteria and observers. Nothing is checked until [`EngineBuilder::build`], which checks
+/// everything.
+pub struct EngineBuilder<'a, Ctx: ?Sized, O> {
+    heuristics: Vec<Box<dyn Heuristic<Ctx> + 'a>>,
+    objective: O,
+    config: AgentConfig,
+    seed: u64,
+    terminations: Vec<Box<dyn Termination + 'a>>,
+    observers: Vec<Box<dyn Observer + 'a>>,
+}
+
 impl<'a, Ctx: ?Sized, O: Objective<Ctx>> Engine<'a, Ctx, O> {
-    /// An engine with the agent `config` describes; `seed` seeds the agent and the heuristics.
-    pub fn new(
-        heuristics: Vec<Box<dyn Heuristic<Ctx> + 'a>>,
-        objective: O,
-        config: &AgentConfig,
-        seed: u64,
-    ) -> Result<Self, ConfigError> {
-        let agent = Agent::new(heuristics.len(), config, seed)?;
-        Self::with_agent(heuristics, objective, agent, seed)
+    /// Starts assembling an engine around `objective` (`f_t`, higher is better). Unless told
+    /// otherwise the agent is [`AgentConfig::default`] and the seed 0.
+    pub fn builder(objective: O) -> EngineBuilder<'a, Ctx, O> {
+        EngineBuilder {
+            heuristics: Vec::new(),
+            objective,
+            config: AgentConfig::default(),
+            seed: 0,
+            terminations: Vec::new(),
+            observers: Vec::new(),
+        }
     }
 }
 
-impl<'a, Ctx: ?Sized, O, S, C, D> Engine<'a, Ctx, O, S, C, D>
-where
-    O: Objective<Ctx>,
-    S: Selector + Clone,
-    C: CreditAssignment + Clone,
-    D: ChangeDetector + Clone,
-{
-    /// An engine around an agent assembled from its parts.
-    pub fn with_agent(
-        heuristics: Vec<Box<dyn Heuristic<Ctx> + 'a>>,
-        objective: O,
-        agent: Agent<S, C, D>,
-        seed: u64,
-    ) -> Result<Self, ConfigError> {
-        if heuristics.is_empty() {
-            return Err(ConfigError::NoHeuristics);
-        }
-        if heuristics.len() != agent.heuristic_count() {
-            return Err(ConfigError::SizeMismatch {
-                field: "agent",
-                expected: heuristics.len(),
-                found: agent.heuristic_count(),
-            });
-        }
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(1);
-        let progress = Progress {
-            rng,
-            iteration: 0,
-            last_value: None,
-            best_value: None,
-            rejected_values: 0,
-        };
-        Ok(Self {
-            heuristics,
-            objective,
-            agent,
-            terminations: Vec::new(),
-            observers: Vec::new(),
-            progress,
-        })
+impl<'a, Ctx: ?Sized, O: Objective<Ctx>> EngineBuilder<'a, Ctx, O> {
+    /// Adds one heuristic to the repository (its index is the number added before it).
+    pub fn heuristic(mut self, heuristic: impl Heuristic<Ctx> + 'a) -> Self {
+        self.heuristics.push(Box::new(heuristic));
+        self
     }
 
-    /// Adds a termination criterion; the run stops at the first that fires.
+    /// Adds heuristics of one type, in order; heuristics of several types are added one by one
+    /// with [`EngineBuilder::heuristic`], or as `Box<dyn Heuristic<_>>` items here.
+    pub fn heuristics<H: Heuristic<Ctx> + 'a>(
+        mut self,
+        heuristics: impl IntoIterator<Item = H>,
+    ) -> Self {
+        for heuristic in heuristics {
+            self.heuristics.push(Box::new(heuristic));
+        }
+        self
+    }
+
+    /// The agent's configuration (default: [`AgentConfig::default`]).
+    pub fn config(mut self, config: AgentConfig) -> Self {
+        self.config = config;
+        self
+    }
+
+    /// The seed of the agent's and the heuristics' random sources (default 0): a run is a pure
+    /// function of its configuration and seed.
+    pub fn seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+
+    /// Adds a termination criterion; the run stops at the first that fires. At least one is
+    /// needed.
     pub fn terminate_when(mut self, criterion: impl Termination + 'a) -> Self {
         self.terminations.push(Box::new(criterion));
         self
@@ -161,6 +194,59 @@ where
         self
     }
 
+    /// The engine, with an agent built from the configuration over the repository.
+    pub fn build(self) -> Result<Engine<'a, Ctx, O>, ConfigError> {
+        if self.heuristics.is_empty() {
+            return Err(ConfigError::NoHeuristics);
+        }
+        let agent = Agent::new(self.heuristics.len(), &self.config, self.seed)?;
+        self.build_with_agent(agent)
+    }
+
+    /// The engine around an agent assembled from its parts ([`Agent::from_parts`]), any of
+    /// them a user's own; the builder's configuration is then unused, its seed seeds the
+    /// heuristics' random source only.
+    pub fn build_with_agent<S, C, D>(
+        self,
+        agent: Agent<S, C, D>,
+    ) -> Result<Engine<'a, Ctx, O, S, C, D>, ConfigError>
+    where
+        S: Selector + Clone,
+        C: CreditAssignment + Clone,
+        D: ChangeDetector + Clone,
+    {
+        if self.heuristics.is_empty() {
+            return Err(ConfigError::NoHeuristics);
+        }
+        if self.heuristics.len() != agent.heuristic_count() {
+            return Err(ConfigError::SizeMismatch {
+                field: "agent",
+                expected: self.heuristics.len(),
+                found: agent.heuristic_count(),
+            });
+        }
+        if self.terminations.is_empty() {
+            return Err(ConfigError::NoTermination);
+        }
+        Ok(Engine {
+            heuristics: self.heuristics,
+            objective: self.objective,
+            agent,
+            terminations: self.terminations,
+            observers: self.observers,
+            progress: Progress::start(self.seed),
+        })
+    }
+}
+
+impl<'a, Ctx: ?Sized, O, S, C, D> Engine<'a, Ctx, O, S, C, D>
+where
+    O: Objective<Ctx>,
+    S: Selector + Clone,
+    C: CreditAssignment + Clone,
+    D: ChangeDetector + Clone,
+{
+    /// The agent: its scores, counts and configuration.
     pub fn agent(&self) -> &Agent<S, C, D> {
         &self.agent
     }
@@ -193,10 +279,7 @@ where
     }
 
     /// Runs the loop on `context` until a termination criterion or an observer stops it.
-    pub fn run(&mut self, context: &mut Ctx) -> Result<RunReport, ConfigError> {
-        if self.terminations.is_empty() {
-            return Err(ConfigError::NoTermination);
-        }
+    pub fn run(&mut self, context: &mut Ctx) -> RunReport {
         let started = Instant::now();
         let reason = loop {
             let status = Status {
@@ -208,27 +291,34 @@ where
             if let Some(reason) = self.terminations.iter_mut().find_map(|t| t.check(&status)) {
                 break reason;
             }
-            if self.step(context)?.is_break() {
+            if self.step(context).is_break() {
                 break StopReason::Observer;
             }
         };
-        Ok(RunReport {
+        RunReport {
             reason,
             iterations: self.progress.iteration,
             best_value: self.progress.best_value,
             last_value: self.progress.last_value,
             rejected_values: self.progress.rejected_values,
             counts: self.agent.counts().to_vec(),
-        })
+        }
     }
 
     /// One iteration: act, evaluate, learn, select, accept.
-    fn step(&mut self, context: &mut Ctx) -> Result<ControlFlow<()>, ConfigError> {
+    fn step(&mut self, context: &mut Ctx) -> ControlFlow<()> {
         let ran = self.agent.current();
         let heuristic = &mut self.heuristics[ran];
         heuristic.begin(context, &mut self.progress.rng);
         heuristic.apply(context, &mut self.progress.rng);
-        let f = self.objective.evaluate(context);
+        let f = self.objective.evaluate(
+            context,
+            HeuristicRun {
+                index: ran,
+                name: heuristic.name(),
+                iteration: self.progress.iteration + 1,
+            },
+        );
         let value = self.agent.observe(f).map(|()| f);
         match value {
             Ok(f) => {
@@ -237,9 +327,9 @@ where
             }
             Err(_) => self.progress.rejected_values += 1,
         }
-        // One agent: the robotic "always accept" — its own proposal is the decision.
+        // One agent: the robotic move acceptance — its own proposal is the decision.
         let next = self.agent.propose();
-        self.agent.commit(next)?;
+        self.agent.advance(next);
         self.progress.iteration += 1;
         let event = IterationEvent {
             iteration: self.progress.iteration,
@@ -255,13 +345,14 @@ where
                 flow = ControlFlow::Break(());
             }
         }
-        Ok(flow)
+        flow
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::objective::with_heuristic;
 
     struct Step(f64);
 
@@ -275,37 +366,52 @@ mod tests {
         }
     }
 
-    fn engine<'a>() -> Engine<'a, f64, impl FnMut(&f64) -> f64> {
-        let hs: Vec<Box<dyn Heuristic<f64>>> = vec![
-            Box::new(Step(1.0)),
-            Box::new(Step(f64::NAN)),
-            Box::new(Step(3.0)),
-        ];
-        Engine::new(hs, |x: &f64| *x, &AgentConfig::default(), 9).unwrap()
+    fn builder<'a>() -> EngineBuilder<'a, f64, impl FnMut(&f64) -> f64> {
+        Engine::builder(|x: &f64| *x)
+            .heuristics([Step(1.0), Step(f64::NAN), Step(3.0)])
+            .seed(9)
     }
 
     #[test]
-    fn a_run_without_termination_is_refused() {
-        assert_eq!(
-            engine().run(&mut 0.0).unwrap_err(),
-            ConfigError::NoTermination
-        );
+    fn an_engine_without_termination_or_heuristics_is_refused_when_built() {
+        assert!(matches!(
+            builder().build().err(),
+            Some(ConfigError::NoTermination)
+        ));
+        let empty = Engine::builder(|x: &f64| *x).terminate_when(MaxIterations(1));
+        assert!(matches!(
+            empty.heuristics(Vec::<Step>::new()).build().err(),
+            Some(ConfigError::NoHeuristics)
+        ));
+        let bad = AgentConfig::paper().with_selector(AnySelector::Softmax { temperature: 0.0 });
+        assert!(matches!(
+            builder()
+                .config(bad)
+                .terminate_when(MaxIterations(1))
+                .build()
+                .err(),
+            Some(ConfigError::OutOfRange {
+                field: "temperature",
+                ..
+            })
+        ));
     }
 
     #[test]
     fn nan_values_are_reported_per_iteration_and_never_poison_the_scores() {
         let mut rejected_events = 0;
-        let mut e =
-            engine()
-                .terminate_when(MaxIterations(60))
-                .observe_with(|ev: &IterationEvent<'_>| {
-                    if ev.value.is_err() {
-                        rejected_events += 1;
-                    }
-                    assert!(ev.scores.iter().all(|s| s.is_finite()));
-                    ControlFlow::Continue(())
-                });
-        let report = e.run(&mut 0.0).unwrap();
+        let mut e = builder()
+            .terminate_when(MaxIterations(60))
+            .observe_with(|ev: &IterationEvent<'_>| {
+                if ev.value.is_err() {
+                    rejected_events += 1;
+                }
+                assert!(ev.scores.iter().all(|s| s.is_finite()));
+                ControlFlow::Continue(())
+            })
+            .build()
+            .unwrap();
+        let report = e.run(&mut 0.0);
         drop(e);
         assert!(report.rejected_values > 0);
         assert_eq!(report.rejected_values, rejected_events);
@@ -314,11 +420,12 @@ mod tests {
 
     #[test]
     fn target_and_observer_stops_say_why() {
-        let report = engine()
+        let report = builder()
             .terminate_when(MaxIterations(1000))
             .terminate_when(TargetValue(3.0))
-            .run(&mut 0.0)
-            .unwrap();
+            .build()
+            .unwrap()
+            .run(&mut 0.0);
         assert_eq!(report.reason, StopReason::TargetReached);
         let stop_at_5 = |ev: &IterationEvent<'_>| {
             if ev.iteration == 5 {
@@ -327,11 +434,12 @@ mod tests {
                 ControlFlow::Continue(())
             }
         };
-        let report = engine()
+        let report = builder()
             .terminate_when(MaxIterations(1000))
             .observe_with(stop_at_5)
-            .run(&mut 0.0)
-            .unwrap();
+            .build()
+            .unwrap()
+            .run(&mut 0.0);
         assert_eq!(
             (report.reason, report.iterations),
             (StopReason::Observer, 5)
@@ -339,12 +447,59 @@ mod tests {
     }
 
     #[test]
+    fn the_objective_is_told_which_heuristic_ran() {
+        let mut seen = Vec::new();
+        let objective = with_heuristic(|x: &f64, ran: HeuristicRun<'_>| {
+            seen.push((ran.index, ran.iteration));
+            *x
+        });
+        let mut ran = Vec::new();
+        let report = Engine::builder(objective)
+            .heuristics([Step(1.0), Step(2.0)])
+            .terminate_when(MaxIterations(20))
+            .observe_with(|ev: &IterationEvent<'_>| {
+                ran.push((ev.heuristic, ev.iteration));
+                ControlFlow::Continue(())
+            })
+            .build()
+            .unwrap()
+            .run(&mut 0.0);
+        assert_eq!(report.iterations, 20);
+        assert_eq!(seen, ran);
+    }
+
+    #[test]
+    fn heuristics_of_several_types_need_no_casts() {
+        struct Halve;
+        impl Heuristic<f64> for Halve {
+            fn name(&self) -> &str {
+                "halve"
+            }
+            fn apply(&mut self, x: &mut f64, _rng: &mut dyn rand::Rng) {
+                *x /= 2.0;
+            }
+        }
+        let boxed: Vec<Box<dyn Heuristic<f64>>> = vec![Box::new(Halve), Box::new(Step(1.0))];
+        let engine = Engine::builder(|x: &f64| *x)
+            .heuristic(Step(2.0))
+            .heuristic(Halve)
+            .heuristics(boxed)
+            .terminate_when(MaxIterations(1))
+            .build()
+            .unwrap();
+        assert_eq!(engine.heuristic_names(), ["step", "halve", "halve", "step"]);
+    }
+
+    #[test]
     fn mismatched_agent_is_refused() {
-        let hs: Vec<Box<dyn Heuristic<f64>>> = vec![Box::new(Step(1.0))];
         let agent = Agent::new(3, &AgentConfig::default(), 0).unwrap();
         assert!(matches!(
-            Engine::with_agent(hs, |x: &f64| *x, agent, 0),
-            Err(ConfigError::SizeMismatch { .. })
+            Engine::builder(|x: &f64| *x)
+                .heuristic(Step(1.0))
+                .terminate_when(MaxIterations(1))
+                .build_with_agent(agent)
+                .err(),
+            Some(ConfigError::SizeMismatch { .. })
         ));
     }
 }

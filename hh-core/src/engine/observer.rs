@@ -9,8 +9,9 @@ use crate::error::ObjectiveError;
 pub struct IterationEvent<'a> {
     /// 1-based number of the iteration that has just ended.
     pub iteration: u64,
-    /// The heuristic that ran, and its name.
+    /// The index of the heuristic that ran.
     pub heuristic: usize,
+    /// Its name.
     pub heuristic_name: &'a str,
     /// Its objective value, or why the value was refused.
     pub value: Result<f64, ObjectiveError>,
@@ -22,6 +23,7 @@ pub struct IterationEvent<'a> {
 
 /// Sees every iteration; `ControlFlow::Break(())` stops the run.
 pub trait Observer {
+    /// Called after every iteration.
     fn on_iteration(&mut self, event: &IterationEvent<'_>) -> ControlFlow<()>;
 }
 

@@ -20,8 +20,11 @@ pub struct Status {
 /// Why a run stopped.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StopReason {
+    /// [`MaxIterations`] was reached.
     MaxIterations,
+    /// [`WallTime`] ran out.
     Timeout,
+    /// [`TargetValue`] was reached.
     TargetReached,
     /// A user condition with this name was met.
     Condition(String),
@@ -35,7 +38,7 @@ pub trait Termination {
     fn check(&mut self, status: &Status) -> Option<StopReason>;
 }
 
-/// Stop after this many iterations.
+/// Stop after this many iterations (a count; the swarm's runs use the paper's 50).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MaxIterations(pub u64);
 
@@ -76,6 +79,7 @@ pub struct Until<F> {
 }
 
 impl<F: FnMut(&Status) -> bool> Until<F> {
+    /// Stops when `condition` holds; the run's [`StopReason::Condition`] carries `name`.
     pub fn new(name: impl Into<String>, condition: F) -> Self {
         Self {
             name: name.into(),

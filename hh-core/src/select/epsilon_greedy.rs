@@ -11,6 +11,8 @@ pub struct EpsilonGreedy {
 }
 
 impl EpsilonGreedy {
+    /// ε-greedy with exploration probability `epsilon`, a probability in [0, 1] (no unit):
+    /// 0 is [`crate::Greedy`], 1 is [`crate::Random`]; 0.05–0.2 is the usual range.
     pub fn new(epsilon: f64) -> Result<Self, ConfigError> {
         Ok(Self {
             epsilon: check_range("epsilon", epsilon, 0.0, 1.0)?,

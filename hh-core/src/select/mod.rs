@@ -12,14 +12,14 @@ mod softmax;
 
 pub use epsilon_greedy::EpsilonGreedy;
 pub use greedy::Greedy;
-pub use random::SimpleRandom;
-pub use roulette::RouletteWheel;
+pub use random::Random;
+pub use roulette::Roulette;
 pub use softmax::Softmax;
 
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 
-use crate::error::ConfigError;
+use crate::error::{ConfigError, ParseSelectorError};
 
 /// Chooses one heuristic index from a table of finite scores (higher is better).
 pub trait Selector {
@@ -89,19 +89,29 @@ pub(crate) fn argmax_probabilities(scores: &[f64], out: &mut [f64]) {
     }
 }
 
-/// The selectors by name, for configuration files and the command line.
+/// The built-in selectors as one value, for configuration files and the command line. Each
+/// variant is named as its selector type ([`Greedy`], [`Roulette`], [`Random`],
+/// [`EpsilonGreedy`], [`Softmax`]) and spelled in files, on the command line and in reports by
+/// [`AnySelector::name`]: `greedy`, `roulette`, `random`, `epsilon-greedy:ε`, `softmax:τ`
+/// ([`std::str::FromStr`] and [`std::fmt::Display`] round-trip).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", from = "SelectorForm")]
 pub enum AnySelector {
+    /// [`Greedy`]: the highest score.
     Greedy,
-    /// The paper's default.
+    /// [`Roulette`]: probability in proportion to the (shifted) score. The paper's default.
     #[default]
     Roulette,
+    /// [`Random`]: uniform, the no-learning baseline.
     Random,
+    /// [`EpsilonGreedy`] with exploration probability `epsilon` in [0, 1].
     EpsilonGreedy {
+        /// ε, in [0, 1] (suggested 0.05–0.2).
         epsilon: f64,
     },
+    /// [`Softmax`] with temperature `temperature` > 0.
     Softmax {
+        /// τ > 0, on the scale of the scores (suggested 0.1–1 with the default reward scale).
         temperature: f64,
     },
 }
@@ -157,8 +167,8 @@ impl Selector for AnySelector {
     fn select(&mut self, scores: &[f64], rng: &mut dyn Rng) -> usize {
         match *self {
             Self::Greedy => Greedy.select(scores, rng),
-            Self::Roulette => RouletteWheel.select(scores, rng),
-            Self::Random => SimpleRandom.select(scores, rng),
+            Self::Roulette => Roulette.select(scores, rng),
+            Self::Random => Random.select(scores, rng),
             Self::EpsilonGreedy { epsilon } => EpsilonGreedy { epsilon }.select(scores, rng),
             Self::Softmax { temperature } => Softmax { temperature }.select(scores, rng),
         }
@@ -167,8 +177,8 @@ impl Selector for AnySelector {
     fn probabilities(&self, scores: &[f64], out: &mut [f64]) {
         match *self {
             Self::Greedy => Greedy.probabilities(scores, out),
-            Self::Roulette => RouletteWheel.probabilities(scores, out),
-            Self::Random => SimpleRandom.probabilities(scores, out),
+            Self::Roulette => Roulette.probabilities(scores, out),
+            Self::Random => Random.probabilities(scores, out),
             Self::EpsilonGreedy { epsilon } => EpsilonGreedy { epsilon }.probabilities(scores, out),
             Self::Softmax { temperature } => Softmax { temperature }.probabilities(scores, out),
         }
@@ -176,24 +186,62 @@ impl Selector for AnySelector {
 }
 
 impl std::fmt::Display for AnySelector {
+    /// The name, and for the parametrised selectors `:` and the parameter
+    /// (`epsilon-greedy:0.1`, `softmax:0.5`): the form [`std::str::FromStr`] reads.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
+        match *self {
+            Self::EpsilonGreedy { epsilon } => write!(f, "{}:{epsilon}", self.name()),
+            Self::Softmax { temperature } => write!(f, "{}:{temperature}", self.name()),
+            _ => f.write_str(self.name()),
+        }
     }
 }
 
 impl std::str::FromStr for AnySelector {
-    type Err = String;
+    type Err = ParseSelectorError;
 
-    /// Parses the three selectors of the paper by name (`roulette`, `greedy`, `random`).
+    /// Parses every selector by its name: `roulette`, `greedy`, `random`,
+    /// `epsilon-greedy:ε` and `softmax:τ`, the parameters checked as their constructors check
+    /// them.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        match s {
-            "roulette" | "roulette-wheel" => Ok(Self::Roulette),
-            "greedy" => Ok(Self::Greedy),
-            "random" | "simple-random" => Ok(Self::Random),
-            other => Err(format!(
-                "unknown selector `{other}`: expected roulette, greedy or random"
-            )),
+        let (name, parameter) = match s.split_once(':') {
+            Some((name, value)) => (name, Some(value)),
+            None => (s, None),
+        };
+        let value = |example: &'static str| -> Result<f64, ParseSelectorError> {
+            let text = parameter.ok_or(ParseSelectorError::MissingParameter {
+                name: name.to_string(),
+                example,
+            })?;
+            text.trim()
+                .parse()
+                .map_err(|_| ParseSelectorError::BadParameter {
+                    name: name.to_string(),
+                    value: text.to_string(),
+                })
+        };
+        let selector = match name {
+            "roulette" => Self::Roulette,
+            "greedy" => Self::Greedy,
+            "random" => Self::Random,
+            "epsilon-greedy" => Self::EpsilonGreedy {
+                epsilon: value("epsilon-greedy:0.1")?,
+            },
+            "softmax" => Self::Softmax {
+                temperature: value("softmax:0.5")?,
+            },
+            other => {
+                return Err(ParseSelectorError::Unknown {
+                    name: other.to_string(),
+                });
+            }
+        };
+        if parameter.is_some() && matches!(selector, Self::Roulette | Self::Greedy | Self::Random) {
+            return Err(ParseSelectorError::UnexpectedParameter {
+                name: name.to_string(),
+            });
         }
+        Ok(selector.validate()?)
     }
 }
 
@@ -223,11 +271,38 @@ mod tests {
     use super::*;
 
     #[test]
-    fn selectors_parse_by_their_paper_names() {
+    fn every_selector_parses_by_its_one_name_and_displays_back() {
+        for selector in [
+            AnySelector::Roulette,
+            AnySelector::Greedy,
+            AnySelector::Random,
+            AnySelector::EpsilonGreedy { epsilon: 0.1 },
+            AnySelector::Softmax { temperature: 0.5 },
+        ] {
+            let text = selector.to_string();
+            assert!(text.starts_with(selector.name()), "{text}");
+            assert_eq!(text.parse::<AnySelector>(), Ok(selector), "{text}");
+        }
         assert_eq!("roulette".parse::<AnySelector>(), Ok(AnySelector::Roulette));
-        assert_eq!("greedy".parse::<AnySelector>(), Ok(AnySelector::Greedy));
-        assert_eq!("random".parse::<AnySelector>(), Ok(AnySelector::Random));
-        assert!("best".parse::<AnySelector>().unwrap_err().contains("best"));
+        assert_eq!(
+            "epsilon-greedy:0.2".parse::<AnySelector>(),
+            Ok(AnySelector::EpsilonGreedy { epsilon: 0.2 })
+        );
+    }
+
+    #[test]
+    fn a_bad_selector_name_or_parameter_says_what_is_wrong() {
+        let err = |s: &str| s.parse::<AnySelector>().unwrap_err().to_string();
+        assert!(err("best").contains("`best`"), "{}", err("best"));
+        assert!(err("roulette-wheel").contains("unknown"));
+        assert!(err("softmax").contains("softmax:0.5"), "{}", err("softmax"));
+        assert!(
+            err("softmax:hot").contains("`hot`"),
+            "{}",
+            err("softmax:hot")
+        );
+        assert!(err("epsilon-greedy:1.5").contains("epsilon = 1.5"));
+        assert!(err("greedy:1").contains("greedy"));
     }
 
     #[test]

@@ -2,7 +2,7 @@ use rand::Rng;
 
 use super::{Selector, sample_weighted};
 
-/// Roulette-wheel selection (Sect. 3.2, [10]): probability in proportion to the score.
+/// Roulette-wheel selection (Sect. 3.2, [10]), the paper's selector: probability in proportion to the score.
 ///
 /// Scores may be zero or negative, so the wheel uses *shifted* scores:
 /// - if every score is positive, the weight of heuristic i is its score `s_i`;
@@ -11,7 +11,7 @@ use super::{Selector, sample_weighted};
 ///   keeps a small chance, as the paper wants ("bad ones also have the chance to be selected");
 /// - if all scores are equal the wheel is uniform.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct RouletteWheel;
+pub struct Roulette;
 
 /// The floor given to the lowest score, as a fraction of the spread.
 const FLOOR_FRACTION: f64 = 0.01;
@@ -72,7 +72,7 @@ impl Wheel {
     }
 }
 
-impl Selector for RouletteWheel {
+impl Selector for Roulette {
     fn select(&mut self, scores: &[f64], rng: &mut dyn Rng) -> usize {
         let wheel = Wheel::new(scores);
         let total = wheel.total(scores);
@@ -96,14 +96,14 @@ mod tests {
     #[test]
     fn positive_scores_are_used_as_they_are() {
         let mut p = [0.0; 3];
-        RouletteWheel.probabilities(&[1.0, 2.0, 1.0], &mut p);
+        Roulette.probabilities(&[1.0, 2.0, 1.0], &mut p);
         assert_eq!(p, [0.25, 0.5, 0.25]);
     }
 
     #[test]
     fn negative_scores_are_shifted_and_the_worst_keeps_a_chance() {
         let mut p = [0.0; 3];
-        RouletteWheel.probabilities(&[-1.0, 0.0, 1.0], &mut p);
+        Roulette.probabilities(&[-1.0, 0.0, 1.0], &mut p);
         assert!(p[0] > 0.0 && p[0] < p[1] && p[1] < p[2], "{p:?}");
         assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     }
@@ -111,14 +111,14 @@ mod tests {
     #[test]
     fn equal_scores_give_a_uniform_wheel() {
         let mut p = [0.0; 4];
-        RouletteWheel.probabilities(&[0.0; 4], &mut p);
+        Roulette.probabilities(&[0.0; 4], &mut p);
         assert_eq!(p, [0.25; 4]);
     }
 
     #[test]
     fn sampled_frequencies_match_the_probabilities() {
         let scores = [3.0, 1.0, 6.0];
-        let freq = frequencies(&mut RouletteWheel, &scores, 20_000);
+        let freq = frequencies(&mut Roulette, &scores, 20_000);
         for (f, expect) in freq.iter().zip([0.3, 0.1, 0.6]) {
             assert!((f - expect).abs() < 0.02, "{freq:?}");
         }

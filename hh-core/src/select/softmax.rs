@@ -11,6 +11,9 @@ pub struct Softmax {
 }
 
 impl Softmax {
+    /// Softmax with temperature `temperature` > 0, in the units of the scores: with the
+    /// default [`crate::RewardScale::RunningMax`] scores are of order 1, and τ 0.1–1 is the
+    /// useful range (τ = 0.1 is nearly greedy, τ = 10 nearly uniform).
     pub fn new(temperature: f64) -> Result<Self, ConfigError> {
         let temperature = check_range("temperature", temperature, 0.0, f64::MAX)?;
         if temperature == 0.0 {
