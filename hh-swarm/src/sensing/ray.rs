@@ -165,6 +165,9 @@ pub(crate) fn ray_box(origin: Point2<f64>, dir: Vector2<f64>, rect: &Rect) -> Op
 }
 
 #[cfg(test)]
+mod parry_reference;
+
+#[cfg(test)]
 mod tests {
     use super::*;
 
