@@ -1,5 +1,6 @@
 //! Change detection: notice that the rewards of the running heuristic shifted, so the learned
-//! statistics are stale and should be forgotten (DaCosta et al. [5], the "dynamic" bandit).
+//! statistics are stale and should be forgotten (DaCosta et al., the paper's reference 5: the
+//! "dynamic" bandit).
 
 mod page_hinkley;
 

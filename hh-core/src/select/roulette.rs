@@ -2,7 +2,8 @@ use rand::Rng;
 
 use super::{Selector, sample_weighted};
 
-/// Roulette-wheel selection (Sect. 3.2, [10]), the paper's selector: probability in proportion to the score.
+/// Roulette-wheel selection (Sect. 3.2, the paper's reference 10), the paper's selector:
+/// probability in proportion to the score.
 ///
 /// Scores may be zero or negative, so the wheel uses *shifted* scores:
 /// - if every score is positive, the weight of heuristic i is its score `s_i`;
