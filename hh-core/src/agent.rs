@@ -153,7 +153,8 @@ pub struct Agent<S = AnySelector, C = AnyCredit, D = AnyDetector> {
 }
 
 impl Agent {
-    /// An agent over `k` heuristics with `config`, seeded with `seed`.
+    /// An agent over `k ≥ 1` heuristics with `config` (every parameter checked here: the
+    /// error names the first bad field), seeded with `seed`.
     pub fn new(k: usize, config: &AgentConfig, seed: u64) -> Result<Self, ConfigError> {
         let credit = config.credit.build(k)?;
         Self::from_parts(

@@ -37,9 +37,11 @@ pub struct LearningParams {
     /// scale [`RewardScale`] gives it: with the default running max, γ 0.1
     /// ([`crate::AgentConfig::default`]) exploits, γ 0.9 explores nearly as much as random.
     pub gamma: f64,
-    /// ĥ_0: the score every heuristic starts with (no prior knowledge: all equal).
+    /// ĥ_0: the score every heuristic starts with (no prior knowledge: all equal), finite, on
+    /// the scale of the scores (order 1 with the running max); the paper has none, 0 here.
     pub initial_score: f64,
-    /// How far above the best explored score an unexplored heuristic is placed (> 0).
+    /// How far above the best explored score an unexplored heuristic is placed (> 0, on the
+    /// scale of the scores; 1 here, the bandit term's order, so every heuristic is tried early).
     pub unexplored_margin: f64,
     /// How objective values are put on the bandit term's scale before Eq. 1.
     pub reward_scale: RewardScale,

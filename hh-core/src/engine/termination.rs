@@ -48,7 +48,7 @@ impl Termination for MaxIterations {
     }
 }
 
-/// Stop once this much wall time has passed. A run stopped by it is not a pure function of
+/// Stop once this much wall time has passed (e.g. `WallTime(Duration::from_secs(60))`). A run stopped by it is not a pure function of
 /// its seed: prefer [`MaxIterations`] for reproducible experiments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct WallTime(pub Duration);
@@ -59,7 +59,8 @@ impl Termination for WallTime {
     }
 }
 
-/// Stop once an objective value reaches the target.
+/// Stop once an objective value reaches the target, in the objective's own units (`f_t`, not
+/// the scaled reward).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TargetValue(pub f64);
 

@@ -27,6 +27,19 @@ fn parry_ray(origin: Point2<f64>, dir: Vector2<f64>) -> Ray {
     Ray::new(vector(origin.x, origin.y), vector(dir.x, dir.y))
 }
 
+/// parry2d's cast of the ray on `shape` centred at `centre` (solid: 0 from inside).
+fn parry_cast(
+    shape: &impl RayCast,
+    centre: Point2<f64>,
+    origin: Point2<f64>,
+    dir: Vector2<f64>,
+) -> Option<f64> {
+    let pose = Pose::from_translation(vector(centre.x, centre.y));
+    shape
+        .cast_ray(&pose, &parry_ray(origin, dir), MAX_TOI_M as f32, true)
+        .map(f64::from)
+}
+
 /// The kernel's answer cut at [`MAX_TOI_M`], as parry's `max_time_of_impact` cuts.
 fn within_range(t: Option<f64>) -> Option<f64> {
     t.filter(|&t| t <= MAX_TOI_M)
@@ -58,14 +71,7 @@ proptest! {
         radius in 0.05..3.0f64,
     ) {
         let ours = within_range(ray_disk(origin, dir, centre, radius));
-        let theirs = Ball::new(radius as f32)
-            .cast_ray(
-                &Pose::from_translation(vector(centre.x, centre.y)),
-                &parry_ray(origin, dir),
-                MAX_TOI_M as f32,
-                true,
-            )
-            .map(f64::from);
+        let theirs = parry_cast(&Ball::new(radius as f32), centre, origin, dir);
         // How far the ray's line passes from the disk's rim: near 0 the ray grazes it.
         let m = centre - origin;
         let along = m.dot(&dir);
@@ -97,14 +103,7 @@ proptest! {
             centre.y + half_height,
         );
         let ours = within_range(ray_box(origin, dir, &rect));
-        let theirs = Cuboid::new(vector(half_width, half_height))
-            .cast_ray(
-                &Pose::from_translation(vector(centre.x, centre.y)),
-                &parry_ray(origin, dir),
-                MAX_TOI_M as f32,
-                true,
-            )
-            .map(f64::from);
+        let theirs = parry_cast(&Cuboid::new(vector(half_width, half_height)), centre, origin, dir);
         match (ours, theirs) {
             (Some(a), Some(b)) => {
                 prop_assert!((a - b).abs() < TOI_TOLERANCE_M, "ours {a}, parry {b}");
