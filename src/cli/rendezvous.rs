@@ -37,8 +37,8 @@ pub struct RendezvousArgs {
     /// Decision intervals of 40 s [default: 50, or the scenario's].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
-    /// Heuristic selection with learning: roulette, greedy or random [default: roulette, or the
-    /// scenario's `swarm.agent.selector`].
+    /// Heuristic selection with learning: roulette, greedy, random, epsilon-greedy:ε or
+    /// softmax:τ [default: roulette, or the scenario's `swarm.agent.selector`].
     #[arg(long, value_name = "SELECTOR")]
     selector: Option<AnySelector>,
     /// No learning: a random heuristic at each decision (one run only; a batch runs both).

@@ -33,7 +33,8 @@ pub struct RunArgs {
     /// Decision intervals of 40 s [default: 50].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
-    /// Heuristic selection: roulette, greedy or random [default: roulette].
+    /// Heuristic selection: roulette, greedy, random, epsilon-greedy:ε or softmax:τ
+    /// [default: roulette].
     #[arg(long, value_name = "SELECTOR")]
     selector: Option<AnySelector>,
     /// No learning: a random heuristic at each decision (the paper's baseline).
