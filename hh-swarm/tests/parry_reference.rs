@@ -1,6 +1,7 @@
 //! parry2d as the reference for the hand-written footprint geometry: the exact disk-over-
-//! rectangle area behind a robot's support ([`disk_rect_area`]) and the rectangle queries that
-//! scenario validation and placement use ([`Rect::distance_to`], [`Rect::contains_disk`]).
+//! rectangle area behind a robot's support ([`disk_rect_area`]) and the queries that scenario
+//! validation and placement use ([`Rect::overlaps`] for overlapping surfaces,
+//! [`Rect::contains_disk`], [`Rect::distance_to`], [`Obstacle::distance_to`]).
 //!
 //! parry2d has no disk-rectangle area, but it intersects convex polygons: a polygon inscribed in
 //! the disk and one circumscribed about it bracket the exact area, whatever the rectangle.
@@ -8,7 +9,7 @@
 use hh_swarm::facade::{Obstacle, Rect, disk_rect_area};
 use nalgebra::Point2;
 use parry2d::math::{Pose, Vector};
-use parry2d::query::PointQuery;
+use parry2d::query::{PointQuery, intersection_test};
 use parry2d::shape::{Ball, Cuboid};
 use parry2d::transformation::convex_polygons_intersection_points;
 use proptest::prelude::*;
@@ -129,5 +130,22 @@ proptest! {
         let cuboid = Cuboid::new(vector(radius, half_height));
         let theirs = f64::from(cuboid.distance_to_point(&pose, vector(p.x, p.y), true));
         prop_assert!((boxed.distance_to(p) - theirs).abs() < F32_SLACK);
+    }
+}
+
+proptest! {
+    #[test]
+    fn surface_overlap_agrees_with_parry_away_from_touching(a in rect(), b in rect()) {
+        let ((pose_a, cuboid_a), (pose_b, cuboid_b)) = (cuboid_of(&a), cuboid_of(&b));
+        let theirs = intersection_test(&pose_a, &cuboid_a, &pose_b, &cuboid_b)
+            .expect("parry intersects two cuboids")
+            .intersecting;
+        // Touching edges are no overlap here and an intersection for parry: compare only
+        // pairs that are apart or overlap by more than parry's f32 slack.
+        let gap_x = (a.x_min - b.x_max).max(b.x_min - a.x_max);
+        let gap_y = (a.y_min - b.y_max).max(b.y_min - a.y_max);
+        if gap_x.abs() > F32_SLACK && gap_y.abs() > F32_SLACK {
+            prop_assert_eq!(a.overlaps(&b), theirs);
+        }
     }
 }
