@@ -24,12 +24,16 @@ fn tiny(name: &str, jobs: usize) -> ProtocolConfig {
     }
 }
 
+/// The run files of a batch folder (`runs/<layout>/<arm>/<index>.json`), sorted.
 fn run_files(dir: &Path) -> Vec<PathBuf> {
     let mut files = Vec::new();
     for layout in std::fs::read_dir(dir.join("runs")).unwrap() {
         for arm in std::fs::read_dir(layout.unwrap().path()).unwrap() {
             for run in std::fs::read_dir(arm.unwrap().path()).unwrap() {
-                files.push(run.unwrap().path());
+                let path = run.unwrap().path();
+                if path.extension().is_some_and(|e| e == "json") {
+                    files.push(path);
+                }
             }
         }
     }
@@ -141,8 +145,11 @@ fn a_stopped_batch_resumes_with_nothing_lost_or_duplicated_and_jobs_do_not_matte
     let kept = std::fs::read_to_string(&files[0]).unwrap();
     let before = std::fs::read_to_string(removed).unwrap();
     std::fs::remove_file(removed).unwrap();
-    // A half-written file of a killed batch is swept away.
-    std::fs::write(removed.with_extension("json.partial"), "{ \"half").unwrap();
+    // What a writer killed mid-write leaves: its hidden temporary file, which is neither read
+    // as the run nor removed (it may be another writer's).
+    let name = removed.file_name().unwrap().to_string_lossy();
+    let leftover = removed.with_file_name(format!(".{name}.x7Yq2b.tmp"));
+    std::fs::write(&leftover, "{ \"half").unwrap();
     let again = ProtocolConfig {
         jobs: 2,
         ..config.clone()
@@ -150,6 +157,7 @@ fn a_stopped_batch_resumes_with_nothing_lost_or_duplicated_and_jobs_do_not_matte
     let second = reproduce(&again, |_| {}).unwrap();
     assert_eq!((second.runs, second.reused), (32, 31));
     assert_eq!(run_files(&config.out_dir), files);
+    assert!(leftover.exists());
     assert_eq!(
         std::fs::read_to_string(&files[0]).unwrap(),
         kept,

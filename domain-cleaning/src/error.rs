@@ -1,9 +1,6 @@
 //! The crate's error type. Every message names the field or input and the bad value.
 
-use std::path::PathBuf;
-
 use hh_swarm::range::number;
-use statrs::stats_tests::mannwhitneyu::MannWhitneyUError;
 
 /// Everything that can go wrong in the cleaning domain's building blocks.
 #[derive(Debug, thiserror::Error)]
@@ -56,26 +53,8 @@ pub enum CleaningError {
     /// A ratio whose denominator is zero (e.g. no-learning total area 0).
     #[error("`{what}` is undefined: its denominator is {value}")]
     ZeroDenominator { what: &'static str, value: f64 },
-
-    /// The Mann–Whitney U test refused its input.
-    #[error("Mann–Whitney U test `{what}`: {source}")]
-    MannWhitney {
-        what: String,
-        source: MannWhitneyUError,
-    },
-
-    /// The embedded font could not be registered with plotters.
-    #[error("the embedded font `{name}` could not be registered with plotters")]
-    Font { name: &'static str },
-
-    /// plotters failed while drawing a figure.
-    #[error("drawing `{}`: {message}", path.display())]
-    Plot { path: PathBuf, message: String },
-
-    /// A file could not be written or renamed.
-    #[error("writing `{}`: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    /// A figure or a statistic of the experiment layer failed (drawing, writing, the
+    /// Mann–Whitney U test).
+    #[error(transparent)]
+    Experiment(#[from] hh_experiment::ExperimentError),
 }

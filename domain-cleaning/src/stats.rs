@@ -1,42 +1,10 @@
 //! The statistics of Sect. 5.2 and 5.3: improvement of learning over no learning, the curve
-//! e(t) (Fig. 7) and its trend, and the Mann–Whitney U test and variances behind Fig. 8.
+//! e(t) (Fig. 7) and its trend, and the variances behind Fig. 8 (its Mann–Whitney U test is the
+//! experiment layer's, [`hh_experiment::report::stats::mann_whitney`]).
 
 use serde::{Deserialize, Serialize};
-use statrs::stats_tests::Alternative;
-use statrs::stats_tests::mannwhitneyu::{MannWhitneyUMethod, mannwhitneyu};
 
 use crate::CleaningError;
-
-/// Result of a two-sided Mann–Whitney U test.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MannWhitney {
-    /// U of the first sample (the number of pairs it wins, ties counting one half).
-    pub u: f64,
-    /// Two-sided p-value.
-    pub p: f64,
-}
-
-/// Two-sided Mann–Whitney U test of `a` against `b` (Sect. 5.3) with statrs 0.19: the normal
-/// approximation with tie correction and continuity correction (scipy's `method="asymptotic"`).
-/// `what` names the comparison in errors.
-///
-/// Always asymptotic, never exact: statrs 0.19.1's exact p-value is wrong whenever the first
-/// sample is not the larger (it returns the complement: `[1, 2, 3]` against `[4, 5, 6]` gives
-/// p = 1 where scipy gives 0.1). The protocol's samples (50 and 200 runs, or 20 at
-/// `--runs-scale 0.1`) are far past the size where scipy itself switches to the approximation.
-pub fn mann_whitney(a: &[f64], b: &[f64], what: &str) -> Result<MannWhitney, CleaningError> {
-    mannwhitneyu(
-        a,
-        b,
-        MannWhitneyUMethod::AsymptoticInclContinuityCorrection,
-        Alternative::TwoSided,
-    )
-    .map(|(u, p)| MannWhitney { u, p })
-    .map_err(|source| CleaningError::MannWhitney {
-        what: what.to_owned(),
-        source,
-    })
-}
 
 /// Arithmetic mean; `what` names the series in errors.
 pub fn mean(values: &[f64], what: &'static str) -> Result<f64, CleaningError> {
@@ -209,7 +177,6 @@ fn check(values: &[f64], needed: usize, what: &'static str) -> Result<(), Cleani
 #[cfg(test)]
 mod tests {
     use super::*;
-    use statrs::distribution::ContinuousCDF;
 
     fn close(a: f64, b: f64) -> bool {
         (a - b).abs() < 1e-12
@@ -255,59 +222,6 @@ mod tests {
         );
         assert_eq!(late_to_early_ratio(&[1.0]), None);
         assert_eq!(late_to_early_ratio(&[0.0, 0.0, 1.0, 1.0]), None);
-    }
-
-    #[test]
-    fn mann_whitney_matches_scipy_on_its_documentation_example() {
-        // scipy.stats.mannwhitneyu(male, female, method="asymptotic")
-        // → U = 17.0, p = 0.11134688653314041.
-        let male = [19.0, 22.0, 16.0, 29.0, 24.0];
-        let female = [20.0, 11.0, 17.0, 12.0];
-        let r = mann_whitney(&male, &female, "male vs female").unwrap();
-        assert_eq!(r.u, 17.0);
-        // statrs' normal CDF agrees with scipy's to about 1e-11.
-        assert!((r.p - 0.11134688653314041).abs() < 1e-10, "{}", r.p);
-    }
-
-    #[test]
-    fn mann_whitney_is_symmetric_in_its_samples() {
-        // The case statrs' exact method gets wrong (p = 1): here p is the same either way round
-        // and U of the two orders adds up to n1 · n2.
-        let (low, high) = ([1.0, 2.0, 3.0], [4.0, 5.0, 6.0]);
-        let (r1, r2) = (
-            mann_whitney(&low, &high, "low vs high").unwrap(),
-            mann_whitney(&high, &low, "high vs low").unwrap(),
-        );
-        assert_eq!((r1.u, r2.u), (0.0, 9.0));
-        assert!(close(r1.p, r2.p) && r1.p < 0.1, "{} {}", r1.p, r2.p);
-    }
-
-    #[test]
-    fn mann_whitney_is_tie_corrected_as_in_scipy() {
-        // scipy.stats.mannwhitneyu([1..6], [6..10]) → U = 0.5, p = 0.010411098147110422
-        // (asymptotic, tie-corrected, with continuity correction).
-        let a = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
-        let b = [6.0, 7.0, 8.0, 9.0, 10.0];
-        let r = mann_whitney(&a, &b, "ties").unwrap();
-        assert_eq!(r.u, 0.5);
-        assert!((r.p - 0.010411098147110422).abs() < 1e-10, "{}", r.p);
-        // By hand: n1 = 6, n2 = 5, N = 11, one tie of two (t³ − t = 6):
-        // σ = sqrt(n1 n2 / 12 · (N + 1 − 6 / (N (N − 1)))) = sqrt(2.5 · (12 − 6/110)),
-        // z = (|U − n1 n2 / 2| − ½) / σ, p = 2 (1 − Φ(z)).
-        let sigma = (2.5_f64 * (12.0 - 6.0 / 110.0)).sqrt();
-        let z = ((0.5_f64 - 15.0).abs() - 0.5) / sigma;
-        let normal = statrs::distribution::Normal::standard();
-        let p_by_hand = 2.0 * (1.0 - ContinuousCDF::cdf(&normal, z));
-        assert!(close(r.p, p_by_hand), "{} vs {p_by_hand}", r.p);
-    }
-
-    #[test]
-    fn mann_whitney_names_the_comparison_on_bad_input() {
-        let err = mann_whitney(&[], &[1.0], "roulette vs random in flat").unwrap_err();
-        assert!(
-            err.to_string().contains("roulette vs random in flat"),
-            "{err}"
-        );
     }
 
     #[test]

@@ -62,21 +62,29 @@ fn run() -> Result<(), String> {
         }
     }
     let outcome = run_batch(&config, |p| {
-        let how = if p.resumed { "resumed" } else { "done" };
+        let Some((key, summary)) = p.finished else {
+            eprintln!(
+                "[{}/{}] resumed from {}",
+                p.done,
+                p.total,
+                config.out_dir.display()
+            );
+            return;
+        };
         eprintln!(
-            "[{}/{}] {} {} seed #{} {how}: final diameter {:.2} m, gathered {:?}, {:.1} s",
+            "[{}/{}] {} {} seed #{} done: final diameter {:.2} m, gathered {:?}, {:.1} s",
             p.done,
             p.total,
-            p.key.layout,
-            if p.key.learning {
+            key.layout,
+            if key.learning {
                 "learning"
             } else {
                 "no-learning"
             },
-            p.key.index,
-            p.summary.final_diameter,
-            p.summary.iterations_to_gather,
-            p.summary.wall_seconds
+            key.index,
+            summary.final_diameter,
+            summary.iterations_to_gather,
+            summary.wall_seconds
         );
     })
     .map_err(|e| e.to_string())?;

@@ -9,14 +9,14 @@
 //! run store, the atomic writes and the thread pool are hh-swarm's [`hh_swarm::batch`].
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-use hh_swarm::batch::{MAX_THREADS, RunStore, run_parallel};
+use hh_experiment::batch::{self, Batch, MAX_THREADS, Progress};
+use hh_experiment::report::write_json;
+use hh_experiment::seeds::run_seed;
+use hh_experiment::store::{RunStore, Stored};
 use hh_swarm::facade::Layout;
-use hh_swarm::sim::derive_seed;
 use serde::{Deserialize, Serialize};
 
-use crate::files::write_json;
 use crate::report::{CleaningUsage, RendezvousReport};
 use crate::{RendezvousError, RendezvousRunConfig, RendezvousSummary, run_rendezvous};
 
@@ -31,7 +31,7 @@ pub struct BatchConfig {
     /// Seeds per layout and arm (each seed runs once with learning and once without, on the same
     /// facade and start positions).
     pub runs: usize,
-    /// Run `r` gets the seed `derive_seed(seed, r)`.
+    /// Run `r` gets the seed `run_seed(seed, &[r])`.
     pub seed: u64,
     /// Worker threads of the batch's own pool (0: one per core); does not change the results.
     pub jobs: usize,
@@ -69,17 +69,8 @@ impl RunKey {
     }
 }
 
-/// Reported after each run, computed or resumed.
-#[derive(Clone, Copy, Debug)]
-pub struct BatchProgress<'a> {
-    /// Runs finished so far, this one included.
-    pub done: usize,
-    pub total: usize,
-    pub key: RunKey,
-    pub summary: &'a RendezvousSummary,
-    /// Read back from `out_dir` rather than computed.
-    pub resumed: bool,
-}
+/// Reported once the stored runs are read back, then after each run.
+pub type BatchProgress<'a> = Progress<'a, RunKey, RendezvousSummary>;
 
 /// What a batch did.
 #[derive(Clone, Debug, PartialEq)]
@@ -114,7 +105,7 @@ impl BatchConfig {
         RendezvousRunConfig {
             layout: key.layout,
             learning: key.learning,
-            seed: derive_seed(self.seed, key.index as u64),
+            seed: run_seed(self.seed, &[key.index as u64]),
             ..self.run.clone()
         }
     }
@@ -141,7 +132,7 @@ impl BatchConfig {
                 return Err(RendezvousError::ForeignBatch { path });
             }
         }
-        write_json(&path, self)
+        Ok(write_json(&path, self)?)
     }
 
     /// Checks the batch's own fields and the run template; the error names the first bad one.
@@ -188,47 +179,23 @@ impl BatchConfig {
 pub const MAX_RUNS: usize = 10_000;
 
 /// Runs the batch (skipping runs already in `out_dir`), writes the report and returns it.
-/// `progress` is called from the worker threads after each run.
+/// `progress` is called once the stored runs are read back, then from the worker threads after
+/// each run.
 pub fn run_batch(
     config: &BatchConfig,
-    progress: impl Fn(&BatchProgress<'_>) + Sync,
+    progress: impl Fn(BatchProgress<'_>) + Sync,
 ) -> Result<BatchOutcome, RendezvousError> {
     config.validate()?;
     config.claim()?;
-    let runs_dir = config.out_dir.join(RUNS_DIR);
-    let store = RunStore::open(&runs_dir).map_err(RendezvousError::io(&runs_dir))?;
-    let keys = config.keys();
-    let done = AtomicUsize::new(0);
-    let results = run_parallel(
-        &keys,
-        config.jobs,
-        |&key| obtain(config, &store, key),
-        |i, result| {
-            if let Ok((summary, resumed)) = result {
-                progress(&BatchProgress {
-                    done: done.fetch_add(1, Ordering::Relaxed) + 1,
-                    total: keys.len(),
-                    key: keys[i],
-                    summary,
-                    resumed: *resumed,
-                });
-            }
-        },
-    )
-    .map_err(|e| RendezvousError::ThreadPool {
-        jobs: config.jobs,
-        message: e.to_string(),
-    })?
-    .into_iter()
-    .collect::<Result<Vec<_>, _>>()?;
-    let resumed = results.iter().filter(|(_, r)| *r).count();
-    let summaries: Vec<RendezvousSummary> = results.into_iter().map(|(s, _)| s).collect();
+    let store = RunStore::open(config.out_dir.join(RUNS_DIR))?;
+    let finished = batch::run(config, &store, &config.keys(), config.jobs, progress)?;
+    let summaries = finished.runs;
     let report = RendezvousReport::from_runs(config, &summaries)?;
     report.write(&config.out_dir)?;
     Ok(BatchOutcome {
         report,
-        computed: summaries.len() - resumed,
-        resumed,
+        computed: summaries.len() - finished.resumed,
+        resumed: finished.resumed,
         summaries,
     })
 }
@@ -243,17 +210,28 @@ fn template(run: &RendezvousRunConfig) -> RendezvousRunConfig {
     }
 }
 
-/// One run's summary: read back if the store has it, else computed and stored. A stored run of
-/// another configuration (a different batch wrote into this folder) is an error; a file that
-/// does not parse is recomputed.
-fn obtain(
-    config: &BatchConfig,
-    store: &RunStore,
-    key: RunKey,
-) -> Result<(RendezvousSummary, bool), RendezvousError> {
-    let run = config.run_config(key);
-    let name = key.store_key();
-    if let Some(summary) = store.load::<RendezvousSummary>(&name) {
+/// The batch's runs, each stored as `runs/<layout>-<arm>-<index>.json`.
+impl Batch for BatchConfig {
+    type Key = RunKey;
+    type Run = RendezvousSummary;
+    type Error = RendezvousError;
+
+    fn name(&self, key: &RunKey) -> String {
+        key.store_key()
+    }
+
+    /// A stored run of another configuration (a different batch wrote into this folder) is an
+    /// error; a file that does not parse is recomputed.
+    fn check(
+        &self,
+        key: &RunKey,
+        stored: Stored<RendezvousSummary>,
+        store: &RunStore,
+    ) -> Result<Option<RendezvousSummary>, RendezvousError> {
+        let Stored::Found(summary) = stored else {
+            return Ok(None);
+        };
+        let run = self.run_config(*key);
         let matches = summary.layout == run.layout
             && summary.robots == run.robots
             && summary.seed == run.seed
@@ -261,19 +239,18 @@ fn obtain(
             && summary.iterations == run.iterations
             && summary.interval_s == run.interval_s
             && summary.gather_threshold_m == run.gather_threshold_m;
-        return if matches {
-            Ok((summary, true))
+        if matches {
+            Ok(Some(summary))
         } else {
             Err(RendezvousError::ForeignRun {
-                path: store.path(&name),
+                path: store.path(&key.store_key()),
             })
-        };
+        }
     }
-    let summary = run_rendezvous(&run)?;
-    store
-        .save(&name, &summary)
-        .map_err(RendezvousError::io(store.path(&name)))?;
-    Ok((summary, false))
+
+    fn run(&self, key: &RunKey) -> Result<RendezvousSummary, RendezvousError> {
+        run_rendezvous(&self.run_config(*key))
+    }
 }
 
 #[cfg(test)]

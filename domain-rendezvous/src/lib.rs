@@ -13,7 +13,6 @@
 
 pub mod batch;
 mod error;
-mod files;
 pub mod gathering;
 mod objective;
 pub mod report;

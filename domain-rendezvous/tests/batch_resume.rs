@@ -52,8 +52,8 @@ fn a_batch_resumes_recomputing_only_the_missing_run_and_gives_the_same_results()
 
     let recomputed = AtomicUsize::new(0);
     let second = run_batch(&config, |p| {
-        if !p.resumed {
-            assert_eq!(p.key, missing);
+        if let Some((key, _)) = p.finished {
+            assert_eq!(*key, missing);
             recomputed.fetch_add(1, Ordering::Relaxed);
         }
     })

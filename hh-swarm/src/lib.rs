@@ -3,7 +3,6 @@
 mod angle;
 mod assembly;
 pub mod avoidance;
-pub mod batch;
 pub mod behaviours;
 pub mod controller;
 pub mod facade;

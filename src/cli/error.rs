@@ -19,6 +19,14 @@ pub enum CliError {
     Failed(String),
 }
 
+/// A failure of the experiment layer (a file that could not be written, a batch's threads, a
+/// figure) is a failure while working.
+impl From<hh_experiment::ExperimentError> for CliError {
+    fn from(e: hh_experiment::ExperimentError) -> Self {
+        CliError::Failed(e.to_string())
+    }
+}
+
 impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {

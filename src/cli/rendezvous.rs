@@ -13,13 +13,15 @@ use domain_rendezvous::{
     run_rendezvous_traced,
 };
 use hh_core::AnySelector;
-use hh_swarm::batch::{RunStore, run_parallel};
+use hh_experiment::batch::{self, Batch};
+use hh_experiment::report::{write_csv, write_json};
+use hh_experiment::seeds::run_seed;
+use hh_experiment::store::{RunStore, Stored};
 use hh_swarm::facade::Layout;
-use hh_swarm::sim::derive_seed;
 use hh_swarm::trace::TraceTo;
 use serde::Serialize;
 
-use super::output::{prepare_out, write_csv, write_json};
+use super::output::prepare_out;
 use super::replays::{self, Replay};
 use super::trace_file::{self, TraceArgs};
 use super::{CliError, progress};
@@ -285,7 +287,7 @@ fn cleaning_scenario(
     let mut scenario = Scenario::paper(
         layout,
         config.run.robots,
-        derive_seed(config.seed, index as u64),
+        run_seed(config.seed, &[index as u64]),
     );
     scenario.swarm = config.run.swarm.clone();
     scenario.cleaning = cleaning;
@@ -297,58 +299,79 @@ fn cleaning_scenario(
     scenario
 }
 
+/// The cleaning runs of the usage contrast: one per layout and seed of the batch, stored as
+/// `cleaning/<layout>-<index>.json`.
+struct CleaningRuns<'a> {
+    config: &'a BatchConfig,
+    cleaning: CleaningParams,
+}
+
+impl Batch for CleaningRuns<'_> {
+    type Key = (Layout, usize);
+    type Run = CleaningSummary;
+    type Error = CliError;
+
+    fn name(&self, &(layout, index): &(Layout, usize)) -> String {
+        format!("{layout}-{index:03}")
+    }
+
+    /// A stored run of another seed, robots, iterations or selector is refused; a file that
+    /// does not parse is run again.
+    fn check(
+        &self,
+        &(layout, index): &(Layout, usize),
+        stored: Stored<CleaningSummary>,
+        store: &RunStore,
+    ) -> Result<Option<CleaningSummary>, CliError> {
+        let Stored::Found(done) = stored else {
+            return Ok(None);
+        };
+        let scenario = cleaning_scenario(self.config, self.cleaning, layout, index);
+        let own = done.seed == scenario.seed
+            && done.robots == scenario.robots
+            && done.iterations == scenario.swarm.iterations
+            && done.selector == scenario.swarm.agent.selector.name()
+            && done.layout == layout.to_string();
+        if own {
+            Ok(Some(done))
+        } else {
+            Err(CliError::Failed(format!(
+                "{} holds a cleaning run of another configuration: use a fresh output folder",
+                store.path(&self.name(&(layout, index))).display()
+            )))
+        }
+    }
+
+    fn run(&self, &(layout, index): &(Layout, usize)) -> Result<CleaningSummary, CliError> {
+        let scenario = cleaning_scenario(self.config, self.cleaning, layout, index);
+        let summary = run_cleaning(&scenario, |_| {}, |_| {})
+            .map_err(|e| CliError::Failed(format!("cleaning run {layout}-{index:03}: {e}")))?
+            .summary;
+        Ok(summary)
+    }
+}
+
 /// The cleaning task's heuristic usage on the batch's layouts, robots and seeds (learning, the
 /// same selector and hyper-parameters): what the swarm chooses when only the objective differs.
 /// Each cleaning run is stored under `cleaning/` and reused when the batch is run again (the
-/// folder's `batch.json`, claimed before, vouches for the hyper-parameters; a stored run of
-/// another seed, robots, iterations or selector is refused).
+/// folder's `batch.json`, claimed before, vouches for the hyper-parameters).
 fn cleaning_usage(
     config: &BatchConfig,
     cleaning: CleaningParams,
     bar: &indicatif::ProgressBar,
 ) -> Result<CleaningUsage, CliError> {
-    let store_dir = config.out_dir.join("cleaning");
-    let store = RunStore::open(&store_dir).map_err(CliError::io(&store_dir))?;
+    let store = RunStore::open(config.out_dir.join("cleaning"))?;
     let keys: Vec<(Layout, usize)> = config
         .layouts
         .iter()
         .flat_map(|&l| (0..config.runs).map(move |i| (l, i)))
         .collect();
-    let results = run_parallel(
-        &keys,
-        config.jobs,
-        |&(layout, index)| {
-            let key = format!("{layout}-{index:03}");
-            let scenario = cleaning_scenario(config, cleaning, layout, index);
-            if let Some(done) = store.load::<CleaningSummary>(&key) {
-                let own = done.seed == scenario.seed
-                    && done.robots == scenario.robots
-                    && done.iterations == scenario.swarm.iterations
-                    && done.selector == scenario.swarm.agent.selector.name()
-                    && done.layout == layout.to_string();
-                return if own {
-                    Ok(done)
-                } else {
-                    Err(CliError::Failed(format!(
-                        "{} holds a cleaning run of another configuration: use a fresh output folder",
-                        store.path(&key).display()
-                    )))
-                };
-            }
-            let summary = run_cleaning(&scenario, |_| {}, |_| {})
-                .map_err(|e| CliError::Failed(format!("cleaning run {key}: {e}")))?
-                .summary;
-            store
-                .save(&key, &summary)
-                .map_err(CliError::io(store.path(&key)))?;
-            Ok(summary)
-        },
-        |_, _: &Result<CleaningSummary, CliError>| bar.inc(1),
-    )
-    .map_err(|e| CliError::Failed(e.to_string()))?;
+    let runs = CleaningRuns { config, cleaning };
+    let results = batch::run(&runs, &store, &keys, config.jobs, |p| {
+        bar.set_position(p.done as u64)
+    })?;
     let mut usage: CleaningUsage = BTreeMap::new();
-    for ((layout, _), summary) in keys.iter().zip(results) {
-        let summary = summary?;
+    for ((layout, _), summary) in keys.iter().zip(results.runs) {
         let shares = usage.entry(layout.to_string()).or_default();
         for (name, count) in &summary.heuristic_usage {
             *shares.entry(name.clone()).or_default() += f64::from(*count);

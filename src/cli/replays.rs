@@ -7,7 +7,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use hh_swarm::batch::write_atomic;
+use hh_experiment::store::write_atomic;
 use hh_swarm::trace::TraceTo;
 
 use super::CliError;

@@ -98,8 +98,8 @@ pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
     let bar = progress::bar(config.keys().len() as u64, "reproducing Sect. 5", "runs");
     let outcome = reproduce(&config, |p| {
         bar.set_position(p.done as u64);
-        if p.reused > 0 {
-            bar.set_message(format!("{} resumed", p.reused));
+        if p.resumed > 0 {
+            bar.set_message(format!("{} resumed", p.resumed));
         }
     })
     .map_err(|e| CliError::Failed(e.to_string()))?;

@@ -13,7 +13,9 @@ use hh_swarm::facade::Layout;
 use hh_swarm::trace::TraceTo;
 use serde::Serialize;
 
-use super::output::{prepare_out, write_csv, write_json};
+use hh_experiment::report::{write_csv, write_json};
+
+use super::output::prepare_out;
 use super::trace_file::{self, TraceArgs};
 use super::{CliError, progress};
 

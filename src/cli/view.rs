@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use hh_swarm::batch::write_atomic;
+use hh_experiment::store::write_atomic;
 use hh_swarm::trace::check_trace;
 
 use super::CliError;

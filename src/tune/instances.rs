@@ -63,7 +63,7 @@ mod tests {
     use std::collections::HashSet;
 
     use domain_cleaning::protocol::{Arm, RunKey};
-    use hh_swarm::sim::derive_seed;
+    use hh_experiment::seeds::run_seed;
 
     use super::*;
 
@@ -97,7 +97,7 @@ mod tests {
                     used.push(key.seed(batch)); // reproduce
                 }
             }
-            used.extend((0..400).map(|i| derive_seed(batch, i))); // rendezvous
+            used.extend((0..400).map(|i| run_seed(batch, &[i]))); // rendezvous
         }
         assert!(used.iter().all(|s| !training.contains(s)));
     }

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use domain_cleaning::experiment::Scenario;
 use domain_cleaning::plots::{LinePanel, Series, SeriesStyle, line_panels};
-use hh_swarm::batch::write_atomic;
+use hh_experiment::store::write_atomic;
 use hh_swarm::facade::Layout;
 use serde::Deserialize;
 

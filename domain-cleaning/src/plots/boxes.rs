@@ -40,6 +40,7 @@ pub fn selector_boxplots(path: &Path, panels: &[BoxPanel]) -> Result<(), Cleanin
         }
         Ok(())
     })
+    .map_err(Into::into)
 }
 
 fn draw_panel(area: &Root<'_>, panel: &BoxPanel) -> DrawResult {

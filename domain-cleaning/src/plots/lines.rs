@@ -55,6 +55,7 @@ pub fn line_panels(path: &Path, title: &str, panels: &[LinePanel]) -> Result<(),
         }
         Ok(())
     })
+    .map_err(Into::into)
 }
 
 fn draw_panel(area: &Root<'_>, panel: &LinePanel) -> DrawResult {

@@ -57,6 +57,7 @@ pub fn cleaning_map(path: &Path, title: &str, grid: &DirtGrid) -> Result<(), Cle
         ))?;
         Ok(())
     })
+    .map_err(Into::into)
 }
 
 fn shade((kind, dirt): (CellKind, f64)) -> RGBColor {

@@ -1,7 +1,7 @@
 use hh_core::AnySelector;
+use hh_experiment::seeds::run_seed;
 use hh_swarm::behaviours::{BehaviourKind, Repository};
 use hh_swarm::facade::Layout;
-use hh_swarm::sim::derive_seed;
 use serde::{Deserialize, Serialize};
 
 use super::ProtocolConfig;
@@ -70,7 +70,7 @@ impl RunKey {
             .iter()
             .position(|&l| l == self.layout)
             .unwrap_or(0) as u64;
-        derive_seed(derive_seed(batch_seed, layout), u64::from(self.index))
+        run_seed(batch_seed, &[layout, u64::from(self.index)])
     }
 
     /// The scenario of this run: the batch's robots, intervals and hyper-parameters on this

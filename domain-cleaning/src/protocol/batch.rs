@@ -1,9 +1,10 @@
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
-use hh_swarm::batch::{MAX_THREADS, RunStore, run_parallel, write_atomic};
+use hh_experiment::batch::{self, Batch, MAX_THREADS, Progress};
+use hh_experiment::report::{write_csv, write_json, write_text};
+use hh_experiment::store::{RunStore, Stored};
 use hh_swarm::behaviours::BehaviourKind;
 use hh_swarm::facade::Layout;
 use hh_swarm::swarm::SwarmConfig;
@@ -196,13 +197,7 @@ fn scaled(runs: u32, scale: f64) -> u32 {
 }
 
 /// Progress of the batch, for a progress bar.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct ProtocolProgress {
-    pub done: usize,
-    pub total: usize,
-    /// Runs found already done in the output folder (resumed, not recomputed).
-    pub reused: usize,
-}
+pub type ProtocolProgress<'a> = Progress<'a, RunKey, ProtocolRun>;
 
 /// What `reproduce` produced.
 #[derive(Clone, Debug)]
@@ -218,68 +213,21 @@ pub struct ProtocolOutcome {
 /// written as it finishes), `runs.csv`, `reproduce.json`, `REPORT.md`, `figures/` (PNG).
 pub fn reproduce(
     config: &ProtocolConfig,
-    on_progress: impl Fn(ProtocolProgress) + Sync,
+    on_progress: impl Fn(ProtocolProgress<'_>) + Sync,
 ) -> Result<ProtocolOutcome, ProtocolError> {
     config.validate()?;
     let started = Instant::now();
     let out = &config.out_dir;
     refuse_other_batch(config)?;
-    let store = RunStore::open(out.join("runs")).map_err(ProtocolError::io(out.join("runs")))?;
+    let store = RunStore::open(out.join("runs"))?;
     write_json(&out.join("config.json"), config)?;
 
     let keys = config.keys();
-    let stored = keys
-        .iter()
-        .map(|k| load_own(&store, config, k))
-        .collect::<Result<Vec<_>, _>>()?;
-    let todo: Vec<RunKey> = keys
-        .iter()
-        .zip(&stored)
-        .filter(|(_, s)| s.is_none())
-        .map(|(k, _)| *k)
-        .collect();
-    let reused = keys.len() - todo.len();
-    let done = AtomicUsize::new(reused);
-    on_progress(ProtocolProgress {
-        done: reused,
-        total: keys.len(),
-        reused,
-    });
-    let computed = run_parallel(
-        &todo,
-        config.jobs,
-        |key| {
-            let scenario = key.scenario(config);
-            let outcome =
-                run_cleaning(&scenario, |_| {}, |_| {}).map_err(|source| ProtocolError::Run {
-                    key: key.path(),
-                    source,
-                })?;
-            let run = ProtocolRun::from_outcome(&outcome);
-            store
-                .save(&key.path(), &run)
-                .map_err(ProtocolError::io(store.path(&key.path())))?;
-            Ok(run)
-        },
-        |_, _: &Result<ProtocolRun, ProtocolError>| {
-            let done = done.fetch_add(1, Ordering::Relaxed) + 1;
-            on_progress(ProtocolProgress {
-                done,
-                total: keys.len(),
-                reused,
-            });
-        },
-    )?;
-    let mut computed = computed.into_iter();
+    let finished = batch::run(config, &store, &keys, config.jobs, on_progress)?;
+    let reused = finished.resumed;
     let mut results = Results::with_capacity(keys.len());
-    for (key, stored) in keys.iter().zip(stored) {
-        let summary = match stored {
-            Some(s) => s,
-            None => computed
-                .next()
-                .expect("one computed result per missing run")?,
-        };
-        results.push(*key, summary);
+    for (key, run) in keys.iter().zip(finished.runs) {
+        results.push(*key, run);
     }
 
     write_runs_csv(&out.join("runs.csv"), &results)?;
@@ -298,7 +246,7 @@ pub fn reproduce(
         started.elapsed().as_secs_f64(),
     ));
     let report_path = out.join("REPORT.md");
-    write_atomic(&report_path, report.as_bytes()).map_err(ProtocolError::io(&report_path))?;
+    write_text(&report_path, &report)?;
     Ok(ProtocolOutcome {
         summary,
         runs: results.keys.len(),
@@ -348,42 +296,64 @@ fn refuse_other_batch(config: &ProtocolConfig) -> Result<(), ProtocolError> {
     }
 }
 
-/// The stored result of `key`, if any; an error if it was made by another batch's settings, or
-/// is a file this build cannot read (an older build's format: a run without the vote's record).
-fn load_own(
-    store: &RunStore,
-    config: &ProtocolConfig,
-    key: &RunKey,
-) -> Result<Option<ProtocolRun>, ProtocolError> {
-    let path = store.path(&key.path());
-    if !path.exists() {
-        return Ok(None);
+/// The protocol as a batch of runs: each stored as `runs/<layout>/<arm>/<index>.json`.
+impl Batch for ProtocolConfig {
+    type Key = RunKey;
+    type Run = ProtocolRun;
+    type Error = ProtocolError;
+
+    fn name(&self, key: &RunKey) -> String {
+        key.path()
     }
-    let Some(run) = store.load::<ProtocolRun>(&key.path()) else {
-        return Err(ProtocolError::OldStore {
-            path,
-            found: 1,
-            expected: STORE_FORMAT,
-        });
-    };
-    let s = &run.summary;
-    let behaviours: Vec<String> = match key.arm {
-        Arm::Single(kind) => vec![kind.name().to_owned()],
-        _ => config.swarm.repository.names().map(str::to_owned).collect(),
-    };
-    let own = s.seed == key.seed(config.seed)
-        && s.robots == config.robots
-        && s.iterations == config.iterations
-        && s.selector == key.arm.selector().name()
-        && s.learning == key.arm.learns()
-        && s.behaviours == behaviours
-        && s.layout == key.layout.to_string();
-    if own {
-        Ok(Some(run))
-    } else {
-        Err(ProtocolError::ForeignRun {
-            path: store.path(&key.path()),
-        })
+
+    /// A stored run is reused when it was made with this batch's settings; one of another
+    /// batch's settings is an error, and so is a file this build cannot read (an older build's
+    /// format: a run without the vote's record).
+    fn check(
+        &self,
+        key: &RunKey,
+        stored: Stored<ProtocolRun>,
+        store: &RunStore,
+    ) -> Result<Option<ProtocolRun>, ProtocolError> {
+        let path = store.path(&key.path());
+        let run = match stored {
+            Stored::Missing => return Ok(None),
+            Stored::Unreadable => {
+                return Err(ProtocolError::OldStore {
+                    path,
+                    found: 1,
+                    expected: STORE_FORMAT,
+                });
+            }
+            Stored::Found(run) => run,
+        };
+        let s = &run.summary;
+        let behaviours: Vec<String> = match key.arm {
+            Arm::Single(kind) => vec![kind.name().to_owned()],
+            _ => self.swarm.repository.names().map(str::to_owned).collect(),
+        };
+        let own = s.seed == key.seed(self.seed)
+            && s.robots == self.robots
+            && s.iterations == self.iterations
+            && s.selector == key.arm.selector().name()
+            && s.learning == key.arm.learns()
+            && s.behaviours == behaviours
+            && s.layout == key.layout.to_string();
+        if own {
+            Ok(Some(run))
+        } else {
+            Err(ProtocolError::ForeignRun { path })
+        }
+    }
+
+    fn run(&self, key: &RunKey) -> Result<ProtocolRun, ProtocolError> {
+        let outcome = run_cleaning(&key.scenario(self), |_| {}, |_| {}).map_err(|source| {
+            ProtocolError::Run {
+                key: key.path(),
+                source,
+            }
+        })?;
+        Ok(ProtocolRun::from_outcome(&outcome))
     }
 }
 
@@ -467,7 +437,6 @@ fn draw_figures(
     summary: &ReproduceSummary,
 ) -> Result<Figures, ProtocolError> {
     let dir = config.out_dir.join("figures");
-    std::fs::create_dir_all(&dir).map_err(ProtocolError::io(&dir))?;
     let figures = Figures {
         area_per_iteration: "figures/area-per-iteration.png".into(),
         efficiency_gain: "figures/efficiency-gain.png".into(),
@@ -509,37 +478,41 @@ fn draw_figures(
     Ok(Figures { maps, ..figures })
 }
 
+/// One line of `runs.csv`: the numbers with the decimals the file has always had.
+#[derive(Serialize)]
+struct CsvRun<'a> {
+    layout: String,
+    selector: &'a str,
+    learning: bool,
+    run: u32,
+    seed: u64,
+    total_area_cleaned: String,
+    robots_lost: usize,
+    surfaces_reached: usize,
+    mean_agreement: String,
+    wall_seconds: String,
+    arm: String,
+}
+
 fn write_runs_csv(path: &Path, results: &Results) -> Result<(), ProtocolError> {
-    let mut text = String::from(
-        "layout,selector,learning,run,seed,total_area_cleaned,robots_lost,surfaces_reached,mean_agreement,wall_seconds,arm\n",
-    );
-    for (key, s) in results
+    let rows = results
         .keys
         .iter()
         .zip(results.runs.iter().map(|r| &r.summary))
-    {
-        text.push_str(&format!(
-            "{},{},{},{},{},{:.6},{},{},{:.4},{:.3},{}\n",
-            key.layout,
-            s.selector,
-            s.learning,
-            key.index,
-            s.seed,
-            s.total_area_cleaned,
-            s.robots_lost,
-            s.surfaces_reached,
-            s.mean_agreement,
-            s.wall_seconds,
-            key.arm.name()
-        ));
-    }
-    write_atomic(path, text.as_bytes()).map_err(ProtocolError::io(path))
-}
-
-fn write_json(path: &Path, value: &impl Serialize) -> Result<(), ProtocolError> {
-    let text = serde_json::to_string_pretty(value)
-        .map_err(|e| ProtocolError::io(path)(std::io::Error::other(e)))?;
-    write_atomic(path, text.as_bytes()).map_err(ProtocolError::io(path))
+        .map(|(key, s)| CsvRun {
+            layout: key.layout.to_string(),
+            selector: &s.selector,
+            learning: s.learning,
+            run: key.index,
+            seed: s.seed,
+            total_area_cleaned: format!("{:.6}", s.total_area_cleaned),
+            robots_lost: s.robots_lost,
+            surfaces_reached: s.surfaces_reached,
+            mean_agreement: format!("{:.4}", s.mean_agreement),
+            wall_seconds: format!("{:.3}", s.wall_seconds),
+            arm: key.arm.name(),
+        });
+    Ok(write_csv(path, rows)?)
 }
 
 fn provenance(config: &ProtocolConfig, runs: usize, reused: usize, wall_seconds: f64) -> String {
@@ -559,11 +532,7 @@ fn provenance(config: &ProtocolConfig, runs: usize, reused: usize, wall_seconds:
         config.iterations,
         config.swarm.interval_s,
         config.seed,
-        if config.jobs == 0 {
-            rayon::current_num_threads()
-        } else {
-            config.jobs
-        },
+        batch::threads(config.jobs),
     )
 }
 

@@ -30,18 +30,7 @@ pub enum ProtocolError {
     },
     #[error(transparent)]
     Report(#[from] CleaningError),
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("could not start the worker threads: {0}")]
-    Threads(#[from] rayon::ThreadPoolBuildError),
-}
-
-impl ProtocolError {
-    pub(crate) fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
-        let path = path.into();
-        move |source| Self::Io { path, source }
-    }
+    /// The run store, the worker threads or a report file failed.
+    #[error(transparent)]
+    Experiment(#[from] hh_experiment::ExperimentError),
 }

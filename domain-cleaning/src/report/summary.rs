@@ -2,6 +2,7 @@
 
 use std::collections::BTreeMap;
 
+use hh_experiment::report::stats::mann_whitney;
 use hh_swarm::facade::Layout;
 use hh_swarm::hyper::HyperParameters;
 use serde::{Deserialize, Serialize};
@@ -532,7 +533,7 @@ fn summarise_selectors(runs: &SelectorRuns) -> Result<SelectorSummary, CleaningE
     for (a, b) in COMPARISONS {
         if let (Some(xa), Some(xb)) = (runs.totals.get(a), runs.totals.get(b)) {
             let what = format!("{a} vs {b} in {}", runs.layout);
-            let r = stats::mann_whitney(xa, xb, &what)?;
+            let r = mann_whitney(xa, xb, &what)?;
             summary.tests.push(MannWhitneyRow {
                 layout: runs.layout,
                 a: a.into(),

@@ -172,11 +172,12 @@ fn summary_numbers_by_hand() {
     assert!((s.e_positive_share - 2.0 / 3.0).abs() < 1e-12);
     assert_eq!(s.best_selector["gaps"], "random");
     assert_eq!(s.variance["gaps"]["roulette"], 1.0);
-    // roulette wins no pair: U = 0; the normal approximation gives z = (4.5 − 0.5) / √5.25.
+    // roulette wins no pair: U = 0; samples this small, without ties, get the exact p: two of
+    // the 20 arrangements of 3 against 3 are as extreme (scipy: 0.1).
     assert_eq!(s.mann_whitney.len(), 1);
     assert_eq!(s.mann_whitney[0].u, 0.0);
     assert!(
-        (s.mann_whitney[0].p - 0.080856).abs() < 1e-5,
+        (s.mann_whitney[0].p - 0.1).abs() < 1e-12,
         "{}",
         s.mann_whitney[0].p
     );

@@ -15,8 +15,8 @@ use hh_swarm::facade::Layout;
 use hh_swarm::hyper::HyperParameters;
 use serde::{Deserialize, Serialize};
 
-use crate::files::{write_json, write_text};
 use crate::{BatchConfig, RendezvousError, RendezvousSummary};
+use hh_experiment::report::{write_json, write_text};
 use stats::{MannWhitney, mann_whitney, mean};
 
 /// Heuristic usage of the cleaning task: layout name → behaviour name → share of iterations.

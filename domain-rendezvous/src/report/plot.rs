@@ -2,75 +2,39 @@
 //! iterations — rendezvous with learning, rendezvous without, and the cleaning task when given —
 //! with the share chance would give (1 / k) as a dashed line.
 //!
-//! Text uses DejaVu Sans embedded from `assets/fonts/` and registered with plotters' `ab_glyph`
-//! font table, so no system font library is involved. The PNG is drawn into a temporary file
-//! beside its path and renamed over it.
+//! Drawn and written atomically by the experiment layer's report kit
+//! ([`hh_experiment::report::plot`]), with its embedded font.
 
 use std::collections::BTreeMap;
 use std::error::Error;
 use std::path::Path;
-use std::sync::OnceLock;
 
+use hh_experiment::report::plot::{FONT_FAMILY, render_png};
 use plotters::prelude::*;
 
 use super::{LayoutComparison, RendezvousReport, behaviour_names};
 use crate::RendezvousError;
 
-/// DejaVu Sans 2.37, Bitstream Vera licence (`assets/fonts/LICENSE`).
-const FONT_TTF: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
-/// Registered under plotters' default family, so every text style finds it.
-const FONT_FAMILY: &str = "sans-serif";
 const PANEL_PX: (u32, u32) = (640, 420);
 
 /// One group of bars: a label, a colour, a share per behaviour in repository order.
 type Series = (&'static str, RGBColor, Vec<f64>);
 
-fn register_font() -> Result<(), RendezvousError> {
-    static REGISTERED: OnceLock<Result<(), String>> = OnceLock::new();
-    REGISTERED
-        .get_or_init(|| {
-            plotters::style::register_font(FONT_FAMILY, FontStyle::Normal, FONT_TTF)
-                .map_err(|_| "DejaVuSans.ttf could not be loaded".to_owned())
-        })
-        .clone()
-        .map_err(|message| RendezvousError::Plot {
-            path: "DejaVuSans.ttf".into(),
-            message,
-        })
-}
-
 /// Draws the usage plot of `report` to `path`.
 pub(super) fn usage_plot(report: &RendezvousReport, path: &Path) -> Result<(), RendezvousError> {
-    register_font()?;
-    // The encoder picks the format from the extension, so the temporary file ends in `.png`.
-    let name = path.file_name().unwrap_or_default().to_string_lossy();
-    let temp = path.with_file_name(format!(".{name}.partial.png"));
-    let result = draw(report, &temp)
-        .map_err(|e| RendezvousError::Plot {
-            path: path.to_owned(),
-            message: e.to_string(),
-        })
-        .and_then(|()| std::fs::rename(&temp, path).map_err(RendezvousError::io(path)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
-}
-
-fn draw(report: &RendezvousReport, path: &Path) -> Result<(), Box<dyn Error>> {
     let cols = report.layouts.len().clamp(1, 2);
     let rows = report.layouts.len().div_ceil(cols).max(1);
     let size = (PANEL_PX.0 * cols as u32, PANEL_PX.1 * rows as u32);
-    let root = BitMapBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE)?;
-    for (panel, c) in root.split_evenly((rows, cols)).iter().zip(&report.layouts) {
-        let cleaning = report
-            .cleaning_usage
-            .as_ref()
-            .and_then(|u| u.get(&c.layout.to_string()));
-        draw_panel(panel, c, cleaning)?;
-    }
-    root.present()?;
+    render_png(path, size, |root| {
+        for (panel, c) in root.split_evenly((rows, cols)).iter().zip(&report.layouts) {
+            let cleaning = report
+                .cleaning_usage
+                .as_ref()
+                .and_then(|u| u.get(&c.layout.to_string()));
+            draw_panel(panel, c, cleaning)?;
+        }
+        Ok(())
+    })?;
     Ok(())
 }
 

@@ -190,14 +190,31 @@ mod tests {
         let keys: Vec<u64> = (0..50).collect();
         let (one, two) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
         let calls = AtomicUsize::new(0);
-        let a = run(&squares(), &RunStore::open(one.path()).unwrap(), &keys, 1, |_| {
-            calls.fetch_add(1, Ordering::Relaxed);
-        })
+        let a = run(
+            &squares(),
+            &RunStore::open(one.path()).unwrap(),
+            &keys,
+            1,
+            |_| {
+                calls.fetch_add(1, Ordering::Relaxed);
+            },
+        )
         .unwrap();
-        let b = run(&squares(), &RunStore::open(two.path()).unwrap(), &keys, 2, |_| {}).unwrap();
+        let b = run(
+            &squares(),
+            &RunStore::open(two.path()).unwrap(),
+            &keys,
+            2,
+            |_| {},
+        )
+        .unwrap();
         assert_eq!(a, b);
         assert_eq!((a.runs[7], a.resumed), (49, 0));
-        assert_eq!(calls.load(Ordering::Relaxed), 51, "once at the start, once per run");
+        assert_eq!(
+            calls.load(Ordering::Relaxed),
+            51,
+            "once at the start, once per run"
+        );
     }
 
     #[test]
@@ -210,7 +227,12 @@ mod tests {
         let again = squares();
         let last = Mutex::new(None);
         let second = run(&again, &store, &keys, 2, |p| {
-            *last.lock().unwrap() = Some((p.done, p.total, p.resumed, p.finished.map(|(k, r)| (*k, *r))));
+            *last.lock().unwrap() = Some((
+                p.done,
+                p.total,
+                p.resumed,
+                p.finished.map(|(k, r)| (*k, *r)),
+            ));
         })
         .unwrap();
         assert_eq!(first.runs, second.runs);

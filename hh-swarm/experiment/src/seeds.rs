@@ -10,7 +10,8 @@ use hh_swarm::sim::derive_seed;
 /// `run_seed(s, &[])` is `s`, `run_seed(s, &[i])` is `derive_seed(s, i)`, and
 /// `run_seed(s, &[layout, i])` is `derive_seed(derive_seed(s, layout), i)`.
 pub fn run_seed(batch_seed: u64, path: &[u64]) -> u64 {
-    path.iter().fold(batch_seed, |seed, &stream| derive_seed(seed, stream))
+    path.iter()
+        .fold(batch_seed, |seed, &stream| derive_seed(seed, stream))
 }
 
 #[cfg(test)]

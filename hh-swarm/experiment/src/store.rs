@@ -115,19 +115,16 @@ mod tests {
             store.load::<Vec<f64>>("flat/roulette/001"),
             Stored::Found(vec![1.5, 2.5])
         );
-        assert_eq!(
-            store.load::<Vec<f64>>("flat/roulette/002"),
-            Stored::Missing
-        );
+        assert_eq!(store.load::<Vec<f64>>("flat/roulette/002"), Stored::Missing);
         // What a writer killed mid-write leaves: its temporary file, never the run's file.
         let leftover = dir.path().join("flat/roulette/.002.json.a1b2c3.tmp");
         fs::write(&leftover, "{ half").unwrap();
         let store = RunStore::open(dir.path()).unwrap();
-        assert_eq!(
-            store.load::<Vec<f64>>("flat/roulette/002"),
-            Stored::Missing
+        assert_eq!(store.load::<Vec<f64>>("flat/roulette/002"), Stored::Missing);
+        assert!(
+            leftover.exists(),
+            "another writer's temp file is not touched"
         );
-        assert!(leftover.exists(), "another writer's temp file is not touched");
         fs::write(store.path("flat/roulette/003"), "{ not a run").unwrap();
         assert_eq!(
             store.load::<Vec<f64>>("flat/roulette/003"),

@@ -184,7 +184,13 @@ mod tests {
             let r = mann_whitney(&case.a, &case.b, "t").unwrap();
             assert_eq!(r.u, case.u, "{:?}", case.a);
             // statrs' normal CDF agrees with scipy's to about 1e-11.
-            assert!((r.p - case.auto).abs() < 1e-10, "{:?}: {} vs {}", case.a, r.p, case.auto);
+            assert!(
+                (r.p - case.auto).abs() < 1e-10,
+                "{:?}: {} vs {}",
+                case.a,
+                r.p,
+                case.auto
+            );
             let swapped = mann_whitney(&case.b, &case.a, "t").unwrap();
             let mn = (case.a.len() * case.b.len()) as f64;
             assert_eq!(swapped.u, mn - case.u);
