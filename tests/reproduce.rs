@@ -178,6 +178,36 @@ fn a_stopped_batch_resumes_with_nothing_lost_or_duplicated_and_jobs_do_not_matte
 }
 
 #[test]
+fn the_maps_are_drawn_from_the_stored_run_not_from_a_second_one() {
+    let config = tiny("maps", 2);
+    reproduce(&config, |_| {}).unwrap();
+    let out = &config.out_dir;
+    let map = out.join("figures/map-gaps-02.png");
+    let drawn = std::fs::read(&map).unwrap();
+    // Only the first roulette run of each layout keeps its maps (Fig. 5).
+    let stored = |path: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(out.join(path)).unwrap()).unwrap()
+    };
+    let maps = stored("runs/gaps/roulette/000.json")["maps"].clone();
+    assert_eq!(maps.as_array().map(Vec::len), Some(1), "one map iteration");
+    assert!(stored("runs/gaps/roulette/001.json").get("maps").is_none());
+    // Everything resumed: nothing runs, and the map is drawn again from the store, the same.
+    std::fs::remove_file(&map).unwrap();
+    let again = reproduce(&config, |_| {}).unwrap();
+    assert_eq!(again.reused, again.runs);
+    assert_eq!(std::fs::read(&map).unwrap(), drawn);
+    // A map run stored without its maps (by an earlier build) is run again, keeping them.
+    let file = out.join("runs/gaps/roulette/000.json");
+    let mut run = stored("runs/gaps/roulette/000.json");
+    run.as_object_mut().unwrap().remove("maps");
+    std::fs::write(&file, serde_json::to_string_pretty(&run).unwrap()).unwrap();
+    let third = reproduce(&config, |_| {}).unwrap();
+    assert_eq!(third.reused, third.runs - 1);
+    assert_eq!(stored("runs/gaps/roulette/000.json")["maps"], maps);
+    std::fs::remove_dir_all(out).unwrap();
+}
+
+#[test]
 fn a_folder_of_another_batch_is_refused_not_mixed_in() {
     let config = tiny("foreign", 2);
     reproduce(&config, |_| {}).unwrap();

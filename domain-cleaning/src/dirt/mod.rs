@@ -23,12 +23,15 @@ mod strip;
 
 use hh_swarm::controller::Pose;
 use nalgebra::{Point2, Vector2};
+use serde::{Deserialize, Serialize};
 
 use self::strip::{CellLattice, STILL_M, Strip};
 use crate::{CleaningError, CleaningParams};
 
-/// What lies under a cell's centre.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// What lies under a cell's centre. Stored as one integer (a surface's index, −1 for a gap,
+/// −2 for an obstacle), so a stored map stays small.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "i64", try_from = "i64")]
 pub enum CellKind {
     /// Off every surface: a gap between surfaces (black in Fig. 5). Holds no dirt.
     Gap,
@@ -38,9 +41,33 @@ pub enum CellKind {
     Surface(u32),
 }
 
+impl From<CellKind> for i64 {
+    fn from(kind: CellKind) -> i64 {
+        match kind {
+            CellKind::Gap => -1,
+            CellKind::Obstacle => -2,
+            CellKind::Surface(i) => i64::from(i),
+        }
+    }
+}
+
+impl TryFrom<i64> for CellKind {
+    type Error = String;
+
+    fn try_from(code: i64) -> Result<Self, String> {
+        match code {
+            -1 => Ok(CellKind::Gap),
+            -2 => Ok(CellKind::Obstacle),
+            i => u32::try_from(i).map(CellKind::Surface).map_err(|_| {
+                format!("{code} is no cell kind (a surface index, -1 gap, -2 obstacle)")
+            }),
+        }
+    }
+}
+
 /// Area cleaned so far (dirt-weighted area swept, m²; see the module docs), per robot, per
 /// surface and in total.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct CleaningTally {
     /// Indexed by robot.
     pub robot_area_m2: Vec<f64>,
@@ -56,8 +83,9 @@ impl CleaningTally {
     }
 }
 
-/// The dirt on a facade and what the robots have cleaned of it.
-#[derive(Clone, Debug)]
+/// The dirt on a facade and what the robots have cleaned of it. It serialises whole, so a
+/// batch can store a run's cleaning maps and draw them later (JSON keeps every f64 exactly).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DirtGrid {
     params: CleaningParams,
     lattice: CellLattice,

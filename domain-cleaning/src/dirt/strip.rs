@@ -1,6 +1,7 @@
 //! Half-open oriented rectangles and the grid cells whose centres they hold.
 
 use nalgebra::{Point2, Vector2};
+use serde::{Deserialize, Serialize};
 
 /// Displacements shorter than this (metres) count as standing still.
 pub(crate) const STILL_M: f64 = 1e-9;
@@ -73,7 +74,7 @@ impl Strip {
 
 /// Where the square cells of a grid lie: cell `(i, j)` has its centre at
 /// `origin + ((i + ½)·cell, (j + ½)·cell)` and index `j·nx + i`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub(crate) struct CellLattice {
     pub(crate) origin: Point2<f64>,
     pub(crate) cell_m: f64,

@@ -214,3 +214,33 @@ fn empty_bounds_are_an_error() {
     .unwrap_err();
     assert!(err.to_string().contains("bounds"), "{err}");
 }
+
+#[test]
+fn a_swept_grid_comes_back_from_json_exactly_with_its_cell_kinds() {
+    let mut g = grid(
+        (3.0, 2.0),
+        facade(
+            &[(0.0, 0.0, 1.4, 2.0), (1.7, 0.0, 3.0, 2.0)],
+            &[(2.5, 1.5, 0.2)],
+        ),
+    );
+    let start = Pose {
+        position: Point2::new(0.2, 0.3),
+        heading: 0.1,
+    };
+    drive(&mut g, start, FULL_SPEED_MPS, 5.0);
+    let text = serde_json::to_string(&g).unwrap();
+    let back: DirtGrid = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, g);
+    let kinds: Vec<CellKind> = serde_json::from_str("[0, 3, -1, -2]").unwrap();
+    assert_eq!(
+        kinds,
+        [
+            CellKind::Surface(0),
+            CellKind::Surface(3),
+            CellKind::Gap,
+            CellKind::Obstacle
+        ]
+    );
+    assert!(serde_json::from_str::<CellKind>("-3").is_err());
+}

@@ -57,6 +57,20 @@ pub struct RunKey {
 }
 
 impl RunKey {
+    /// The run whose cleaning maps the report draws (Fig. 5): the first of the roulette arm.
+    pub fn map_run(layout: Layout) -> Self {
+        Self {
+            layout,
+            arm: Arm::Roulette,
+            index: 0,
+        }
+    }
+
+    /// Whether this run keeps its cleaning maps for the report ([`RunKey::map_run`]).
+    pub fn keeps_maps(&self) -> bool {
+        *self == Self::map_run(self.layout)
+    }
+
     /// Where its result is stored: `flat/roulette/007`.
     pub fn path(&self) -> String {
         format!("{}/{}/{:03}", self.layout, self.arm.name(), self.index)

@@ -179,6 +179,8 @@ impl ProtocolConfig {
         HyperParameters::of(&self.swarm, AnySelector::Roulette)
     }
 
+    /// The iterations after which the maps of Fig. 5 are kept: [`MAP_ITERATIONS`], or the
+    /// last iteration for runs shorter than all of them.
     fn map_iterations(&self) -> Vec<u32> {
         let kept: Vec<u32> = MAP_ITERATIONS
             .into_iter()
@@ -237,7 +239,7 @@ pub fn reproduce(
     summary.scenario = config.scenario.clone();
     summary.repository = config.swarm.repository.names().map(str::to_owned).collect();
     write_json(&out.join("reproduce.json"), &summary)?;
-    let figures = draw_figures(config, &runs, &summary)?;
+    let figures = draw_figures(config, &results, &runs, &summary)?;
     let mut report = render_report(&summary, &figures);
     report.push_str(&provenance(
         config,
@@ -327,6 +329,10 @@ impl Batch for ProtocolConfig {
             }
             Stored::Found(run) => run,
         };
+        if key.keeps_maps() && run.maps.is_empty() {
+            // Stored by a build that drew the maps from a second run: run it again, keeping them.
+            return Ok(None);
+        }
         let s = &run.summary;
         let behaviours: Vec<String> = match key.arm {
             Arm::Single(kind) => vec![kind.name().to_owned()],
@@ -346,13 +352,18 @@ impl Batch for ProtocolConfig {
         }
     }
 
+    /// Runs `key`; the run whose maps the report draws keeps them (keeping them only watches:
+    /// the run is the same).
     fn run(&self, key: &RunKey) -> Result<ProtocolRun, ProtocolError> {
-        let outcome = run_cleaning(&key.scenario(self), |_| {}, |_| {}).map_err(|source| {
-            ProtocolError::Run {
+        let mut scenario = key.scenario(self);
+        if key.keeps_maps() {
+            scenario.map_iterations = self.map_iterations();
+        }
+        let outcome =
+            run_cleaning(&scenario, |_| {}, |_| {}).map_err(|source| ProtocolError::Run {
                 key: key.path(),
                 source,
-            }
-        })?;
+            })?;
         Ok(ProtocolRun::from_outcome(&outcome))
     }
 }
@@ -433,6 +444,7 @@ fn choices(run: &ProtocolRun) -> RunChoices {
 
 fn draw_figures(
     config: &ProtocolConfig,
+    results: &Results,
     runs: &ReproduceRuns,
     summary: &ReproduceSummary,
 ) -> Result<Figures, ProtocolError> {
@@ -448,20 +460,7 @@ fn draw_figures(
     plots::selector_boxplots(&dir.join("selectors.png"), &runs.box_panels())?;
     let mut maps = Vec::new();
     for &layout in &config.layouts {
-        // Run 0 of the roulette arm again, keeping its maps: the same run as the stored one.
-        let key = RunKey {
-            layout,
-            arm: Arm::Roulette,
-            index: 0,
-        };
-        let mut scenario = key.scenario(config);
-        scenario.map_iterations = config.map_iterations();
-        let outcome =
-            run_cleaning(&scenario, |_| {}, |_| {}).map_err(|source| ProtocolError::Run {
-                key: key.path(),
-                source,
-            })?;
-        for (iteration, grid) in &outcome.maps {
+        for (iteration, grid) in &results.run(&RunKey::map_run(layout)).maps {
             let name = format!("map-{layout}-{iteration:02}.png");
             plots::cleaning_map(
                 &dir.join(&name),

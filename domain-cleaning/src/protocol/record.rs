@@ -1,6 +1,7 @@
 use hh_swarm::swarm::IterationRecord;
 use serde::{Deserialize, Serialize};
 
+use crate::DirtGrid;
 use crate::experiment::{CleaningOutcome, CleaningSummary};
 
 /// The format of the run files (`runs/**.json`) and of `config.json` this build writes. Format 1
@@ -21,6 +22,10 @@ pub struct ProtocolRun {
     /// Of those, the decisions accepted by the group rule in some round rather than taken by the
     /// binding fallback of the last round (or the deadline): see [`decision_accepted`].
     pub vote_accepted: u32,
+    /// `(iteration, grid)` after each map iteration, for the run whose maps the report draws
+    /// (Fig. 5); empty for every other run.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub maps: Vec<(u32, DirtGrid)>,
 }
 
 impl ProtocolRun {
@@ -39,6 +44,7 @@ impl ProtocolRun {
                 .collect(),
             vote_decisions: decisions.len() as u32,
             vote_accepted: decisions.iter().filter(|&&a| a).count() as u32,
+            maps: outcome.maps.clone(),
         }
     }
 }
