@@ -6,7 +6,8 @@
 //! run finishes; a run whose file is already there is read back instead of recomputed. Runs are
 //! pure functions of their configuration, so the results do not depend on `jobs`. When all runs
 //! are in, the report (`rendezvous.json`, `REPORT.md`, `rendezvous-usage.png`) is written. The
-//! run store, the atomic writes and the thread pool are hh-swarm's [`hh_swarm::batch`].
+//! run store, the atomic writes and the thread pool are the experiment layer's
+//! ([`hh_experiment::batch`]).
 
 use std::path::PathBuf;
 
