@@ -56,6 +56,9 @@ pub enum TuneError {
     Toml(String),
     #[error("race.png: {0}")]
     Plot(String),
+    /// A file written through the experiment layer's report kit.
+    #[error(transparent)]
+    Experiment(#[from] hh_experiment::ExperimentError),
 }
 
 impl TuneError {
@@ -196,9 +199,7 @@ impl Tune {
             path: dir.clone(),
             source,
         })?;
-        let settings = serde_json::to_string_pretty(&self.settings)
-            .map_err(|e| TuneError::Input(format!("{SETTINGS_FILE}: {e}")))?;
-        results::write(dir, SETTINGS_FILE, settings.as_bytes())?;
+        hh_experiment::report::write_json(&dir.join(SETTINGS_FILE), &self.settings)?;
         let table1 = Configuration::read(&table1_scenario())
             .map_err(|e| TuneError::Input(format!("Table 1 outside the tuned space: {e}")))?;
         let race = RaceSettings {
