@@ -1,7 +1,7 @@
 use hh_core::AnySelector;
+use hh_experiment::seeds::run_seed;
 use hh_swarm::behaviours::{BehaviourKind, Repository};
 use hh_swarm::facade::Layout;
-use hh_swarm::sim::derive_seed;
 use serde::{Deserialize, Serialize};
 
 use super::ProtocolConfig;
@@ -57,6 +57,20 @@ pub struct RunKey {
 }
 
 impl RunKey {
+    /// The run whose cleaning maps the report draws (Fig. 5): the first of the roulette arm.
+    pub fn map_run(layout: Layout) -> Self {
+        Self {
+            layout,
+            arm: Arm::Roulette,
+            index: 0,
+        }
+    }
+
+    /// Whether this run keeps its cleaning maps for the report ([`RunKey::map_run`]).
+    pub fn keeps_maps(&self) -> bool {
+        *self == Self::map_run(self.layout)
+    }
+
     /// Where its result is stored: `flat/roulette/007`.
     pub fn path(&self) -> String {
         format!("{}/{}/{:03}", self.layout, self.arm.name(), self.index)
@@ -70,7 +84,7 @@ impl RunKey {
             .iter()
             .position(|&l| l == self.layout)
             .unwrap_or(0) as u64;
-        derive_seed(derive_seed(batch_seed, layout), u64::from(self.index))
+        run_seed(batch_seed, &[layout, u64::from(self.index)])
     }
 
     /// The scenario of this run: the batch's robots, intervals and hyper-parameters on this
