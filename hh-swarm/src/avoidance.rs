@@ -383,8 +383,10 @@ struct Escape {
     last_heading: f64,
 }
 
-/// Support at or above this is full: the whole footprint is over a surface.
-pub const FULL_SUPPORT: f64 = 1.0 - 1e-9;
+/// Support at or above this is full: the footprint is over a surface but for at most about
+/// 7 mm of its rim. The physics lets a body pressed against a barrier into it by a millimetre
+/// or so, and a robot whose rim touches an edge stands wholly on the surface.
+pub const FULL_SUPPORT: f64 = 0.999;
 
 /// Longest drive off an edge, seconds (at half the cruising speed, 0.75 m: far more than the
 /// body's radius).

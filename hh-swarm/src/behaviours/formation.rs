@@ -407,22 +407,35 @@ pub fn join_command(
                     None => (Twist::STOP, GripperCommand::Dock(end), Some(end)),
                 };
             }
-            // Close to the slot, creep straight in; further out, aim at a point on the axis
-            // outside it, the further out the further off the axis (or behind the slot) it is.
             let from_slot = -slot_offset;
             let along = from_slot.dot(&outward);
             let lateral = (from_slot - outward * along).norm();
-            let lead_in_m = if slot_offset.norm() < 0.2 {
-                0.0
+            // Close to the slot, creep in to where it grips with a margin — the slot's centre
+            // lies at the far end of the gripper's range, and a robot slowing in proportion to
+            // the distance left would take seconds over the last millimetres.
+            let (target, arrive_radius_m) = if slot_offset.norm() < CREEP_M {
+                let short_of_slot_m =
+                    (params.slot_gap_m - (params.grip_range_m - GRIP_MARGIN_M)).max(0.0);
+                let towards_member = -outward * short_of_slot_m;
+                (slot_offset + towards_member, CREEP_ARRIVE_M)
+            } else if along >= 0.0 {
+                // Outside the slot (beyond the free end, or beside it): straight there. It
+                // turns to the slot's heading on the spot, a disc shoves nobody doing that, and
+                // a lead-in point further out along the axis can lie off the surface (a chain
+                // grown to the far edge of a shallow one).
+                (slot_offset, ARRIVE_M)
             } else {
-                (1.5 * lateral + 2.0 * (-along).max(0.0)).min(0.8)
+                // On the member's side of the slot: round to a point on the axis outside it,
+                // the further off the axis and behind the slot, the further out.
+                let lead_in_m = (1.5 * lateral + 2.0 * -along).min(0.8);
+                (slot_offset + outward * lead_in_m, ARRIVE_M)
             };
             // The member is no obstacle only on the final approach along the axis, where the
             // robot creeps in and cannot shove it aside.
             let final_approach =
                 slot_offset.norm() < FINAL_APPROACH_M && lateral < FINAL_APPROACH_LATERAL_M;
             (
-                steering.steer_towards(pose, slot_offset + outward * lead_in_m, 0.3),
+                steering.steer_towards(pose, target, arrive_radius_m),
                 GripperCommand::Hold,
                 final_approach.then_some(end),
             )
@@ -529,6 +542,15 @@ pub fn hold_while_forming(
         misfit_partner(formation, sensors).map_or(GripperCommand::Hold, GripperCommand::Undock);
     driver.command(io, turn.unwrap_or_default(), gripper);
 }
+
+/// Within this distance of its slot's centre, metres, a joining robot creeps in to grip.
+const CREEP_M: f64 = 0.2;
+/// How far inside the gripper's range a creeping robot aims, metres.
+const GRIP_MARGIN_M: f64 = 0.02;
+/// A creeping robot slows linearly within this distance of where it grips, metres.
+const CREEP_ARRIVE_M: f64 = 0.1;
+/// A joining robot further out slows linearly within this distance of where it heads, metres.
+const ARRIVE_M: f64 = 0.3;
 
 /// A waiting robot this close to its place in the queue, metres, stands.
 const QUEUE_ARRIVED_M: f64 = 0.15;

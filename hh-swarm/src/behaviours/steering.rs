@@ -8,7 +8,8 @@ use std::f64::consts::PI;
 
 use super::{BehaviourIo, Motion};
 use crate::avoidance::{
-    Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist, wrap_angle,
+    Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist, obstacle_ahead,
+    wrap_angle,
 };
 use crate::controller::{GripperCommand, Pose, Sensors};
 
@@ -77,6 +78,9 @@ const STILL_MPS: f64 = 0.02;
 /// The speed at which a hanging member drives its structure on to a surface, m/s.
 const SETTLE_MPS: f64 = 0.3;
 
+/// An IR reading this close, metres, is a body the settling structure pushes.
+const PUSHING_WITHIN_M: f64 = 0.05;
+
 impl Driver {
     pub fn new(steering: Steering, avoidance: AvoidanceParams) -> Self {
         Self {
@@ -91,10 +95,13 @@ impl Driver {
     }
 
     /// Links left from a docked structure — a bridging chain caught over a gap by the end of its
-    /// interval, say — are released only when that drops nobody: when the structure stands still
-    /// and this robot and every partner it holds stand on their own (`STAND_SUPPORT`; a robot senses its partners'
-    /// support over the gripper, `Sensors::partner_support`). Until then a member that stands
-    /// holds still, its links held, and one that hangs drives the structure towards its
+    /// interval, say — are released only when that drops nobody: when the structure stands still,
+    /// this robot and every partner it holds stand on their own (`STAND_SUPPORT`; a robot senses
+    /// its partners' support over the gripper, `Sensors::partner_support`) and it is not the
+    /// sole support of a robot that hangs further along (`Sensors::sole_support`: a partner that
+    /// stands, but not wholly, cannot hold it alone). Until then a member that stands
+    /// holds still, its links held — braking when the structure, moving, pushes a robot or an
+    /// obstacle it touches — and one that hangs drives the structure towards its
     /// best-supported partner, back onto the surface that partner stands on. Returns the command
     /// to give meanwhile, or `None` once the links may go (or there are none).
     pub fn settle_links(&mut self, sensors: &Sensors) -> Option<Twist> {
@@ -103,12 +110,30 @@ impl Driver {
         if sensors.docked_to.is_empty()
             || (still
                 && stands(sensors.support)
+                && !sensors.sole_support
                 && sensors.partners().all(|(_, support)| stands(support)))
         {
             return None;
         }
         if stands(sensors.support) {
-            return Some(Twist::STOP);
+            // Carried by a hanging partner's drive into a robot or an obstacle it touches: brake
+            // against it, so that the structure stops rather than shove robots that stand
+            // beside it over an edge (the hanging partner stays held).
+            let drift = sensors.speed_mps;
+            let travel_bearing = if drift > 0.0 { 0.0 } else { PI };
+            let pushing = !still
+                && obstacle_ahead(
+                    sensors,
+                    self.avoidance.params.body_radius_m,
+                    |n| sensors.docked_to.contains(&n.id),
+                    PUSHING_WITHIN_M,
+                    travel_bearing,
+                );
+            return Some(if pushing {
+                Twist::new(-drift.signum() * SETTLE_MPS, 0.0)
+            } else {
+                Twist::STOP
+            });
         }
         let best = sensors
             .partners()
@@ -285,10 +310,35 @@ mod tests {
         );
         // Both stand, even half over an edge: the link may go.
         assert_eq!(driver.settle_links(&docked(0.7, 0.65, at)), None);
-        // … but not while the structure moves.
+        // … but not by the sole support of a robot hanging further along: the partner, not
+        // wholly on a surface, could not hold it alone.
+        let sole = Sensors {
+            sole_support: true,
+            ..docked(1.0, 0.7, at)
+        };
+        assert_eq!(driver.settle_links(&sole), Some(Twist::STOP));
+        // … nor while the structure moves.
         let mut moving = docked(0.7, 0.65, at);
         moving.speed_mps = 0.2;
         assert_eq!(driver.settle_links(&moving), Some(Twist::STOP));
+        // Moving into a robot it touches (ahead, not its partner): it brakes.
+        let mut pushing = moving.clone();
+        pushing.ir = vec![crate::controller::IrRay {
+            bearing: 0.0,
+            distance_m: Some(0.01),
+        }];
+        pushing
+            .neighbours
+            .push(crate::behaviours::test_support::neighbour(
+                2,
+                Vector2::new(0.61, 0.0),
+                0.0,
+            ));
+        pushing.neighbours[0].offset = Vector2::new(-0.61, 0.0);
+        assert_eq!(
+            driver.settle_links(&pushing),
+            Some(Twist::new(-SETTLE_MPS, 0.0))
+        );
         // No links: nothing to settle.
         assert_eq!(driver.settle_links(&Sensors::default()), None);
     }

@@ -77,8 +77,10 @@ pub(crate) struct RobotState {
 /// grows, amortised, only when a robot sees more neighbours than ever before).
 const NEIGHBOURS_RESERVED: usize = 16;
 
-/// Support at or above this counts as full (a robot wholly over a surface).
-const FULL_SUPPORT: f64 = 1.0 - 1e-9;
+/// Support at or above this is full: the footprint is over a surface but for at most about
+/// 7 mm of its rim. The physics lets a body pressed against a barrier into it by a millimetre
+/// or so, and a robot whose rim touches an edge stands wholly on the surface.
+const FULL_SUPPORT: f64 = 0.999;
 
 /// A robot this much above the fall threshold counts as hanging for `Sensors::sole_support`: it
 /// is about to need its hold.
