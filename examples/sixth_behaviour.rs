@@ -18,9 +18,11 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use domain_cleaning::experiment::{CleaningSummary, Scenario, run_cleaning};
 use hh_core::Heuristic;
-use hh_swarm::avoidance::Reaction;
-use hh_swarm::behaviours::{Behaviour, BehaviourIo, BehaviourParams, Driver, Repository, Steering};
-use hh_swarm::facade::Layout;
+use hh_swarm::robot::avoidance::Reaction;
+use hh_swarm::robot::behaviours::{
+    Behaviour, BehaviourIo, BehaviourParams, Driver, Repository, Steering,
+};
+use hh_swarm::sim::facade::Layout;
 use rand::Rng;
 
 /// The sixth behaviour: back and forth along x, shifting its lane at every turn.

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use common::swarm_hh;
 use domain_cleaning::protocol::{ProtocolConfig, reproduce};
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 fn tiny(name: &str, jobs: usize) -> ProtocolConfig {
     let out =

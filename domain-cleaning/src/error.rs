@@ -1,6 +1,6 @@
 //! The crate's error type. Every message names the field or input and the bad value.
 
-use hh_swarm::range::number;
+use hh_swarm::sim::range::number;
 
 /// Everything that can go wrong in the cleaning domain's building blocks.
 #[derive(Debug, thiserror::Error)]

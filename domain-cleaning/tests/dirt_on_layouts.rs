@@ -3,7 +3,7 @@
 
 use domain_cleaning::experiment::CleaningLoop;
 use domain_cleaning::{CellKind, CleaningParams, plots};
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 #[test]
 fn every_layout_has_dirt_on_its_surfaces_only() {

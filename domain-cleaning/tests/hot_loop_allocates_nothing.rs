@@ -5,7 +5,7 @@ use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use domain_cleaning::{CellKind, CleaningParams, DirtGrid};
-use hh_swarm::controller::Pose;
+use hh_swarm::sim::controller::Pose;
 use nalgebra::Point2;
 
 /// Counts the allocations made on threads that asked to be watched.

@@ -14,7 +14,7 @@ use std::path::PathBuf;
 use std::str::FromStr;
 
 use domain_rendezvous::{BatchConfig, CleaningUsage, RendezvousRunConfig, run_batch};
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 fn main() {
     if let Err(message) = run() {

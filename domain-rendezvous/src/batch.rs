@@ -15,7 +15,7 @@ use hh_experiment::batch::{self, Batch, MAX_THREADS, Progress};
 use hh_experiment::report::write_json;
 use hh_experiment::seeds::run_seed;
 use hh_experiment::store::{RunStore, Stored};
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 use serde::{Deserialize, Serialize};
 
 use crate::report::{CleaningUsage, RendezvousReport};

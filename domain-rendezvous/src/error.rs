@@ -2,9 +2,9 @@
 
 use std::path::PathBuf;
 
-use hh_swarm::facade::{FacadeError, LayoutError, PlacementError};
-use hh_swarm::range::number;
-use hh_swarm::swarm::SwarmError;
+use hh_swarm::run::SwarmError;
+use hh_swarm::sim::facade::{FacadeError, LayoutError, PlacementError};
+use hh_swarm::sim::range::number;
 
 /// Everything that can go wrong setting up, running or reporting rendezvous experiments.
 #[derive(Debug, thiserror::Error)]

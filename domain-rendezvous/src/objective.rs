@@ -8,8 +8,8 @@
 //! ([`PeerTable`]); beacons older than a horizon are ignored, so robots that fell or died drop
 //! out of the estimate.
 
-use hh_swarm::controller::Sensors;
-use hh_swarm::swarm::{PeerTable, SwarmObjective};
+use hh_swarm::robot::hyper::{PeerTable, SwarmObjective};
+use hh_swarm::sim::controller::Sensors;
 use nalgebra::Point2;
 
 /// `f_t = (|p_start − c| − |p_end − c|) / T` for one robot, where `c` is its centroid estimate.
@@ -68,7 +68,7 @@ impl SwarmObjective for RendezvousObjective {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use hh_swarm::controller::{Pose, RobotId};
+    use hh_swarm::sim::controller::{Pose, RobotId};
 
     fn at(x: f64, y: f64, tick: u64) -> Sensors {
         Sensors {

@@ -6,11 +6,11 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 use hh_core::AnySelector;
-use hh_swarm::controller::Pose;
-use hh_swarm::facade::{Facade, Layout, Placement, place_robots};
+use hh_swarm::run::trace::{RunLabel, TraceHeader, TraceMetric, TraceTo, TraceWriter};
+use hh_swarm::run::{IterationRecord, MAX_ROBOTS, SwarmConfig, SwarmRun};
+use hh_swarm::sim::controller::Pose;
 use hh_swarm::sim::derive_seed;
-use hh_swarm::swarm::{IterationRecord, MAX_ROBOTS, SwarmConfig, SwarmRun};
-use hh_swarm::trace::{RunLabel, TraceHeader, TraceMetric, TraceTo, TraceWriter};
+use hh_swarm::sim::facade::{Facade, Layout, Placement, place_robots};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
@@ -353,7 +353,7 @@ mod tests {
         assert_eq!(plain.diameter_per_iteration, traced.diameter_per_iteration);
         assert_eq!(plain.chosen_per_iteration, traced.chosen_per_iteration);
         let text = String::from_utf8(bytes).unwrap();
-        let summary = hh_swarm::trace::check_trace(&text).unwrap();
+        let summary = hh_swarm::run::trace::check_trace(&text).unwrap();
         assert_eq!(summary.header.domain, "rendezvous");
         assert_eq!((summary.iterations, summary.header.robots), (3, 4));
         assert_eq!(

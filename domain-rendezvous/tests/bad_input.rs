@@ -3,7 +3,7 @@
 use domain_rendezvous::{
     BatchConfig, RendezvousError, RendezvousRunConfig, run_batch, run_rendezvous,
 };
-use hh_swarm::facade::{Layout, PlacementError};
+use hh_swarm::sim::facade::{Layout, PlacementError};
 
 fn field_of(config: RendezvousRunConfig) -> &'static str {
     match run_rendezvous(&config) {

@@ -7,7 +7,7 @@ use domain_rendezvous::report::{REPORT_JSON, REPORT_MD, USAGE_PNG};
 use domain_rendezvous::{
     BatchConfig, RendezvousError, RendezvousRunConfig, RendezvousSummary, run_batch,
 };
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 fn tiny(out_dir: PathBuf, jobs: usize) -> BatchConfig {
     BatchConfig {

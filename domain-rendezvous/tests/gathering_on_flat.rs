@@ -4,7 +4,7 @@
 use std::sync::OnceLock;
 
 use domain_rendezvous::{RendezvousRunConfig, RendezvousSummary, run_rendezvous};
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 /// The ten runs, computed once for the tests of this file.
 fn ten_seeds() -> &'static [RendezvousSummary] {

@@ -4,11 +4,11 @@
 use std::hint::black_box;
 
 use criterion::{BatchSize, Criterion, Throughput, criterion_group, criterion_main};
-use hh_swarm::controller::Pose;
-use hh_swarm::facade::{Layout, Placement, place_robots};
-use hh_swarm::robot::RobotParams;
+use hh_swarm::robot::wander::WanderAvoid;
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::controller::Pose;
+use hh_swarm::sim::facade::{Layout, Placement, place_robots};
 use hh_swarm::sim::{SimConfig, Simulation};
-use hh_swarm::wander::WanderAvoid;
 use nalgebra::Point2;
 
 fn wander_swarm(robots: usize) -> Simulation<WanderAvoid> {

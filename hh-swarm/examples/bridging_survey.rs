@@ -7,9 +7,9 @@
 //! cargo run --release -p hh-swarm --example bridging_survey -- gaps 1 10 [iterations]
 //! ```
 
-use hh_swarm::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
-use hh_swarm::facade::{Layout, Placement, place_robots};
-use hh_swarm::robot::RobotParams;
+use hh_swarm::robot::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::facade::{Layout, Placement, place_robots};
 use hh_swarm::sim::{SimConfig, Simulation};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

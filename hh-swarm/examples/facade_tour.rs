@@ -8,11 +8,11 @@
 use std::fs::File;
 use std::io::BufWriter;
 
-use hh_swarm::facade::{Layout, Placement, place_robots};
-use hh_swarm::robot::RobotParams;
+use hh_swarm::robot::wander::WanderAvoid;
+use hh_swarm::run::trace::{RunLabel, TraceHeader, TraceMetric, TraceWriter};
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::facade::{Layout, Placement, place_robots};
 use hh_swarm::sim::{SimConfig, Simulation};
-use hh_swarm::trace::{RunLabel, TraceHeader, TraceMetric, TraceWriter};
-use hh_swarm::wander::WanderAvoid;
 
 const ROBOTS: usize = 10;
 const SECONDS: f64 = 120.0;

@@ -9,9 +9,10 @@
 #[path = "clock/mod.rs"]
 mod clock;
 
-use hh_swarm::controller::Sensors;
-use hh_swarm::facade::{Layout, Placement, place_robots};
-use hh_swarm::swarm::{PeerTable, SwarmConfig, SwarmObjective, SwarmRun};
+use hh_swarm::robot::hyper::{PeerTable, SwarmObjective};
+use hh_swarm::run::{SwarmConfig, SwarmRun};
+use hh_swarm::sim::controller::Sensors;
+use hh_swarm::sim::facade::{Layout, Placement, place_robots};
 
 /// Robot-ticks measured per size; the run covers several decision intervals.
 const ROBOT_TICKS: u64 = 4_000_000;

@@ -10,10 +10,10 @@
 #[path = "clock/mod.rs"]
 mod clock;
 
-use hh_swarm::facade::{Layout, Placement, place_robots};
-use hh_swarm::robot::RobotParams;
+use hh_swarm::robot::wander::WanderAvoid;
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::facade::{Layout, Placement, place_robots};
 use hh_swarm::sim::{SimConfig, Simulation};
-use hh_swarm::wander::WanderAvoid;
 
 /// Robot-ticks measured per size (after a warm-up of a tenth as many).
 const ROBOT_TICKS: u64 = 2_000_000;

@@ -2,10 +2,10 @@
 //! scenario, with every robot running that one behaviour in the full simulation (physics,
 //! sensing, docking, falls).
 
-use hh_swarm::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
-use hh_swarm::controller::{Pose, RobotId};
-use hh_swarm::facade::{Facade, FacadeSpec, Rect};
-use hh_swarm::robot::RobotParams;
+use hh_swarm::robot::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::controller::{Pose, RobotId};
+use hh_swarm::sim::facade::{Facade, FacadeSpec, Rect};
 use hh_swarm::sim::{SimConfig, Simulation};
 use nalgebra::{Point2, Vector2};
 
@@ -213,7 +213,7 @@ fn circling_traces_a_spiral() {
     for second in 0..28 {
         sim.run(ticks(1.0), &mut ());
         let pose = sim.robot(RobotId(0)).unwrap().pose;
-        let turned = hh_swarm::avoidance::wrap_angle(pose.heading - previous.heading).abs();
+        let turned = hh_swarm::robot::avoidance::wrap_angle(pose.heading - previous.heading).abs();
         let travelled = (pose.position - previous.position).norm();
         radius_at.push((second, travelled / turned));
         previous = pose;
@@ -240,7 +240,7 @@ fn no_behaviour_loses_robots_on_the_gaps_layout() {
     // Ten robots on the largest surface of a `gaps` facade, each behaviour for one decision
     // interval (40 s): the avoidance, and for the docking behaviours the structures, keep every
     // robot on the facade.
-    use hh_swarm::facade::{Layout, Placement, place_robots};
+    use hh_swarm::sim::facade::{Layout, Placement, place_robots};
     for seed in [3, 4] {
         let facade = Layout::Gaps.generate(seed).unwrap();
         let surface = Placement::OnSurface(facade.largest_surface());

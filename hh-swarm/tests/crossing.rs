@@ -6,10 +6,10 @@
 //! and crosses. Also with every robot started askew to the gap, and across the widest default
 //! gap (0.9 m).
 
-use hh_swarm::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
-use hh_swarm::controller::Pose;
-use hh_swarm::facade::{Facade, FacadeSpec, Layout, Placement, Rect, place_robots};
-use hh_swarm::robot::RobotParams;
+use hh_swarm::robot::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::controller::Pose;
+use hh_swarm::sim::facade::{Facade, FacadeSpec, Layout, Placement, Rect, place_robots};
 use hh_swarm::sim::{SimConfig, Simulation};
 use nalgebra::{Point2, Vector2};
 

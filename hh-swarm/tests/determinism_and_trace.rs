@@ -1,13 +1,13 @@
 //! Determinism (the same inputs and seed give bit-identical trajectories) and the trace.
 
-use hh_swarm::controller::{Actuators, Controller, Envelope, Pose, RobotId, Sensors};
-use hh_swarm::facade::{Barriers, Facade, FacadeSpec, Layout, Placement, Rect, place_robots};
-use hh_swarm::robot::RobotParams;
-use hh_swarm::sim::{SimConfig, Simulation};
-use hh_swarm::trace::{
+use hh_swarm::robot::wander::WanderAvoid;
+use hh_swarm::run::trace::{
     RunLabel, TraceError, TraceHeader, TraceLine, TraceMetric, TraceWriter, check_trace,
 };
-use hh_swarm::wander::WanderAvoid;
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::controller::{Actuators, Controller, Envelope, Pose, RobotId, Sensors};
+use hh_swarm::sim::facade::{Barriers, Facade, FacadeSpec, Layout, Placement, Rect, place_robots};
+use hh_swarm::sim::{SimConfig, Simulation};
 use nalgebra::Point2;
 
 fn wander_run(seed: u64) -> Simulation<WanderAvoid> {
@@ -99,7 +99,7 @@ fn trace_has_a_header_frame_zero_one_frame_per_period_and_an_end() {
     let last = frames[10];
     assert_eq!(last.robots.len() + last.lost, 20);
     let r = &last.robots[0];
-    let live = sim.robot(hh_swarm::controller::RobotId(r.0)).unwrap();
+    let live = sim.robot(hh_swarm::sim::controller::RobotId(r.0)).unwrap();
     // Positions and headings are rounded to a thousandth.
     assert!(
         (r.1 - live.pose.position.x).abs() <= 5e-4 && (r.2 - live.pose.position.y).abs() <= 5e-4

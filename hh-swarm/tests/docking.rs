@@ -3,7 +3,7 @@
 mod common;
 
 use common::{Scripted, flat_facade, sim, ticks};
-use hh_swarm::controller::{Pose, RobotId};
+use hh_swarm::sim::controller::{Pose, RobotId};
 
 fn pair_side_by_side(
     dock: bool,
@@ -200,7 +200,7 @@ fn docked_chain_of_five_keeps_its_shape_while_turning() {
 
 #[test]
 fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
-    use hh_swarm::controller::{Actuators, Controller, Envelope, GripperCommand, Sensors};
+    use hh_swarm::sim::controller::{Actuators, Controller, Envelope, GripperCommand, Sensors};
     /// Robot 1 pins to robot 0 at once; robot 0 then drives ahead while turning left.
     #[derive(Clone, Debug, Default)]
     struct PinScript(u32);
@@ -222,7 +222,7 @@ fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
     let starts = [Pose::new(3.64, 3.0, 0.0), Pose::new(3.0, 3.0, 0.0)];
     let mut s = hh_swarm::sim::Simulation::new(
         flat_facade(8.0, 8.0, vec![]),
-        hh_swarm::robot::RobotParams::default(),
+        hh_swarm::sim::body::RobotParams::default(),
         hh_swarm::sim::SimConfig::default(),
         &starts,
         vec![PinScript::default(), PinScript::default()],
@@ -237,7 +237,7 @@ fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
     );
     let spacing = (a.position - b.position).norm();
     assert!((spacing - 0.64).abs() < 0.02, "pinned spacing {spacing}");
-    let bend = hh_swarm::avoidance::wrap_angle(a.heading - b.heading);
+    let bend = hh_swarm::robot::avoidance::wrap_angle(a.heading - b.heading);
     assert!(
         bend > 0.3,
         "the leader turned relative to its partner: {bend}"

@@ -6,8 +6,8 @@ mod common;
 use std::f64::consts::FRAC_PI_2;
 
 use common::{Scripted, sim, ticks};
-use hh_swarm::controller::{Pose, RobotId};
-use hh_swarm::facade::{
+use hh_swarm::sim::controller::{Pose, RobotId};
+use hh_swarm::sim::facade::{
     Barriers, Facade, FacadeError, FacadeSpec, Obstacle, Rect, Side, SurfaceEdge,
 };
 

@@ -3,7 +3,7 @@
 mod common;
 
 use common::{Scripted, gap_facade, sim, ticks};
-use hh_swarm::controller::{Pose, RobotId};
+use hh_swarm::sim::controller::{Pose, RobotId};
 
 #[test]
 fn lone_robot_falls_into_gap() {

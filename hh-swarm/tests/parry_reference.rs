@@ -6,7 +6,7 @@
 //! parry2d has no disk-rectangle area, but it intersects convex polygons: a polygon inscribed in
 //! the disk and one circumscribed about it bracket the exact area, whatever the rectangle.
 
-use hh_swarm::facade::{Obstacle, Rect, disk_rect_area};
+use hh_swarm::sim::facade::{Obstacle, Rect, disk_rect_area};
 use nalgebra::Point2;
 use parry2d::math::{Pose, Vector};
 use parry2d::query::{PointQuery, intersection_test};

@@ -3,8 +3,8 @@
 mod common;
 
 use common::{Scripted, flat_facade, sim, ticks};
-use hh_swarm::controller::{Pose, RobotId};
-use hh_swarm::facade::Obstacle;
+use hh_swarm::sim::controller::{Pose, RobotId};
+use hh_swarm::sim::facade::Obstacle;
 
 #[test]
 fn robot_driving_into_an_obstacle_stops_at_it() {

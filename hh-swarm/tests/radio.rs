@@ -3,9 +3,9 @@
 mod common;
 
 use common::{Scripted, flat_facade};
-use hh_swarm::controller::{Pose, RobotId};
-use hh_swarm::radio::RadioConfig;
-use hh_swarm::robot::RobotParams;
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::controller::{Pose, RobotId};
+use hh_swarm::sim::radio::RadioConfig;
 use hh_swarm::sim::{SimConfig, Simulation};
 
 fn three_broadcasters(radio: RadioConfig) -> Simulation<Scripted> {

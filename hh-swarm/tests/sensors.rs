@@ -5,8 +5,8 @@ mod common;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use common::{Scripted, flat_facade, gap_facade, sim};
-use hh_swarm::controller::{Pose, RobotId};
-use hh_swarm::facade::Obstacle;
+use hh_swarm::sim::controller::{Pose, RobotId};
+use hh_swarm::sim::facade::Obstacle;
 use hh_swarm::sim::{LoopFunctions, WorldView};
 
 #[test]

@@ -1,8 +1,9 @@
 //! The swarm run end to end: hyper-heuristic robots on a real simulated facade, voting by radio.
 
-use hh_swarm::controller::Sensors;
-use hh_swarm::facade::{Layout, Placement, place_robots};
-use hh_swarm::swarm::{PeerTable, SwarmConfig, SwarmObjective, SwarmReport, SwarmRun};
+use hh_swarm::robot::hyper::{PeerTable, SwarmObjective};
+use hh_swarm::run::{SwarmConfig, SwarmReport, SwarmRun};
+use hh_swarm::sim::controller::Sensors;
+use hh_swarm::sim::facade::{Layout, Placement, place_robots};
 
 /// A simple objective: distance travelled per second over the interval.
 #[derive(Clone, Default)]

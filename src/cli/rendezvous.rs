@@ -17,8 +17,8 @@ use hh_experiment::batch::{self, Batch};
 use hh_experiment::report::{write_csv, write_json};
 use hh_experiment::seeds::run_seed;
 use hh_experiment::store::{RunStore, Stored};
-use hh_swarm::facade::Layout;
-use hh_swarm::trace::TraceTo;
+use hh_swarm::run::trace::TraceTo;
+use hh_swarm::sim::facade::Layout;
 use serde::Serialize;
 
 use super::output::prepare_out;

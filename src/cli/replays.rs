@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use hh_experiment::store::write_atomic;
-use hh_swarm::trace::TraceTo;
+use hh_swarm::run::trace::TraceTo;
 
 use super::CliError;
 use super::trace_file::{self, DEFAULT_EVERY_TICKS};

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::Args;
 use domain_cleaning::experiment::{Scenario, run_cleaning_traced};
 use domain_cleaning::protocol::{Arm, ProtocolConfig, reproduce};
-use hh_swarm::behaviours::Repository;
+use hh_swarm::robot::behaviours::Repository;
 
 use super::output::prepare_out;
 use super::replays::{self, Replay};

@@ -8,9 +8,9 @@ use domain_cleaning::experiment::{
 };
 use domain_cleaning::plots;
 use hh_core::AnySelector;
-use hh_swarm::behaviours::Repository;
-use hh_swarm::facade::Layout;
-use hh_swarm::trace::TraceTo;
+use hh_swarm::robot::behaviours::Repository;
+use hh_swarm::run::trace::TraceTo;
+use hh_swarm::sim::facade::Layout;
 use serde::Serialize;
 
 use hh_experiment::report::{write_csv, write_json};

@@ -6,7 +6,7 @@ use std::io::{self, BufWriter};
 use std::path::Path;
 
 use clap::Args;
-use hh_swarm::trace::TraceTo;
+use hh_swarm::run::trace::TraceTo;
 
 use super::CliError;
 

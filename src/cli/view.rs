@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use hh_experiment::store::write_atomic;
-use hh_swarm::trace::check_trace;
+use hh_swarm::run::trace::check_trace;
 
 use super::CliError;
 use super::trace_file::TRACE_FILE;

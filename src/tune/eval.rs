@@ -65,7 +65,7 @@ pub fn cost(fixed: &Fixed, instance: Instance, config: &Configuration) -> Result
 
 #[cfg(test)]
 mod tests {
-    use hh_swarm::facade::Layout;
+    use hh_swarm::sim::facade::Layout;
 
     use super::*;
 

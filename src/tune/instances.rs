@@ -7,7 +7,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 /// The first training seed: 9 × 10⁹. Instance i of a layout has seed `TRAINING_SEED_BASE + i`.
 pub const TRAINING_SEED_BASE: u64 = 9_000_000_000;

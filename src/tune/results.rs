@@ -8,7 +8,7 @@ use std::path::Path;
 use domain_cleaning::experiment::Scenario;
 use domain_cleaning::plots::{LinePanel, Series, SeriesStyle, line_panels};
 use hh_experiment::store::write_atomic;
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 use serde::Deserialize;
 
 use super::TuneError;

@@ -4,7 +4,7 @@
 //! facade, dirt, robots and the timeline, `viewer.js` holds the playback state, the controls and
 //! `window.viewer` (the page's API for tests and measurements).
 
-use hh_swarm::trace::TraceSummary;
+use hh_swarm::run::trace::TraceSummary;
 
 const TEMPLATE: &str = include_str!("assets/viewer.html");
 const STYLE: &str = include_str!("assets/viewer.css");

@@ -21,7 +21,7 @@
 
 mod strip;
 
-use hh_swarm::controller::Pose;
+use hh_swarm::sim::controller::Pose;
 use nalgebra::{Point2, Vector2};
 use serde::{Deserialize, Serialize};
 

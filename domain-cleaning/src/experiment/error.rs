@@ -1,5 +1,5 @@
-use hh_swarm::facade::{FacadeError, LayoutError, PlacementError};
-use hh_swarm::swarm::SwarmError;
+use hh_swarm::run::SwarmError;
+use hh_swarm::sim::facade::{FacadeError, LayoutError, PlacementError};
 
 use super::NotATable;
 use crate::CleaningError;

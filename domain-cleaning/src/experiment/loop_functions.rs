@@ -1,5 +1,5 @@
-use hh_swarm::controller::{Pose, RobotId};
-use hh_swarm::facade::Facade;
+use hh_swarm::sim::controller::{Pose, RobotId};
+use hh_swarm::sim::facade::Facade;
 use hh_swarm::sim::{LoopFunctions, WorldView};
 
 use crate::dirt::{CellKind, DirtGrid};

@@ -1,10 +1,11 @@
 use std::collections::BTreeMap;
 use std::time::Instant;
 
-use hh_swarm::facade::Facade;
+use hh_swarm::robot::hyper::HyperHeuristicRobot;
+use hh_swarm::run::trace::{TraceHeader, TraceTo, TraceWriter};
+use hh_swarm::run::{IterationRecord, SwarmRun};
 use hh_swarm::sim::Simulation;
-use hh_swarm::swarm::{HyperHeuristicRobot, IterationRecord, SwarmRun};
-use hh_swarm::trace::{TraceHeader, TraceTo, TraceWriter};
+use hh_swarm::sim::facade::Facade;
 use serde::{Deserialize, Serialize};
 
 use super::{CleaningLoop, CleaningObjective, RunError, Scenario, trace};
@@ -187,7 +188,7 @@ fn run(
 
 #[cfg(test)]
 mod tests {
-    use hh_swarm::facade::Layout;
+    use hh_swarm::sim::facade::Layout;
 
     use super::*;
 
@@ -274,14 +275,14 @@ mod tests {
         );
         assert_eq!(plain.heuristic_usage, traced.heuristic_usage);
         let text = String::from_utf8(bytes).unwrap();
-        let summary = hh_swarm::trace::check_trace(&text).unwrap();
+        let summary = hh_swarm::run::trace::check_trace(&text).unwrap();
         let ticks = 3 * summary.header.iteration_ticks + 1;
         assert_eq!(summary.frames, ticks / 8 + 1);
         assert_eq!((summary.iterations, summary.header.robots), (3, 4));
         let lines = || text.lines().map(|l| serde_json::from_str(l).unwrap());
         let grids: Vec<_> = lines()
             .filter_map(|l| match l {
-                hh_swarm::trace::TraceLine::Grid(g) => Some(g),
+                hh_swarm::run::trace::TraceLine::Grid(g) => Some(g),
                 _ => None,
             })
             .collect();
@@ -289,14 +290,14 @@ mod tests {
             grids.iter().map(|g| g.iteration).collect::<Vec<_>>(),
             [0, 1, 2, 3]
         );
-        let cleaned = |g: &hh_swarm::trace::TraceGrid| {
+        let cleaned = |g: &hh_swarm::run::trace::TraceGrid| {
             g.decode().unwrap().iter().filter(|&&c| c < 254).count()
         };
         assert_eq!(cleaned(&grids[0]), 0, "fresh dirt everywhere at the start");
         assert!(cleaned(&grids[3]) > cleaned(&grids[1]));
         let metrics: Vec<f64> = lines()
             .filter_map(|l| match l {
-                hh_swarm::trace::TraceLine::Iteration(i) => Some(i.metric),
+                hh_swarm::run::trace::TraceLine::Iteration(i) => Some(i.metric),
                 _ => None,
             })
             .collect();

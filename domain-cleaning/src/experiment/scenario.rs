@@ -1,7 +1,7 @@
-use hh_swarm::controller::Pose;
-use hh_swarm::facade::{Facade, FacadeSpec, Layout, Placement, place_robots};
+use hh_swarm::run::{SwarmConfig, check_robot_count};
+use hh_swarm::sim::controller::Pose;
 use hh_swarm::sim::derive_seed;
-use hh_swarm::swarm::{SwarmConfig, check_robot_count};
+use hh_swarm::sim::facade::{Facade, FacadeSpec, Layout, Placement, place_robots};
 use serde::{Deserialize, Serialize};
 
 use super::{RunError, toml_shape};
@@ -111,7 +111,7 @@ impl Scenario {
     }
 
     /// Checks every field that can be checked without building the facade: the robot count
-    /// (1 to [`hh_swarm::swarm::MAX_ROBOTS`]), the dirt's and the swarm's parameters.
+    /// (1 to [`hh_swarm::run::MAX_ROBOTS`]), the dirt's and the swarm's parameters.
     pub fn validate(&self) -> Result<(), RunError> {
         check_robot_count(self.robots)?;
         if self.layout.is_some() && self.facade.is_some() {

@@ -1,5 +1,5 @@
-use hh_swarm::controller::Sensors;
-use hh_swarm::swarm::{PeerTable, SwarmObjective};
+use hh_swarm::robot::hyper::{PeerTable, SwarmObjective};
+use hh_swarm::sim::controller::Sensors;
 
 use crate::CleaningEfficiency;
 

@@ -3,7 +3,7 @@
 //! defaults. A scenario is checked against the shape of a full one first: wherever that shape
 //! has a table, the scenario must have a table (and an array of tables holds tables).
 
-use hh_swarm::facade::{Barriers, FacadeSpec, Obstacle, Placement, Rect, Side, SurfaceEdge};
+use hh_swarm::sim::facade::{Barriers, FacadeSpec, Obstacle, Placement, Rect, Side, SurfaceEdge};
 use toml::{Table, Value};
 
 use super::Scenario;

@@ -1,7 +1,7 @@
 //! What a cleaning run adds to its trace: the header's label and the dirt map after every
 //! iteration (and at the start).
 
-use hh_swarm::trace::{RunLabel, TraceGrid, TraceMetric};
+use hh_swarm::run::trace::{RunLabel, TraceGrid, TraceMetric};
 
 use super::Scenario;
 use crate::dirt::{CellKind, DirtGrid};

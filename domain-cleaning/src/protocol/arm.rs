@@ -1,7 +1,7 @@
 use hh_core::AnySelector;
 use hh_experiment::seeds::run_seed;
-use hh_swarm::behaviours::{BehaviourKind, Repository};
-use hh_swarm::facade::Layout;
+use hh_swarm::robot::behaviours::{BehaviourKind, Repository};
+use hh_swarm::sim::facade::Layout;
 use serde::{Deserialize, Serialize};
 
 use super::ProtocolConfig;

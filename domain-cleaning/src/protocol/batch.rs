@@ -5,13 +5,13 @@ use std::time::Instant;
 use hh_experiment::batch::{self, Batch, MAX_THREADS, Progress};
 use hh_experiment::report::{write_csv, write_json, write_text};
 use hh_experiment::store::{RunStore, Stored};
-use hh_swarm::behaviours::BehaviourKind;
-use hh_swarm::facade::Layout;
-use hh_swarm::swarm::SwarmConfig;
+use hh_swarm::robot::behaviours::BehaviourKind;
+use hh_swarm::run::SwarmConfig;
+use hh_swarm::sim::facade::Layout;
 use serde::{Deserialize, Serialize};
 
 use hh_core::AnySelector;
-use hh_swarm::hyper::HyperParameters;
+use hh_swarm::run::parameters::HyperParameters;
 
 use super::record::{ProtocolRun, STORE_FORMAT};
 use super::{Arm, ProtocolError, RunKey};

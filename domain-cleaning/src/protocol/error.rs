@@ -1,6 +1,6 @@
 use std::path::PathBuf;
 
-use hh_swarm::range::number;
+use hh_swarm::sim::range::number;
 
 use crate::CleaningError;
 use crate::experiment::RunError;

@@ -1,4 +1,4 @@
-use hh_swarm::swarm::IterationRecord;
+use hh_swarm::run::IterationRecord;
 use serde::{Deserialize, Serialize};
 
 use crate::DirtGrid;

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 use serde::{Deserialize, Serialize};
 
 use super::paper;
@@ -327,7 +327,7 @@ fn hyper_parameter_section(out: &mut String, summary: &ReproduceSummary) {
         "{} The protocol sets each arm's selector itself (roulette wheel, greedy, simple random); \
          the learning arm of Sect. 5.2 is the roulette wheel.
 ",
-        hh_swarm::hyper::source_sentence(summary.scenario.as_deref(), hyper)
+        hh_swarm::run::parameters::source_sentence(summary.scenario.as_deref(), hyper)
     );
     out.push_str(&hyper.markdown_table());
     out.push('\n');
@@ -490,7 +490,7 @@ fn baseline_section(out: &mut String, differences: &mut Vec<String>, summary: &R
                 r.runs, r.mean_total_area, r.mean_surfaces_reached, r.surfaces, r.mean_robots_lost
             );
         };
-        let order = hh_swarm::behaviours::BehaviourKind::ALL.map(|k| k.name());
+        let order = hh_swarm::robot::behaviours::BehaviourKind::ALL.map(|k| k.name());
         let mut names: Vec<&String> = b.behaviours.keys().collect();
         names.sort_by_key(|n| order.iter().position(|o| o == n).unwrap_or(usize::MAX));
         for n in names {

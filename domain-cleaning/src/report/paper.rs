@@ -1,6 +1,6 @@
 //! The paper's own figures (Sect. 5.2, 5.3), to stand beside ours in every report.
 
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 /// Selector names as hh-core's `AnySelector::name` spells them.
 pub const ROULETTE: &str = "roulette";

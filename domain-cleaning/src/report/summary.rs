@@ -3,8 +3,8 @@
 use std::collections::BTreeMap;
 
 use hh_experiment::report::stats::mann_whitney;
-use hh_swarm::facade::Layout;
-use hh_swarm::hyper::HyperParameters;
+use hh_swarm::run::parameters::HyperParameters;
+use hh_swarm::sim::facade::Layout;
 use serde::{Deserialize, Serialize};
 
 use super::paper::{COMPARISONS, GREEDY, RANDOM, ROULETTE};

@@ -1,6 +1,6 @@
 use std::collections::BTreeMap;
 
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 use super::*;
 
@@ -283,9 +283,9 @@ fn vote_acceptance_entropy_and_saturation_by_hand() {
 #[test]
 fn report_shows_the_hyper_parameters_the_vote_the_entropy_and_saturation() {
     let mut summary = ReproduceSummary::from_runs(&synthetic()).unwrap();
-    let mut swarm = hh_swarm::swarm::SwarmConfig::default();
+    let mut swarm = hh_swarm::run::SwarmConfig::default();
     swarm.agent.learning.gamma = 0.1;
-    summary.hyper_parameters = Some(hh_swarm::hyper::HyperParameters::of(
+    summary.hyper_parameters = Some(hh_swarm::run::parameters::HyperParameters::of(
         &swarm,
         hh_core::AnySelector::Roulette,
     ));

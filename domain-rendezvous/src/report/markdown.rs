@@ -41,7 +41,7 @@ fn hyper_parameters(md: &mut String, r: &RendezvousReport) {
     let _ = writeln!(
         md,
         "{} The cleaning runs of the usage contrast take the same values.\n",
-        hh_swarm::hyper::source_sentence(r.scenario.as_deref(), &r.hyper_parameters)
+        hh_swarm::run::parameters::source_sentence(r.scenario.as_deref(), &r.hyper_parameters)
     );
     let _ = writeln!(md, "{}", r.hyper_parameters.markdown_table());
 }

@@ -10,9 +10,9 @@ pub mod stats;
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use hh_swarm::behaviours::BehaviourKind;
-use hh_swarm::facade::Layout;
-use hh_swarm::hyper::HyperParameters;
+use hh_swarm::robot::behaviours::BehaviourKind;
+use hh_swarm::run::parameters::HyperParameters;
+use hh_swarm::sim::facade::Layout;
 use serde::{Deserialize, Serialize};
 
 use crate::{BatchConfig, RendezvousError, RendezvousSummary};

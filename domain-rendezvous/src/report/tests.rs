@@ -1,7 +1,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use hh_swarm::facade::Layout;
+use hh_swarm::sim::facade::Layout;
 
 use super::*;
 use crate::RendezvousRunConfig;

@@ -1,11 +1,11 @@
 //! Shared fixtures for the simulation's integration tests.
 #![allow(dead_code)]
 
-use hh_swarm::controller::{
+use hh_swarm::sim::body::RobotParams;
+use hh_swarm::sim::controller::{
     Actuators, Controller, Envelope, GripperCommand, Pose, RobotId, Sensors,
 };
-use hh_swarm::facade::{Facade, FacadeSpec, Obstacle, Rect};
-use hh_swarm::robot::RobotParams;
+use hh_swarm::sim::facade::{Facade, FacadeSpec, Obstacle, Rect};
 use hh_swarm::sim::{SimConfig, Simulation};
 
 /// Two surfaces split by a vertical gap `[3.5, 3.5 + gap_m]`, 2 m tall, facade 9 m wide.

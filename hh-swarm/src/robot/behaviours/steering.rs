@@ -1,0 +1,305 @@
+//! Steering helpers shared by the behaviours: turning towards a heading or a point, cruising on a
+//! random heading, and the last stage every command passes through (avoidance, then the speed
+//! limits) before it reaches the wheels.
+
+use nalgebra::Vector2;
+use rand::{Rng, RngExt};
+use std::f64::consts::PI;
+
+use super::{BehaviourIo, Motion};
+use crate::robot::avoidance::{
+    Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist, wrap_angle,
+};
+use crate::sim::controller::{GripperCommand, Pose, Sensors};
+
+/// A proportional heading controller.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Steering {
+    pub limits: SpeedLimits,
+    /// Turn rate per radian of heading error, 1/s.
+    pub heading_gain_per_s: f64,
+}
+
+impl Steering {
+    /// Turn to reduce `heading_error` (radians, positive left) while driving at up to `speed_mps`;
+    /// the speed falls from full when aligned to zero at 60° off, so a robot facing more than 60°
+    /// away turns on the spot (rather than creeping sideways into whatever is beside it). The
+    /// turn rate is left unclamped (the [`Driver`] clamps what reaches the wheels), so that a
+    /// large heading error outweighs the avoidance's turn away from an obstacle beside the
+    /// path, and the robot can swing past it rather than stall facing it.
+    pub fn steer_heading(&self, heading_error: f64, speed_mps: f64) -> Twist {
+        let error = wrap_angle(heading_error);
+        let drive = ((error.cos() - 0.5) / 0.5).max(0.0);
+        Twist::new(
+            speed_mps.min(self.limits.linear_mps) * drive,
+            self.heading_gain_per_s * error,
+        )
+    }
+
+    /// Drive towards a point `offset` from the robot (facade frame, metres) at full speed,
+    /// slowing linearly within `arrive_radius_m` of it.
+    pub fn steer_towards(&self, pose: &Pose, offset: Vector2<f64>, arrive_radius_m: f64) -> Twist {
+        let distance_m = offset.norm();
+        if distance_m < 1e-9 {
+            return Twist::STOP;
+        }
+        let speed_mps = self.limits.linear_mps * (distance_m / arrive_radius_m).min(1.0);
+        self.steer_heading(offset.y.atan2(offset.x) - pose.heading, speed_mps)
+    }
+
+    /// Turn on the spot to `heading` (radians), stopping once within `tolerance_rad` of it.
+    /// Returns `None` once aligned.
+    pub fn turn_to(&self, pose: &Pose, heading: f64, tolerance_rad: f64) -> Option<Twist> {
+        let error = wrap_angle(heading - pose.heading);
+        (error.abs() > tolerance_rad).then(|| {
+            self.limits
+                .clamp(Twist::new(0.0, self.heading_gain_per_s * error))
+        })
+    }
+}
+
+/// The last stage of every behaviour: avoidance (Sect. 4.3), then the speed limits, written to
+/// the robot's [`Motion`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Driver {
+    pub steering: Steering,
+    avoidance: Avoidance,
+}
+
+/// At this support a robot stands on its own (Sect. 4: below one half it falls unless held),
+/// with a margin: a link goes only when both robots it joins stand.
+pub const STAND_SUPPORT: f64 = 0.6;
+
+/// Below this speed, m/s, a structure stands still: a link goes only then, or the structure
+/// would carry a robot let go of on, over the edge.
+const STILL_MPS: f64 = 0.02;
+
+/// The speed at which a hanging member drives its structure on to a surface, m/s.
+const SETTLE_MPS: f64 = 0.3;
+
+impl Driver {
+    pub fn new(steering: Steering, avoidance: AvoidanceParams) -> Self {
+        Self {
+            steering,
+            avoidance: Avoidance::new(avoidance),
+        }
+    }
+
+    /// Forgets any gap escape in progress (a behaviour's `begin`).
+    pub fn reset(&mut self) {
+        self.avoidance.reset();
+    }
+
+    /// Links left from a docked structure — a bridging chain caught over a gap by the end of its
+    /// interval, say — are released only when that drops nobody: when the structure stands still
+    /// and this robot and every partner it holds stand on their own (`STAND_SUPPORT`; a robot senses its partners'
+    /// support over the gripper, `Sensors::partner_support`). Until then a member that stands
+    /// holds still, its links held, and one that hangs drives the structure towards its
+    /// best-supported partner, back onto the surface that partner stands on. Returns the command
+    /// to give meanwhile, or `None` once the links may go (or there are none).
+    pub fn settle_links(&mut self, sensors: &Sensors) -> Option<Twist> {
+        let stands = |support: f64| support >= STAND_SUPPORT;
+        let still = sensors.speed_mps.abs() < STILL_MPS;
+        if sensors.docked_to.is_empty()
+            || (still
+                && stands(sensors.support)
+                && sensors.partners().all(|(_, support)| stands(support)))
+        {
+            return None;
+        }
+        if stands(sensors.support) {
+            return Some(Twist::STOP);
+        }
+        let best = sensors
+            .partners()
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+            .map(|(id, _)| id);
+        let towards = sensors
+            .neighbours
+            .iter()
+            .find(|n| Some(n.id) == best)
+            .map_or(0.0, |n| n.offset.dot(&sensors.pose.forward()).signum());
+        Some(Twist::new(towards * SETTLE_MPS, 0.0))
+    }
+
+    /// Makes `desired` safe and writes it, with `gripper`, to `io.motion`; returns what the
+    /// avoidance did.
+    pub fn drive(
+        &mut self,
+        io: &mut BehaviourIo<'_>,
+        desired: Twist,
+        gripper: GripperCommand,
+        exemptions: Exemptions,
+        rng: &mut dyn Rng,
+    ) -> Reaction {
+        let (twist, reaction) = self.avoidance.steer(io.sensors, desired, exemptions, rng);
+        self.command(io, twist, gripper);
+        reaction
+    }
+
+    /// Writes `twist` (clamped to the limits) and `gripper` to `io.motion` without avoidance: for
+    /// members of a rigid structure, which cannot turn away on their own and avoid as a
+    /// structure instead (see `shuttle`).
+    pub fn command(&self, io: &mut BehaviourIo<'_>, twist: Twist, gripper: GripperCommand) {
+        let twist = self.steering.limits.clamp(twist);
+        *io.motion = Motion {
+            linear_mps: twist.linear_mps,
+            angular_radps: twist.angular_radps,
+            gripper,
+        };
+    }
+
+    /// [`Driver::drive`] for a free robot: no exemptions, and any gripper link released (the
+    /// free behaviours have no use for links left over from a docking behaviour) — once that
+    /// drops nobody ([`Driver::settle_links`]; until then the robot settles, links held).
+    pub fn drive_free(
+        &mut self,
+        io: &mut BehaviourIo<'_>,
+        desired: Twist,
+        rng: &mut dyn Rng,
+    ) -> Reaction {
+        if let Some(settle) = self.settle_links(io.sensors) {
+            self.command(io, settle, GripperCommand::Hold);
+            return Reaction::Clear;
+        }
+        let gripper = if io.sensors.docked_to.is_empty() {
+            GripperCommand::Hold
+        } else {
+            GripperCommand::UndockAll
+        };
+        self.drive(io, desired, gripper, Exemptions::default(), rng)
+    }
+}
+
+/// Driving straight on a random heading that is renewed at random intervals (exploring, the
+/// straight lines of circling).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Cruise {
+    /// Heading to hold, radians.
+    pub heading: f64,
+    /// When a new heading is due, seconds of simulated time.
+    pub renew_at_s: f64,
+}
+
+impl Cruise {
+    /// A new uniformly random heading, held for a uniformly random time in `interval_s`.
+    pub fn renew(&mut self, now_s: f64, interval_s: (f64, f64), rng: &mut dyn Rng) {
+        self.heading = rng.random_range(-PI..PI);
+        self.renew_at_s = now_s + random_in(interval_s, rng);
+    }
+
+    /// The command that holds the heading (renewing it first if due).
+    pub fn desired(
+        &mut self,
+        steering: &Steering,
+        pose: &Pose,
+        now_s: f64,
+        interval_s: (f64, f64),
+        rng: &mut dyn Rng,
+    ) -> Twist {
+        if now_s >= self.renew_at_s {
+            self.renew(now_s, interval_s, rng);
+        }
+        steering.steer_heading(self.heading - pose.heading, steering.limits.linear_mps)
+    }
+
+    /// After the avoidance turned the robot away from a gap, carry on the way it now faces rather
+    /// than steering back to the edge.
+    pub fn follow_gap_escape(&mut self, reaction: Reaction, pose: &Pose) {
+        if reaction == Reaction::Gap {
+            self.heading = pose.heading;
+        }
+    }
+}
+
+/// A uniform draw from `[lo, hi]` (just `lo` if the range is empty).
+pub fn random_in((lo, hi): (f64, f64), rng: &mut dyn Rng) -> f64 {
+    if hi > lo {
+        rng.random_range(lo..=hi)
+    } else {
+        lo
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn steering() -> Steering {
+        Steering {
+            limits: SpeedLimits::default(),
+            heading_gain_per_s: 2.0,
+        }
+    }
+
+    #[test]
+    fn steering_turns_towards_the_target_and_respects_limits() {
+        let pose = Pose::new(0.0, 0.0, 0.0);
+        let left = steering().steer_towards(&pose, Vector2::new(1.0, 1.0), 0.5);
+        assert!(left.angular_radps > 0.0 && left.linear_mps > 0.0);
+        let behind = steering().steer_towards(&pose, Vector2::new(-3.0, -0.1), 0.5);
+        assert_eq!(behind.linear_mps, 0.0, "turns on the spot when facing away");
+        assert!(behind.angular_radps < -0.66, "unclamped: the driver clamps");
+        let near = steering().steer_towards(&pose, Vector2::new(0.1, 0.0), 0.5);
+        assert!(
+            (near.linear_mps - 0.1).abs() < 1e-12,
+            "slows within the arrival radius"
+        );
+    }
+
+    fn docked(support: f64, partner_support: f64, partner_at: Vector2<f64>) -> Sensors {
+        let mut partner = crate::robot::behaviours::test_support::neighbour(1, partner_at, 0.0);
+        partner.docked = true;
+        Sensors {
+            docked_to: vec![crate::sim::controller::RobotId(1)],
+            partner_support: vec![partner_support],
+            neighbours: vec![partner],
+            support,
+            ..Sensors::default()
+        }
+    }
+
+    fn driver() -> Driver {
+        Driver::new(steering(), AvoidanceParams::default())
+    }
+
+    #[test]
+    fn a_hanging_member_drives_towards_its_supported_partner() {
+        let mut driver = driver();
+        let behind = Vector2::new(-0.61, 0.0);
+        let twist = driver.settle_links(&docked(0.3, 1.0, behind)).unwrap();
+        assert!(twist.linear_mps < 0.0, "{twist:?}");
+        let ahead = Vector2::new(0.61, 0.0);
+        let twist = driver.settle_links(&docked(0.3, 1.0, ahead)).unwrap();
+        assert!(twist.linear_mps > 0.0, "{twist:?}");
+    }
+
+    #[test]
+    fn links_go_only_when_both_ends_stand() {
+        let mut driver = driver();
+        let at = Vector2::new(0.61, 0.0);
+        // The partner hangs: hold it, and stand still.
+        assert_eq!(
+            driver.settle_links(&docked(1.0, 0.4, at)),
+            Some(Twist::STOP)
+        );
+        // Both stand, even half over an edge: the link may go.
+        assert_eq!(driver.settle_links(&docked(0.7, 0.65, at)), None);
+        // … but not while the structure moves.
+        let mut moving = docked(0.7, 0.65, at);
+        moving.speed_mps = 0.2;
+        assert_eq!(driver.settle_links(&moving), Some(Twist::STOP));
+        // No links: nothing to settle.
+        assert_eq!(driver.settle_links(&Sensors::default()), None);
+    }
+
+    #[test]
+    fn turn_to_stops_when_aligned() {
+        let pose = Pose::new(0.0, 0.0, 3.1);
+        assert!(
+            steering().turn_to(&pose, -3.1, 0.1).is_none(),
+            "wraps across ±π"
+        );
+        assert!(steering().turn_to(&pose, 0.0, 0.1).is_some());
+    }
+}

@@ -1,0 +1,44 @@
+//! Synthetic sensors for the behaviours' unit tests.
+
+use nalgebra::Vector2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use super::{Behaviour, BehaviourIo, Motion};
+use crate::sim::controller::{Neighbour, RobotId, Sensors};
+
+/// A neighbour at `offset` (facade frame) of a robot facing +x, with the given heading.
+pub fn neighbour(id: u32, offset: Vector2<f64>, heading: f64) -> Neighbour {
+    Neighbour {
+        id: RobotId(id),
+        offset,
+        distance_m: offset.norm(),
+        bearing: offset.y.atan2(offset.x),
+        heading,
+        docked: false,
+    }
+}
+
+/// `begin` then one `apply` as robot 0, returning the motion.
+pub fn run_once(behaviour: &mut dyn Behaviour, sensors: &Sensors, seed: u64) -> Motion {
+    run_once_as(behaviour, sensors, RobotId(0), seed)
+}
+
+/// `begin` then one `apply` as robot `id`, returning the motion.
+pub fn run_once_as(
+    behaviour: &mut dyn Behaviour,
+    sensors: &Sensors,
+    id: RobotId,
+    seed: u64,
+) -> Motion {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut motion = Motion::default();
+    let mut io = BehaviourIo {
+        id,
+        sensors,
+        motion: &mut motion,
+    };
+    behaviour.begin(&mut io, &mut rng);
+    behaviour.apply(&mut io, &mut rng);
+    motion
+}

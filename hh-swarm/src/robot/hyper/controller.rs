@@ -1,0 +1,286 @@
+use hh_core::{Agent, AgentConfig, ObjectiveError};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::robot::behaviours::{
+    Behaviour, BehaviourIo, BehaviourKind, BehaviourParams, Motion, Repository,
+};
+use crate::robot::hyper::{PeerTable, SwarmMessage, SwarmObjective};
+use crate::robot::vote::{Commit, GroupDecision, VoteMessage, VoteParams};
+use crate::run::{SwarmConfig, SwarmError};
+use crate::sim::controller::{Actuators, Controller, Envelope, RobotId, Sensors};
+use crate::sim::derive_seed;
+
+/// What one robot made of one decision interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntervalOutcome {
+    pub interval: u32,
+    /// The heuristic the robot ran once the interval's vote ended (before that, the previous
+    /// interval's heuristic keeps running).
+    pub heuristic: usize,
+    /// Its objective value `f_t`, or why it was refused.
+    pub value: Result<f64, ObjectiveError>,
+    /// How the interval's vote ended on this robot (`None`: it never committed).
+    pub commit: Option<Commit>,
+}
+
+/// The hyper-heuristic controller every robot runs (Fig. 1 on a robot): its own agent, the
+/// behaviour repository, the group-decision protocol and the domain's objective.
+///
+/// Each control tick: read the radio (beacons, vote messages); at an interval boundary score
+/// the interval that ended (`f_t`, Eq. 1–3) and open the vote on the next; advance the vote and,
+/// on a commit, switch behaviour; run the current behaviour; record the tick for the objective.
+pub struct HyperHeuristicRobot<O> {
+    settings: RobotSettings,
+    /// The id and seed `init` was given, so `reset` can start over.
+    identity: Option<(RobotId, u64)>,
+    objective: O,
+    behaviours: Vec<Box<dyn Behaviour>>,
+    brain: Option<Brain>,
+    peers: PeerTable,
+    motion: Motion,
+    votes_out: Vec<(Option<RobotId>, VoteMessage)>,
+    outcomes: Vec<IntervalOutcome>,
+    pending_commit: Option<Commit>,
+}
+
+/// The parts of [`SwarmConfig`] a robot needs.
+#[derive(Clone, Debug)]
+struct RobotSettings {
+    agent: AgentConfig,
+    vote: VoteParams,
+    repository: Repository,
+    behaviours: BehaviourParams,
+    learning: bool,
+    iterations: u32,
+    interval_s: f64,
+    ticks_per_interval: u64,
+    beacon_period_ticks: Option<u32>,
+}
+
+/// The state built in `init`, once the robot knows its id and seed.
+struct Brain {
+    id: RobotId,
+    agent: Agent,
+    vote: GroupDecision,
+    rng: ChaCha8Rng,
+    running: usize,
+    begun: bool,
+}
+
+impl<O: SwarmObjective> HyperHeuristicRobot<O> {
+    /// A robot for a run configured by `config` (validated here), scoring with `objective`.
+    pub fn new(config: &SwarmConfig, objective: O) -> Result<Self, SwarmError> {
+        config.validate()?;
+        let settings = RobotSettings {
+            agent: config.effective_agent(),
+            vote: config.vote,
+            repository: config.repository.clone(),
+            behaviours: config.behaviour_params(),
+            learning: config.learning,
+            iterations: config.iterations,
+            interval_s: config.interval_s,
+            ticks_per_interval: config.ticks_per_interval(),
+            beacon_period_ticks: config.beacon_period_ticks,
+        };
+        Ok(Self {
+            behaviours: settings.repository.build(&settings.behaviours),
+            settings,
+            identity: None,
+            objective,
+            brain: None,
+            peers: PeerTable::default(),
+            motion: Motion::default(),
+            votes_out: Vec::new(),
+            outcomes: Vec::new(),
+            pending_commit: None,
+        })
+    }
+
+    /// The intervals this robot has finished, in order.
+    pub fn outcomes(&self) -> &[IntervalOutcome] {
+        &self.outcomes
+    }
+
+    /// The robot's agent (scores, counts), once initialised.
+    pub fn agent(&self) -> Option<&Agent> {
+        self.brain.as_ref().map(|b| &b.agent)
+    }
+
+    /// The repository's index of the behaviour running now.
+    pub fn running_index(&self) -> Option<usize> {
+        self.brain.as_ref().map(|b| b.running)
+    }
+
+    /// The behaviour running now, if it is one of the five.
+    pub fn running(&self) -> Option<BehaviourKind> {
+        self.running_index()
+            .and_then(|i| self.settings.repository.kind(i))
+    }
+
+    /// The name of the behaviour running now.
+    pub fn running_name(&self) -> Option<&str> {
+        self.running_index()
+            .and_then(|i| self.settings.repository.name(i))
+    }
+
+    /// The repository this robot chooses from.
+    pub fn repository(&self) -> &Repository {
+        &self.settings.repository
+    }
+
+    /// Whether this robot is proposing in a vote right now.
+    pub fn is_proposing(&self) -> bool {
+        self.brain.as_ref().is_some_and(|b| b.vote.is_proposing())
+    }
+
+    /// The interval whose vote this robot is in (or last finished).
+    pub fn vote_interval(&self) -> Option<u32> {
+        self.brain.as_ref().map(|b| b.vote.interval())
+    }
+
+    /// The positions heard from other robots' beacons.
+    pub fn peers(&self) -> &PeerTable {
+        &self.peers
+    }
+}
+
+impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
+    type Message = SwarmMessage;
+
+    fn init(&mut self, id: RobotId, seed: u64) {
+        self.identity = Some((id, seed));
+        let agent = Agent::new(self.behaviours.len(), &self.settings.agent, seed)
+            .expect("the agent configuration was validated when the robot was built");
+        let vote = GroupDecision::new(id, self.settings.vote, derive_seed(seed, 1))
+            .expect("the vote parameters were validated when the robot was built");
+        let running = agent.current();
+        self.brain = Some(Brain {
+            id,
+            agent,
+            vote,
+            rng: ChaCha8Rng::seed_from_u64(derive_seed(seed, 2)),
+            running,
+            begun: false,
+        });
+    }
+
+    fn control_step(
+        &mut self,
+        sensors: &Sensors,
+        inbox: &[Envelope<SwarmMessage>],
+        actuators: &mut Actuators<SwarmMessage>,
+    ) {
+        let Some(brain) = self.brain.as_mut() else {
+            return;
+        };
+        let tick = sensors.tick;
+        let mut commit = None;
+        {
+            let votes_out = &mut self.votes_out;
+            let mut send = |to: Option<RobotId>, m: VoteMessage| votes_out.push((to, m));
+            for envelope in inbox {
+                match envelope.payload {
+                    SwarmMessage::Beacon { position } => {
+                        self.peers
+                            .update(envelope.from, position, envelope.sent_tick)
+                    }
+                    SwarmMessage::Vote(m) => {
+                        if let Some(c) = brain.vote.on_message(
+                            &mut brain.agent,
+                            envelope.from,
+                            m,
+                            tick,
+                            &mut send,
+                        ) {
+                            commit = Some(c);
+                        }
+                    }
+                }
+            }
+            if tick.is_multiple_of(self.settings.ticks_per_interval) {
+                let boundary =
+                    u32::try_from(tick / self.settings.ticks_per_interval).unwrap_or(u32::MAX);
+                if boundary > 0 {
+                    let f = self
+                        .objective
+                        .finish(sensors, &self.peers, self.settings.interval_s);
+                    let value = if self.settings.learning {
+                        brain.agent.observe(f).map(|()| f)
+                    } else if f.is_finite() {
+                        Ok(f)
+                    } else {
+                        Err(ObjectiveError::NotFinite {
+                            iteration: u64::from(boundary),
+                            value: f,
+                        })
+                    };
+                    self.outcomes.push(IntervalOutcome {
+                        interval: boundary - 1,
+                        heuristic: brain.running,
+                        value,
+                        commit: self.pending_commit.take(),
+                    });
+                }
+                if boundary < self.settings.iterations {
+                    brain.vote.start(boundary, tick);
+                    self.objective.begin(sensors, &self.peers);
+                }
+            }
+            if let Some(c) = brain.vote.on_tick(&mut brain.agent, tick, &mut send) {
+                commit = Some(c);
+            }
+        }
+        self.motion = Motion::default();
+        let mut io = BehaviourIo {
+            id: brain.id,
+            sensors,
+            motion: &mut self.motion,
+        };
+        if let Some(c) = commit
+            && brain.agent.commit(c.heuristic).is_ok()
+        {
+            self.pending_commit = Some(c);
+            if c.heuristic != brain.running {
+                brain.running = c.heuristic;
+                brain.begun = false;
+            }
+        }
+        let behaviour = &mut self.behaviours[brain.running];
+        if !brain.begun {
+            behaviour.begin(&mut io, &mut brain.rng);
+            brain.begun = true;
+        }
+        behaviour.apply(&mut io, &mut brain.rng);
+        actuators.set_velocity(self.motion.linear_mps, self.motion.angular_radps);
+        actuators.gripper = self.motion.gripper;
+        self.objective.record(sensors, &self.peers);
+        if let Some(period) = self.settings.beacon_period_ticks
+            && tick.is_multiple_of(u64::from(period))
+        {
+            actuators.broadcast(SwarmMessage::Beacon {
+                position: sensors.pose.position,
+            });
+        }
+        actuators.outbox.extend(
+            self.votes_out
+                .drain(..)
+                .map(|(to, m)| (to, SwarmMessage::Vote(m))),
+        );
+    }
+
+    fn reset(&mut self) {
+        self.behaviours = self.settings.repository.build(&self.settings.behaviours);
+        self.peers.clear();
+        self.outcomes.clear();
+        self.pending_commit = None;
+        self.votes_out.clear();
+        if let Some((id, seed)) = self.identity {
+            self.init(id, seed);
+        }
+    }
+
+    fn tag(&self) -> &str {
+        self.running_name().unwrap_or("")
+    }
+}

@@ -1,0 +1,13 @@
+//! The hyper-heuristic controller every robot runs (Fig. 1 on a robot): its own agent, the
+//! behaviour repository, the group vote, and the domain's objective evaluated from its own
+//! sensors.
+
+mod controller;
+mod message;
+mod objective;
+mod peers;
+
+pub use controller::{HyperHeuristicRobot, IntervalOutcome};
+pub use message::SwarmMessage;
+pub use objective::SwarmObjective;
+pub use peers::PeerTable;

@@ -1,0 +1,529 @@
+//! The robots' sensors (Fig. 4 and Sect. 4.3), each a geometric query on the current state:
+//!
+//! - **IR ring**: `ir_ray_count` rays evenly spaced from straight ahead, each reporting the
+//!   distance from the body's edge to the first obstacle, barrier or robot within `ir_range_m`.
+//!   Robots this one is docked to are masked (the gripper holds them at the body's edge; a ray
+//!   would always read 0 and stall the avoidance law of every structure).
+//! - **Cliff probes**: three points `cliff_probe_ahead_m` beyond the body's edge, straight ahead
+//!   and at ±`cliff_probe_bearing_rad`; a probe reads `true` when no surface is under it.
+//! - **Range and bearing**: every robot within `neighbour_range_m`, centre to centre, with its
+//!   offset, bearing, heading and whether it is docked to this one; nearest first.
+//! - Own pose, odometry, speed, support and docking links, copied from the simulation state.
+//!
+//! Candidates come from uniform grids (robots: rebuilt each tick; obstacles and barriers: built
+//! once); ray casts against them are exact.
+
+mod bearing;
+mod cache;
+mod grid;
+mod ray;
+mod statics;
+
+use nalgebra::{Point2, Vector2};
+
+use crate::sim::RobotState;
+use crate::sim::assembly::Links;
+use crate::sim::body::RobotParams;
+use crate::sim::controller::{CliffReading, IrRay, Neighbour, ObstacleReading, RobotId, Sensors};
+use crate::sim::facade::Facade;
+use cache::StaticCaches;
+use grid::RobotGrid;
+use ray::RayScratch;
+use statics::{Candidates, StaticGrid};
+
+/// Wraps an angle to (−π, π].
+pub(crate) fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let mut a = a % TAU;
+    if a > PI {
+        a -= TAU;
+    } else if a <= -PI {
+        a += TAU;
+    }
+    a
+}
+
+/// Scratch of one robot's neighbour query (reused from robot to robot).
+#[derive(Default)]
+struct NeighbourQuery {
+    /// Robots in the grid cells near the robot, and their offsets and squared distances.
+    candidates: Vec<u32>,
+    offsets: Vec<(Vector2<f64>, f64)>,
+    /// Indices into `candidates` of those in neighbour range and of those the IR ring may see.
+    in_range: Vec<u32>,
+    in_ir: Vec<u32>,
+    /// The neighbours in candidate order, with their offsets in the robot's frame (left,
+    /// ahead) and their bearings.
+    found: Vec<Neighbour>,
+    lefts: Vec<f64>,
+    aheads: Vec<f64>,
+    bearings: Vec<f64>,
+    ranks: Vec<u32>,
+}
+
+/// Swarms up to this size take the branchy neighbour search (see `Sensing::sense`); larger
+/// ones the branch-free one. Both give the same lists, bit for bit.
+const BRANCHY_MAX_ROBOTS: usize = 200;
+
+/// Lists up to this long are sorted by rank (branch-free); longer ones by comparison sort.
+const RANK_SORT_MAX: usize = 24;
+
+impl NeighbourQuery {
+    /// Writes `found` into `out` nearest first, ties by id (distances are ≥ 0, so their bits
+    /// order as the numbers do, and ids are distinct: the order is total).
+    fn sort_into(&mut self, out: &mut Vec<Neighbour>) {
+        out.clear();
+        let n = self.found.len();
+        if n > RANK_SORT_MAX {
+            out.extend_from_slice(&self.found);
+            out.sort_unstable_by(|a, b| {
+                a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id))
+            });
+            return;
+        }
+        let key = |n: &Neighbour| (u128::from(n.distance_m.to_bits()) << 32) | u128::from(n.id.0);
+        self.ranks.clear();
+        for a in &self.found {
+            let ka = key(a);
+            let rank: u32 = self.found.iter().map(|b| u32::from(key(b) < ka)).sum();
+            self.ranks.push(rank);
+        }
+        out.extend_from_slice(&self.found);
+        for (a, &rank) in self.found.iter().zip(&self.ranks) {
+            out[rank as usize] = *a;
+        }
+    }
+}
+
+/// The sensing pipeline with its grids and scratch buffers (reused from tick to tick).
+pub(crate) struct Sensing {
+    robots: RobotGrid,
+    statics: StaticGrid,
+    /// (cos, sin) of each IR ray's bearing, and the bearing.
+    rays: Vec<(f64, f64, f64)>,
+    /// Cliff probe offsets in the robot frame (left, centre, right), metres.
+    probes: [Vector2<f64>; 3],
+    near: Candidates,
+    ray_scratch: RayScratch,
+    caches: StaticCaches,
+    /// Compact copy of each robot's position and heading for the neighbour queries.
+    bodies: Vec<[f64; 3]>,
+    query: NeighbourQuery,
+    /// [`BRANCHY_MAX_ROBOTS`], a field so tests can take either path.
+    branchy_max_robots: usize,
+    params: RobotParams,
+}
+
+impl Sensing {
+    pub(crate) fn new(facade: &Facade, params: &RobotParams) -> Self {
+        // Cells as wide as the query (the neighbour range, or the IR ring's reach for robots if
+        // longer): a query then visits at most three rows of three contiguous cells. Narrower
+        // cells give fewer candidates but more rows, and candidates are cheap to reject: at
+        // N = 1000, 3 m cells sense ~8 % faster than 1.13 m ones (2–4 m are alike).
+        let robot_cell_m = params
+            .neighbour_range_m
+            .max(2.0 * params.radius_m + params.ir_range_m);
+        let rays = (0..params.ir_ray_count)
+            .map(|k| {
+                let b = wrap_angle(std::f64::consts::TAU * k as f64 / params.ir_ray_count as f64);
+                (b.cos(), b.sin(), b)
+            })
+            .collect();
+        let d = params.radius_m + params.cliff_probe_ahead_m;
+        let b = params.cliff_probe_bearing_rad;
+        Self {
+            robots: RobotGrid::new(facade.bounds(), robot_cell_m),
+            statics: StaticGrid::new(facade, 1.0),
+            rays,
+            probes: [
+                Vector2::new(d * b.cos(), d * b.sin()),
+                Vector2::new(d, 0.0),
+                Vector2::new(d * b.cos(), -d * b.sin()),
+            ],
+            near: Candidates::default(),
+            ray_scratch: RayScratch::new(params.ir_ray_count),
+            caches: StaticCaches::new(),
+            bodies: Vec::new(),
+            query: NeighbourQuery::default(),
+            branchy_max_robots: BRANCHY_MAX_ROBOTS,
+            params: params.clone(),
+        }
+    }
+
+    /// Fills `sensors[i]` for every live robot `i`.
+    pub(crate) fn sense(
+        &mut self,
+        facade: &Facade,
+        robots: &[RobotState],
+        links: &Links,
+        tick: u64,
+        time_s: f64,
+        sensors: &mut [Sensors],
+    ) {
+        self.robots
+            .rebuild(robots.iter().map(|r| r.alive.then_some(r.pose.position)));
+        let params = &self.params;
+        let r = params.radius_m;
+        let ir_reach = r + params.ir_range_m;
+        let neighbour_range2 = params.neighbour_range_m * params.neighbour_range_m;
+        let robot_ir_range2 = (ir_reach + r) * (ir_reach + r);
+        let query_m = params.neighbour_range_m.max(ir_reach + r);
+        self.bodies.clear();
+        self.bodies.extend(
+            robots
+                .iter()
+                .map(|r| [r.pose.position.x, r.pose.position.y, r.pose.heading]),
+        );
+        let bodies = &self.bodies;
+        // Robots are visited in index order, so each robot's own state, sensors and static
+        // list stream through memory; the neighbour queries read only the compact `bodies` and
+        // the grid, which stay in cache.
+        for (i, (state, s)) in robots.iter().zip(sensors.iter_mut()).enumerate() {
+            if !state.alive {
+                continue;
+            }
+            let p = state.pose.position;
+            let (cos_h, sin_h) = (state.forward.x, state.forward.y);
+            s.tick = tick;
+            s.time_s = time_s;
+            s.pose = state.pose;
+            s.odometry_m = state.odometry_m;
+            s.speed_mps = state.speed_mps;
+            s.support = state.support;
+            s.domain_reading = state.domain_reading;
+            s.docked_to.clear();
+            s.docked_to.extend_from_slice(links.partners(i));
+            s.sole_support = state.sole_support;
+            s.partner_support.clear();
+            s.partner_support
+                .extend(links.partners(i).iter().map(|p| robots[p.index()].support));
+
+            // Range and bearing, and the robots the IR ring may see, nearest first.
+            self.near.clear();
+            let partners = links.partners(i);
+            if robots.len() <= self.branchy_max_robots {
+                // A few robots: their distances and bearings change little from tick to tick,
+                // so the branches below are predicted well.
+                s.neighbours.clear();
+                let near = &mut self.near;
+                self.robots.for_each_near(p, query_m, |j| {
+                    if j == i {
+                        return;
+                    }
+                    let [x, y, heading] = bodies[j];
+                    let offset = Vector2::new(x - p.x, y - p.y);
+                    let d2 = offset.norm_squared();
+                    let docked = !partners.is_empty() && partners.contains(&RobotId(j as u32));
+                    if d2 <= robot_ir_range2 && !docked {
+                        near.disks.push([-offset.x, -offset.y, d2 - r * r]);
+                    }
+                    if d2 <= neighbour_range2 {
+                        // Bearing in the robot's frame: atan2 of the rotated offset.
+                        let ahead = cos_h * offset.x + sin_h * offset.y;
+                        let left = cos_h * offset.y - sin_h * offset.x;
+                        s.neighbours.push(Neighbour {
+                            id: RobotId(j as u32),
+                            offset,
+                            distance_m: d2.sqrt(),
+                            bearing: crate::sim::angle::atan2(left, ahead),
+                            heading,
+                            docked,
+                        });
+                    }
+                });
+                s.neighbours.sort_unstable_by(|a, b| {
+                    a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id))
+                });
+            } else {
+                // Many robots: the outcomes are as good as random, so the candidates in range
+                // are picked without branching on their distances, bearings come from a
+                // branch-free batch atan2 and short lists are sorted by rank.
+                let q = &mut self.query;
+                q.candidates.clear();
+                self.robots.extend_near(p, query_m, &mut q.candidates);
+                let count = q.candidates.len();
+                q.offsets.clear();
+                q.in_range.resize(count, 0);
+                q.in_ir.resize(count, 0);
+                let (mut in_range, mut in_ir) = (0, 0);
+                for (k, &j) in q.candidates.iter().enumerate() {
+                    let [x, y, _] = bodies[j as usize];
+                    let offset = Vector2::new(x - p.x, y - p.y);
+                    let d2 = offset.norm_squared();
+                    q.offsets.push((offset, d2));
+                    let other = j as usize != i;
+                    let docked = !partners.is_empty() && partners.contains(&RobotId(j));
+                    q.in_range[in_range] = k as u32;
+                    in_range += usize::from(other & (d2 <= neighbour_range2));
+                    q.in_ir[in_ir] = k as u32;
+                    in_ir += usize::from(other & (d2 <= robot_ir_range2) & !docked);
+                }
+                for &k in &q.in_ir[..in_ir] {
+                    let (offset, d2) = q.offsets[k as usize];
+                    self.near.disks.push([-offset.x, -offset.y, d2 - r * r]);
+                }
+                q.lefts.clear();
+                q.aheads.clear();
+                q.found.clear();
+                for &k in &q.in_range[..in_range] {
+                    let (offset, d2) = q.offsets[k as usize];
+                    let j = q.candidates[k as usize];
+                    // The offset in the robot's frame; its bearing is filled in below.
+                    q.aheads.push(cos_h * offset.x + sin_h * offset.y);
+                    q.lefts.push(cos_h * offset.y - sin_h * offset.x);
+                    q.found.push(Neighbour {
+                        id: RobotId(j),
+                        offset,
+                        distance_m: d2.sqrt(),
+                        bearing: 0.0,
+                        heading: bodies[j as usize][2],
+                        docked: !partners.is_empty() && partners.contains(&RobotId(j)),
+                    });
+                }
+                // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
+                q.bearings.resize(in_range, 0.0);
+                bearing::atan2_batch(&q.lefts, &q.aheads, &mut q.bearings);
+                for (n, &b) in q.found.iter_mut().zip(&q.bearings) {
+                    n.bearing = b;
+                }
+                q.sort_into(&mut s.neighbours);
+            }
+
+            // IR ring.
+            let shapes = self
+                .caches
+                .near(&mut self.statics, robots.len(), i, p, ir_reach);
+            self.near.add_statics(p, ir_reach, shapes);
+            s.ir.resize(
+                self.rays.len(),
+                IrRay {
+                    bearing: 0.0,
+                    distance_m: None,
+                },
+            );
+            // Every ray against every candidate, a candidate at a time so the inner loop over
+            // the rays is branch-free and vectorises.
+            let rays = &mut self.ray_scratch;
+            for (k, &(cb, sb, _)) in self.rays.iter().enumerate() {
+                rays.dx[k] = cos_h * cb - sin_h * sb;
+                rays.dy[k] = sin_h * cb + cos_h * sb;
+                rays.t[k] = ir_reach;
+            }
+            for &mc in &self.near.disks {
+                rays.cast_disk(mc);
+            }
+            if !self.near.boxes.is_empty() {
+                rays.invert();
+            }
+            for (b, circle) in &self.near.boxes {
+                rays.cast_box(p, b, *circle);
+            }
+            let mut nearest: Option<ObstacleReading> = None;
+            for ((ray, &(_, _, bearing)), &t) in s.ir.iter_mut().zip(&self.rays).zip(&rays.t) {
+                ray.bearing = bearing;
+                ray.distance_m = (t < ir_reach).then(|| (t - r).max(0.0));
+                if let Some(d) = ray.distance_m
+                    && nearest.is_none_or(|n| d < n.distance_m)
+                {
+                    nearest = Some(ObstacleReading {
+                        distance_m: d,
+                        bearing,
+                    });
+                }
+            }
+            s.nearest_obstacle = nearest;
+
+            // Cliff probes.
+            let probe = |v: &Vector2<f64>| {
+                let q = Point2::new(
+                    p.x + cos_h * v.x - sin_h * v.y,
+                    p.y + sin_h * v.x + cos_h * v.y,
+                );
+                !facade.is_over_surface(q)
+            };
+            s.cliff = CliffReading {
+                left: probe(&self.probes[0]),
+                centre: probe(&self.probes[1]),
+                right: probe(&self.probes[2]),
+            };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_angle_maps_into_half_open_interval() {
+        use std::f64::consts::PI;
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(0.5) - 0.5).abs() < 1e-12);
+        assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-12);
+    }
+
+    /// Brute force: the IR distance of one ray against every obstacle, barrier and robot.
+    fn brute_ray(facade: &Facade, robots: &[RobotState], i: usize, bearing: f64) -> Option<f64> {
+        use crate::sim::facade::Obstacle;
+        let (r, reach): (f64, f64) = (0.3, 0.3 + 0.53);
+        let p = robots[i].pose.position;
+        let h = robots[i].pose.heading + bearing;
+        let dir = Vector2::new(h.cos(), h.sin());
+        let mut t = reach;
+        for o in facade.obstacles() {
+            let hit = match *o {
+                Obstacle::Disk { x, y, radius_m } => {
+                    ray::ray_disk(p, dir, Point2::new(x, y), radius_m)
+                }
+                Obstacle::Box { .. } => ray::ray_box(p, dir, &o.bounds()),
+            };
+            t = hit.map_or(t, |h| t.min(h));
+        }
+        for b in facade.barriers() {
+            t = ray::ray_box(p, dir, b).map_or(t, |h| t.min(h));
+        }
+        for (j, other) in robots.iter().enumerate() {
+            if j != i && other.alive {
+                t = ray::ray_disk(p, dir, other.pose.position, r).map_or(t, |h| t.min(h));
+            }
+        }
+        (t < reach).then(|| (t - r).max(0.0))
+    }
+
+    #[test]
+    fn branchy_and_branch_free_neighbour_searches_agree_bit_for_bit() {
+        let facade = crate::sim::facade::Layout::GapsObstacles
+            .generate(3)
+            .unwrap();
+        let params = RobotParams::default();
+        let starts = crate::sim::facade::place_robots(
+            &facade,
+            60,
+            0.3,
+            0.0,
+            crate::sim::facade::Placement::Scattered,
+            3,
+        )
+        .unwrap();
+        let mut robots: Vec<RobotState> = starts
+            .iter()
+            .map(|p| RobotState {
+                pose: *p,
+                forward: p.forward(),
+                alive: true,
+                odometry_m: 0.0,
+                speed_mps: 0.0,
+                support: 1.0,
+                sole_support: false,
+                domain_reading: 0.0,
+            })
+            .collect();
+        robots[3].alive = false;
+        let mut links = Links::new(robots.len());
+        links.add(10, 11, crate::sim::physics::tests_support::joint_key());
+        let mut branchy = Sensing::new(&facade, &params);
+        branchy.branchy_max_robots = usize::MAX;
+        let mut branch_free = Sensing::new(&facade, &params);
+        branch_free.branchy_max_robots = 0;
+        let mut a = vec![Sensors::default(); robots.len()];
+        let mut b = vec![Sensors::default(); robots.len()];
+        for tick in 0..40u64 {
+            for r in robots.iter_mut() {
+                r.pose.position += r.forward * 0.05;
+                r.pose.heading += 0.02;
+                r.forward = r.pose.forward();
+            }
+            branchy.sense(&facade, &robots, &links, tick, 0.0, &mut a);
+            branch_free.sense(&facade, &robots, &links, tick, 0.0, &mut b);
+            for (sa, sb) in a.iter().zip(&b) {
+                assert_eq!(sa.neighbours.len(), sb.neighbours.len());
+                for (na, nb) in sa.neighbours.iter().zip(&sb.neighbours) {
+                    assert_eq!(na.id, nb.id);
+                    assert_eq!(na.docked, nb.docked);
+                    assert_eq!(na.distance_m.to_bits(), nb.distance_m.to_bits());
+                    assert_eq!(na.bearing.to_bits(), nb.bearing.to_bits());
+                    assert_eq!(na.heading.to_bits(), nb.heading.to_bits());
+                }
+                let bits = |s: &Sensors| -> Vec<Option<u64>> {
+                    s.ir.iter()
+                        .map(|r| r.distance_m.map(f64::to_bits))
+                        .collect()
+                };
+                assert_eq!(bits(sa), bits(sb), "tick {tick}");
+            }
+        }
+    }
+
+    #[test]
+    fn grid_and_cache_give_the_brute_force_ir_and_neighbours_as_robots_move() {
+        let facade = crate::sim::facade::Layout::GapsObstacles
+            .generate(5)
+            .unwrap();
+        let params = RobotParams::default();
+        let starts = crate::sim::facade::place_robots(
+            &facade,
+            40,
+            0.3,
+            0.0,
+            crate::sim::facade::Placement::Scattered,
+            5,
+        )
+        .unwrap();
+        let mut robots: Vec<RobotState> = starts
+            .iter()
+            .map(|p| RobotState {
+                pose: *p,
+                forward: p.forward(),
+                alive: true,
+                odometry_m: 0.0,
+                speed_mps: 0.0,
+                support: 1.0,
+                sole_support: false,
+                domain_reading: 0.0,
+            })
+            .collect();
+        robots[7].alive = false;
+        let links = Links::new(robots.len());
+        let mut sensing = Sensing::new(&facade, &params);
+        let mut sensors = vec![Sensors::default(); robots.len()];
+        for tick in 0..60u64 {
+            // Drift every robot 4 cm a tick along its heading (robots may overlap: geometry only).
+            for r in robots.iter_mut() {
+                r.pose.position += r.forward * 0.04;
+                r.pose.heading += 0.01;
+                r.forward = r.pose.forward();
+            }
+            sensing.sense(&facade, &robots, &links, tick, 0.0, &mut sensors);
+            for (i, s) in sensors.iter().enumerate().filter(|(i, _)| robots[*i].alive) {
+                for ray in &s.ir {
+                    let expected = brute_ray(&facade, &robots, i, ray.bearing);
+                    match (ray.distance_m, expected) {
+                        (None, None) => {}
+                        (Some(a), Some(b)) => {
+                            assert!((a - b).abs() < 1e-9, "tick {tick} robot {i}")
+                        }
+                        other => panic!("tick {tick} robot {i} ray {}: {other:?}", ray.bearing),
+                    }
+                }
+                let mut expected: Vec<u32> = (0..robots.len())
+                    .filter(|&j| {
+                        j != i
+                            && robots[j].alive
+                            && (robots[j].pose.position - robots[i].pose.position).norm() <= 3.0
+                    })
+                    .map(|j| j as u32)
+                    .collect();
+                let mut got: Vec<u32> = s.neighbours.iter().map(|n| n.id.0).collect();
+                assert!(
+                    s.neighbours
+                        .windows(2)
+                        .all(|w| w[0].distance_m <= w[1].distance_m)
+                );
+                got.sort();
+                expected.sort();
+                assert_eq!(got, expected, "tick {tick} robot {i}");
+            }
+        }
+    }
+}

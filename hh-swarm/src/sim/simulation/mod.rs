@@ -1,0 +1,567 @@
+//! The simulation loop (Sect. 5.1, after ARGoS's fixed tick order): a fixed tick, 32 ms by
+//! default, runs one ordered list of phases, written once in [`Simulation::step_with`]:
+//!
+//! 1. **sense** — every live robot's [`Sensors`] are filled from the current state;
+//! 2. **control** — each controller reads its sensors and inbox and sets its actuators;
+//! 3. **gripper and radio out** — dock/undock commands, in id order; outboxes go to the radio;
+//! 4. **drive** — commands are clamped to Fig. 4's limits, docked structures resolve their
+//!    members' commands into one rigid twist (see `assembly`), velocities go to the bodies;
+//! 5. **physics** — one rapier2d step (contacts, joints);
+//! 6. **odometry** — new poses, distance and speed over the tick;
+//! 7. **falls** — support is measured; robots below `fall_below_support` fall and are removed,
+//!    unless at most `max_unsupported_links` links from a fully supported robot of their
+//!    structure;
+//! 8. **radio delivery** — messages due are put into inboxes for the next control step;
+//! 9. **loop functions** — the domain's `post_step` sees the new state.
+//!
+//! Deterministic: the same facade, parameters, start poses, controllers and seed give
+//! bit-identical trajectories. The hot loop reuses its buffers and allocates nothing once warm
+//! (inboxes, outboxes and neighbour lists keep their capacity).
+//!
+//! ```
+//! use hh_swarm::sim::facade::{Layout, Placement, place_robots};
+//! use hh_swarm::sim::body::RobotParams;
+//! use hh_swarm::sim::{SimConfig, Simulation};
+//! use hh_swarm::robot::wander::WanderAvoid;
+//!
+//! let facade = Layout::Gaps.generate(7)?;
+//! let start_surface = Placement::OnSurface(facade.largest_surface());
+//! let starts = place_robots(&facade, 10, 0.3, 0.1, start_surface, 7)?;
+//! let controllers = vec![WanderAvoid::default(); 10];
+//! let config = SimConfig { seed: 7, ..SimConfig::default() };
+//! let mut sim = Simulation::new(facade, RobotParams::default(), config, &starts, controllers)?;
+//! sim.run(100, &mut ()); // `()`: no loop functions
+//! assert_eq!(sim.tick(), 100);
+//! assert_eq!(sim.live_robots().count() + sim.lost_count(), 10);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#[cfg(test)]
+pub(crate) mod allocation_tests;
+mod config;
+mod kill;
+mod view;
+
+pub use config::{
+    MAX_SOLVER_ITERATIONS, SOLVER_ITERATIONS, SimConfig, SimError, TICK_RANGE_S, derive_seed,
+};
+pub use view::{LoopFunctions, RobotView, WorldView};
+
+use nalgebra::{Point2, Vector2};
+
+use crate::sim::assembly::{Command, Links, SoleSupports, TwistSolver};
+use crate::sim::body::RobotParams;
+use crate::sim::controller::{Actuators, Controller, GripperCommand, Pose, RobotId, Sensors};
+use crate::sim::facade::Facade;
+use crate::sim::physics::Physics;
+use crate::sim::radio::{Radio, RadioStats};
+use crate::sim::sensing::Sensing;
+
+/// A robot's state between ticks.
+#[derive(Clone, Debug)]
+pub(crate) struct RobotState {
+    pub(crate) pose: Pose,
+    /// Unit vector along the heading (cos, sin), kept beside the pose to spare trigonometry.
+    pub(crate) forward: Vector2<f64>,
+    pub(crate) alive: bool,
+    pub(crate) odometry_m: f64,
+    pub(crate) speed_mps: f64,
+    pub(crate) support: f64,
+    /// Whether this robot is the only one with full support that some hanging robot of its
+    /// structure rests on (see `Sensors::sole_support`).
+    pub(crate) sole_support: bool,
+    pub(crate) domain_reading: f64,
+}
+
+/// Neighbour-list capacity reserved per robot, so that lists rarely grow during a run (a list
+/// grows, amortised, only when a robot sees more neighbours than ever before).
+const NEIGHBOURS_RESERVED: usize = 16;
+
+/// Support at or above this counts as full (a robot wholly over a surface).
+const FULL_SUPPORT: f64 = 1.0 - 1e-9;
+
+/// A robot this much above the fall threshold counts as hanging for `Sensors::sole_support`: it
+/// is about to need its hold.
+const SOLE_SUPPORT_MARGIN: f64 = 0.05;
+
+/// A swarm of robots, each run by its own controller `C`, on a facade.
+pub struct Simulation<C: Controller> {
+    facade: Facade,
+    params: RobotParams,
+    config: SimConfig,
+    physics: Physics,
+    sensing: Sensing,
+    robots: Vec<RobotState>,
+    controllers: Vec<C>,
+    sensors: Vec<Sensors>,
+    actuators: Vec<Actuators<C::Message>>,
+    commands: Vec<Command>,
+    radio: Radio<C::Message>,
+    links: Links,
+    twist: TwistSolver,
+    hops: Vec<u32>,
+    sole_buffers: SoleSupports,
+    sole: Vec<bool>,
+    falling: Vec<usize>,
+    /// Each robot's position for the radio this tick (`None`: fallen).
+    radio_positions: Vec<Option<Point2<f64>>>,
+    tick: u64,
+    lost: usize,
+}
+
+impl<C: Controller> Simulation<C> {
+    /// Builds a simulation with robot `i` at `starts[i]` run by `controllers[i]` (whose `init` is
+    /// called here with its derived seed). Start poses must be finite, have at least
+    /// `fall_below_support` support, and overlap neither obstacles, barriers nor each other.
+    pub fn new(
+        facade: Facade,
+        params: RobotParams,
+        config: SimConfig,
+        starts: &[Pose],
+        mut controllers: Vec<C>,
+    ) -> Result<Self, SimError> {
+        params.validate()?;
+        config.validate()?;
+        if starts.len() != controllers.len() {
+            return Err(SimError::CountMismatch {
+                starts: starts.len(),
+                controllers: controllers.len(),
+            });
+        }
+        check_starts(&facade, &params, starts)?;
+        let n = starts.len();
+        let radio = Radio::new(config.radio.clone(), n, derive_seed(config.seed, 0))?;
+        let mut physics = Physics::new(&facade, config.tick_s, config.solver_iterations);
+        let mut robots = Vec::with_capacity(n);
+        for start in starts {
+            physics.add_robot(start, &params);
+            robots.push(RobotState {
+                pose: *start,
+                forward: start.forward(),
+                alive: true,
+                odometry_m: 0.0,
+                speed_mps: 0.0,
+                support: facade.support(start.position, params.radius_m),
+                sole_support: false,
+                domain_reading: 0.0,
+            });
+        }
+        for (i, c) in controllers.iter_mut().enumerate() {
+            c.init(RobotId(i as u32), derive_seed(config.seed, i as u64 + 1));
+        }
+        let sensing = Sensing::new(&facade, &params);
+        Ok(Self {
+            physics,
+            sensing,
+            robots,
+            controllers,
+            sensors: (0..n)
+                .map(|_| Sensors {
+                    neighbours: Vec::with_capacity(NEIGHBOURS_RESERVED),
+                    ..Sensors::default()
+                })
+                .collect(),
+            actuators: (0..n).map(|_| Actuators::default()).collect(),
+            commands: starts
+                .iter()
+                .map(|s| Command {
+                    position: s.position,
+                    linear: Vector2::zeros(),
+                    angular_radps: 0.0,
+                })
+                .collect(),
+            radio,
+            links: Links::new(n),
+            twist: TwistSolver::default(),
+            hops: Vec::with_capacity(n),
+            sole_buffers: SoleSupports::default(),
+            sole: Vec::with_capacity(n),
+            falling: Vec::with_capacity(n),
+            radio_positions: Vec::with_capacity(n),
+            tick: 0,
+            lost: 0,
+            facade,
+            params,
+            config,
+        })
+    }
+
+    /// One tick without loop functions.
+    pub fn step(&mut self) {
+        self.step_with(&mut ());
+    }
+
+    /// Runs `ticks` ticks, calling `loop_functions` after each.
+    pub fn run<L: LoopFunctions>(&mut self, ticks: u64, loop_functions: &mut L) {
+        for _ in 0..ticks {
+            self.step_with(loop_functions);
+        }
+    }
+
+    /// One tick: the phases of the module docs, in order.
+    pub fn step_with<L: LoopFunctions>(&mut self, loop_functions: &mut L) {
+        self.sense();
+        self.control();
+        self.gripper_and_radio_out();
+        self.drive();
+        self.physics.step();
+        self.odometry();
+        self.falls();
+        let robots = &self.robots;
+        self.radio.deliver(self.tick, |i| robots[i].alive);
+        self.tick += 1;
+        let mut view = WorldView {
+            tick: self.tick,
+            time_s: self.time_s(),
+            tick_s: self.config.tick_s,
+            facade: &self.facade,
+            robots: &mut self.robots,
+            links: &self.links,
+            lost: self.lost,
+        };
+        loop_functions.post_step(&mut view);
+    }
+
+    fn sense(&mut self) {
+        let time_s = self.time_s();
+        self.sensing.sense(
+            &self.facade,
+            &self.robots,
+            &self.links,
+            self.tick,
+            time_s,
+            &mut self.sensors,
+        );
+    }
+
+    fn control(&mut self) {
+        for (i, c) in self.controllers.iter_mut().enumerate() {
+            if !self.robots[i].alive {
+                continue;
+            }
+            let a = &mut self.actuators[i];
+            a.linear_mps = 0.0;
+            a.angular_radps = 0.0;
+            a.gripper = GripperCommand::Hold;
+            a.outbox.clear();
+            c.control_step(&self.sensors[i], self.radio.inbox(RobotId(i as u32)), a);
+        }
+    }
+
+    fn gripper_and_radio_out(&mut self) {
+        let n = self.robots.len();
+        // Where every robot is (`None`: fallen), compact, for the radio's range checks: a
+        // broadcast reads it once per recipient. Nothing in this phase moves or removes robots.
+        let sending = self
+            .robots
+            .iter()
+            .zip(&self.actuators)
+            .any(|(r, a)| r.alive && !a.outbox.is_empty());
+        if sending {
+            self.radio_positions.clear();
+            self.radio_positions.extend(
+                self.robots
+                    .iter()
+                    .map(|r| r.alive.then_some(r.pose.position)),
+            );
+        }
+        for i in 0..n {
+            if !self.robots[i].alive {
+                continue;
+            }
+            match self.actuators[i].gripper {
+                GripperCommand::Hold => {}
+                GripperCommand::Dock(other) => self.dock(i, other.index(), false),
+                GripperCommand::Pin(other) => self.dock(i, other.index(), true),
+                GripperCommand::Undock(other) => self.undock(i, other.index()),
+                GripperCommand::UndockAll => self.undock_all(i),
+            }
+            let positions = &self.radio_positions;
+            for (to, message) in self.actuators[i].outbox.drain(..) {
+                self.radio
+                    .send(RobotId(i as u32), to, message, self.tick, n, |j| {
+                        positions[j]
+                    });
+            }
+        }
+    }
+
+    /// Docks `a` to `b` if `b` is a live robot within `dock_range_m` edge to edge, the two are
+    /// not yet linked, and both have a free gripper slot: by a fixed joint, or a pin if `pinned`.
+    fn dock(&mut self, a: usize, b: usize, pinned: bool) {
+        if a == b || b >= self.robots.len() || !self.robots[b].alive || self.links.linked(a, b) {
+            return;
+        }
+        let max = self.params.max_links;
+        if self.links.count(a) >= max || self.links.count(b) >= max {
+            return;
+        }
+        let gap = (self.robots[a].pose.position - self.robots[b].pose.position).norm()
+            - 2.0 * self.params.radius_m;
+        if gap > self.params.dock_range_m {
+            return;
+        }
+        if pinned {
+            let (r, gap) = (self.params.radius_m, 0.8 * self.params.dock_range_m);
+            if let Some(joint) =
+                self.physics
+                    .pin(a, b, r, gap, crate::sim::controller::PIN_LIMIT_RAD)
+            {
+                self.links.add_pinned(a, b, joint);
+            }
+        } else if let Some(joint) = self.physics.dock(a, b) {
+            self.links.add(a, b, joint);
+        }
+    }
+
+    fn undock(&mut self, a: usize, b: usize) {
+        if b < self.robots.len()
+            && let Some(joint) = self.links.remove(a, b)
+        {
+            self.physics.undock(joint);
+        }
+    }
+
+    fn undock_all(&mut self, a: usize) {
+        while let Some(b) = self.links.partners(a).first().map(|p| p.index()) {
+            self.undock(a, b);
+        }
+    }
+
+    fn drive(&mut self) {
+        for (i, (r, c)) in self.robots.iter().zip(self.commands.iter_mut()).enumerate() {
+            let a = &self.actuators[i];
+            let (v, w) = if r.alive {
+                self.params.clamp_command(a.linear_mps, a.angular_radps)
+            } else {
+                (0.0, 0.0)
+            };
+            c.position = r.pose.position;
+            c.linear = r.forward * v;
+            c.angular_radps = w;
+        }
+        if self.links.any() {
+            self.links.relabel();
+            let (links, robots) = (&self.links, &self.robots);
+            let lambda = self.params.wheel_half_track_m * self.params.wheel_half_track_m;
+            self.twist.resolve(
+                &mut self.commands,
+                |i| (robots[i].alive && links.count(i) > 0).then(|| links.structure(i)),
+                lambda,
+            );
+        }
+        for (i, c) in self.commands.iter().enumerate() {
+            if self.robots[i].alive {
+                self.physics.set_velocity(i, c.linear, c.angular_radps);
+            }
+        }
+    }
+
+    fn odometry(&mut self) {
+        for (i, r) in self.robots.iter_mut().enumerate() {
+            let Some((new, forward)) = self.physics.pose(i) else {
+                continue;
+            };
+            let delta = new.position - r.pose.position;
+            r.odometry_m = delta.norm();
+            r.speed_mps = delta.dot(&r.forward) / self.config.tick_s;
+            r.pose = new;
+            r.forward = forward;
+        }
+    }
+
+    fn falls(&mut self) {
+        let (mut any_weak, mut any_hanging) = (false, false);
+        let fall_below = self.params.fall_below_support;
+        for r in self.robots.iter_mut().filter(|r| r.alive) {
+            r.support = self.facade.support(r.pose.position, self.params.radius_m);
+            any_weak |= r.support < fall_below;
+            any_hanging |= r.support < fall_below + SOLE_SUPPORT_MARGIN;
+        }
+        self.mark_sole_supports(any_hanging);
+        if !any_weak {
+            return;
+        }
+        if self.links.any() {
+            let robots = &self.robots;
+            self.links.hops_from(
+                |i| robots[i].alive && robots[i].support >= FULL_SUPPORT,
+                &mut self.hops,
+            );
+        }
+        self.falling.clear();
+        for (i, r) in self.robots.iter().enumerate() {
+            let held = self.links.count(i) > 0
+                && self.hops[i] as usize <= self.params.max_unsupported_links;
+            if r.alive && r.support < self.params.fall_below_support && !held {
+                self.falling.push(i);
+            }
+        }
+        for k in 0..self.falling.len() {
+            let i = self.falling[k];
+            self.undock_all(i);
+            self.physics.remove_robot(i);
+            self.robots[i].alive = false;
+            self.lost += 1;
+        }
+    }
+
+    /// Marks the robots that are the sole support of a robot that hangs (below
+    /// `fall_below_support` plus [`SOLE_SUPPORT_MARGIN`]): the load the structure's links carry,
+    /// as its members feel it.
+    fn mark_sole_supports(&mut self, any_hanging: bool) {
+        if !(any_hanging && self.links.any()) {
+            for r in &mut self.robots {
+                r.sole_support = false;
+            }
+            return;
+        }
+        let robots = &self.robots;
+        let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
+        self.links.sole_supports(
+            |i| robots[i].alive && robots[i].support >= FULL_SUPPORT,
+            |i| robots[i].alive && robots[i].support < hang_below,
+            self.params.max_unsupported_links,
+            &mut self.sole_buffers,
+            &mut self.sole,
+        );
+        for (r, &sole) in self.robots.iter_mut().zip(&self.sole) {
+            r.sole_support = sole;
+        }
+    }
+
+    // ── read access ─────────────────────────────────────────────────────────
+
+    /// Ticks completed.
+    pub fn tick(&self) -> u64 {
+        self.tick
+    }
+
+    /// Simulated time, seconds.
+    pub fn time_s(&self) -> f64 {
+        self.tick as f64 * self.config.tick_s
+    }
+
+    pub fn facade(&self) -> &Facade {
+        &self.facade
+    }
+
+    pub fn params(&self) -> &RobotParams {
+        &self.params
+    }
+
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Number of robot ids, live and fallen.
+    pub fn robot_count(&self) -> usize {
+        self.robots.len()
+    }
+
+    /// Robots lost to falls.
+    pub fn lost_count(&self) -> usize {
+        self.lost
+    }
+
+    /// Live robots, in id order.
+    pub fn live_robots(&self) -> impl Iterator<Item = RobotView> + '_ {
+        self.robots
+            .iter()
+            .enumerate()
+            .filter_map(|(i, r)| view::robot_view(i, r))
+    }
+
+    /// One robot, if it has not fallen.
+    pub fn robot(&self, id: RobotId) -> Option<RobotView> {
+        self.robots
+            .get(id.index())
+            .and_then(|r| view::robot_view(id.index(), r))
+    }
+
+    pub fn is_alive(&self, id: RobotId) -> bool {
+        self.robots.get(id.index()).is_some_and(|r| r.alive)
+    }
+
+    /// Every docking link as `(a, b)` with `a < b`.
+    pub fn links(&self) -> impl Iterator<Item = (RobotId, RobotId)> + '_ {
+        self.links.pairs()
+    }
+
+    /// The robots `id` holds by gripper links.
+    pub fn docked_to(&self, id: RobotId) -> &[RobotId] {
+        if id.index() < self.robots.len() {
+            self.links.partners(id.index())
+        } else {
+            &[]
+        }
+    }
+
+    /// What robot `id` sensed at the start of the last tick.
+    pub fn sensors(&self, id: RobotId) -> Option<&Sensors> {
+        self.sensors.get(id.index())
+    }
+
+    pub fn controllers(&self) -> &[C] {
+        &self.controllers
+    }
+
+    pub fn controller(&self, id: RobotId) -> Option<&C> {
+        self.controllers.get(id.index())
+    }
+
+    pub fn controller_mut(&mut self, id: RobotId) -> Option<&mut C> {
+        self.controllers.get_mut(id.index())
+    }
+
+    pub fn radio_stats(&self) -> RadioStats {
+        self.radio.stats()
+    }
+}
+
+fn check_starts(facade: &Facade, params: &RobotParams, starts: &[Pose]) -> Result<(), SimError> {
+    let r = params.radius_m;
+    for (index, s) in starts.iter().enumerate() {
+        let (x, y) = (s.position.x, s.position.y);
+        if !(x.is_finite() && y.is_finite() && s.heading.is_finite()) {
+            return Err(SimError::NonFiniteStart { index });
+        }
+        let support = facade.support(s.position, r);
+        if support < params.fall_below_support {
+            return Err(SimError::StartOffSurface {
+                index,
+                x,
+                y,
+                support,
+                needed: params.fall_below_support,
+            });
+        }
+        let blocked = facade
+            .obstacles()
+            .iter()
+            .any(|o| o.distance_to(s.position) < r)
+            || facade
+                .barriers()
+                .iter()
+                .any(|b| b.distance_to(s.position) < r);
+        if blocked {
+            return Err(SimError::StartOnObstacle { index, x, y });
+        }
+    }
+    let mut order: Vec<usize> = (0..starts.len()).collect();
+    order.sort_by(|&a, &b| starts[a].position.x.total_cmp(&starts[b].position.x));
+    for (k, &a) in order.iter().enumerate() {
+        for &b in &order[k + 1..] {
+            if starts[b].position.x - starts[a].position.x >= 2.0 * r {
+                break;
+            }
+            if (starts[a].position - starts[b].position).norm() < 2.0 * r - 1e-9 {
+                return Err(SimError::StartsOverlap {
+                    first: a.min(b),
+                    second: a.max(b),
+                });
+            }
+        }
+    }
+    Ok(())
+}
