@@ -213,7 +213,7 @@ fn circling_traces_a_spiral() {
     for second in 0..28 {
         sim.run(ticks(1.0), &mut ());
         let pose = sim.robot(RobotId(0)).unwrap().pose;
-        let turned = hh_swarm::robot::avoidance::wrap_angle(pose.heading - previous.heading).abs();
+        let turned = hh_swarm::sim::angle::wrap_angle(pose.heading - previous.heading).abs();
         let travelled = (pose.position - previous.position).norm();
         radius_at.push((second, travelled / turned));
         previous = pose;

@@ -237,7 +237,7 @@ fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
     );
     let spacing = (a.position - b.position).norm();
     assert!((spacing - 0.64).abs() < 0.02, "pinned spacing {spacing}");
-    let bend = hh_swarm::robot::avoidance::wrap_angle(a.heading - b.heading);
+    let bend = hh_swarm::sim::angle::wrap_angle(a.heading - b.heading);
     assert!(
         bend > 0.3,
         "the leader turned relative to its partner: {bend}"

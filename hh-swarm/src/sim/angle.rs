@@ -1,4 +1,5 @@
-//! A fast two-argument arctangent for headings and bearings (libm's correctly rounded `atan2`
+//! Angles: headings and bearings wrapped to (−π, π], and a fast two-argument arctangent for
+//! them (libm's correctly rounded `atan2`
 //! was the largest single cost of sensing). Cephes' rational approximation of `atan` on
 //! [0, 0.66] with the usual reductions; agrees with `f64::atan2` to a few ulps.
 
@@ -53,6 +54,16 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     if y < 0.0 { -r } else { r }
 }
 
+/// An angle wrapped to (−π, π].
+pub fn wrap_angle(angle: f64) -> f64 {
+    let wrapped = angle.rem_euclid(2.0 * PI);
+    if wrapped > PI {
+        wrapped - 2.0 * PI
+    } else {
+        wrapped
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -80,5 +91,12 @@ mod tests {
         assert!(worst < 1e-15, "worst error {worst}");
         assert_eq!(atan2(0.0, -2.0), PI);
         assert_eq!(atan2(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn wrap_angle_maps_into_minus_pi_pi() {
+        assert!((wrap_angle(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-0.5) + 0.5).abs() < 1e-12);
     }
 }

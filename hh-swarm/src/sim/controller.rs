@@ -138,6 +138,9 @@ pub struct Sensors {
     pub domain_reading: f64,
 }
 
+/// Support at or above this is full: the whole footprint is over a surface.
+pub const FULL_SUPPORT: f64 = 1.0 - 1e-9;
+
 impl Sensors {
     /// Each docked partner with its support (`docked_to` beside `partner_support`).
     pub fn partners(&self) -> impl Iterator<Item = (RobotId, f64)> + '_ {

@@ -159,9 +159,9 @@ impl Physics {
             let world = from.translation + towards.normalize() * reach;
             from.inv_mul(&RapierPose::new(world, 0.0)).translation
         };
-        let relative = crate::robot::avoidance::wrap_angle(f64::from(
-            pb.rotation.angle() - pa.rotation.angle(),
-        )) as f32;
+        let relative =
+            crate::sim::angle::wrap_angle(f64::from(pb.rotation.angle() - pa.rotation.angle()))
+                as f32;
         let limit = limit_rad as f32;
         let joint = RevoluteJointBuilder::new()
             .local_anchor1(anchor(&pa, d))

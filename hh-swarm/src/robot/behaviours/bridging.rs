@@ -74,8 +74,9 @@ use super::scout::{Scout, ScoutParams, grid_heading};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
-use crate::robot::avoidance::{Exemptions, FULL_SUPPORT, Twist, obstacle_ahead, wrap_angle};
-use crate::sim::controller::{GripperCommand, RobotId, Sensors};
+use crate::robot::avoidance::{Exemptions, Twist, obstacle_ahead};
+use crate::sim::angle::wrap_angle;
+use crate::sim::controller::{FULL_SUPPORT, GripperCommand, RobotId, Sensors};
 use hh_core::Heuristic;
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

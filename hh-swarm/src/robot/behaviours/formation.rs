@@ -29,7 +29,8 @@ use std::f64::consts::PI;
 
 use super::BehaviourIo;
 use super::steering::{Driver, Steering};
-use crate::robot::avoidance::{Exemptions, Twist, wrap_angle};
+use crate::robot::avoidance::{Exemptions, Twist};
+use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{GripperCommand, RobotId, Sensors};
 
 /// How structures are formed (shared by sweeping and bridging).

@@ -23,7 +23,8 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::steering::Steering;
-use crate::robot::avoidance::{Twist, obstacle_ahead, wrap_angle};
+use crate::robot::avoidance::{Twist, obstacle_ahead};
+use crate::sim::angle::wrap_angle;
 use crate::sim::controller::Sensors;
 
 /// How the bridging leader searches for an edge.

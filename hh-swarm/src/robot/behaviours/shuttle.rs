@@ -26,8 +26,9 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use crate::robot::avoidance::{FULL_SUPPORT, Twist, obstacle_ahead, wrap_angle};
-use crate::sim::controller::{Neighbour, RobotId, Sensors};
+use crate::robot::avoidance::{Twist, obstacle_ahead};
+use crate::sim::angle::wrap_angle;
+use crate::sim::controller::{FULL_SUPPORT, Neighbour, RobotId, Sensors};
 
 /// When the members of a structure reverse.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

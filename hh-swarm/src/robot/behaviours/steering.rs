@@ -8,8 +8,9 @@ use std::f64::consts::PI;
 
 use super::{BehaviourIo, Motion};
 use crate::robot::avoidance::{
-    Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist, wrap_angle,
+    Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist,
 };
+use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{GripperCommand, Pose, Sensors};
 
 /// A proportional heading controller.

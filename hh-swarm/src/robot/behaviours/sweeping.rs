@@ -22,7 +22,8 @@ use super::formation::{
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::Driver;
 use super::{BehaviourIo, BehaviourParams};
-use crate::robot::avoidance::{Reaction, wrap_angle};
+use crate::robot::avoidance::Reaction;
+use crate::sim::angle::wrap_angle;
 use crate::sim::controller::GripperCommand;
 use hh_core::Heuristic;
 

@@ -22,6 +22,7 @@ mod statics;
 use nalgebra::{Point2, Vector2};
 
 use crate::sim::RobotState;
+use crate::sim::angle::wrap_angle;
 use crate::sim::assembly::Links;
 use crate::sim::body::RobotParams;
 use crate::sim::controller::{CliffReading, IrRay, Neighbour, ObstacleReading, RobotId, Sensors};
@@ -30,18 +31,6 @@ use cache::StaticCaches;
 use grid::RobotGrid;
 use ray::RayScratch;
 use statics::{Candidates, StaticGrid};
-
-/// Wraps an angle to (−π, π].
-pub(crate) fn wrap_angle(a: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let mut a = a % TAU;
-    if a > PI {
-        a -= TAU;
-    } else if a <= -PI {
-        a += TAU;
-    }
-    a
-}
 
 /// Scratch of one robot's neighbour query (reused from robot to robot).
 #[derive(Default)]

@@ -51,7 +51,9 @@ use nalgebra::{Point2, Vector2};
 
 use crate::sim::assembly::{Command, Links, SoleSupports, TwistSolver};
 use crate::sim::body::RobotParams;
-use crate::sim::controller::{Actuators, Controller, GripperCommand, Pose, RobotId, Sensors};
+use crate::sim::controller::{
+    Actuators, Controller, FULL_SUPPORT, GripperCommand, Pose, RobotId, Sensors,
+};
 use crate::sim::facade::Facade;
 use crate::sim::physics::Physics;
 use crate::sim::radio::{Radio, RadioStats};
@@ -76,9 +78,6 @@ pub(crate) struct RobotState {
 /// Neighbour-list capacity reserved per robot, so that lists rarely grow during a run (a list
 /// grows, amortised, only when a robot sees more neighbours than ever before).
 const NEIGHBOURS_RESERVED: usize = 16;
-
-/// Support at or above this counts as full (a robot wholly over a surface).
-const FULL_SUPPORT: f64 = 1.0 - 1e-9;
 
 /// A robot this much above the fall threshold counts as hanging for `Sensors::sole_support`: it
 /// is about to need its hold.

@@ -1,0 +1,243 @@
+//! Which IR and range-and-bearing readings are obstacles: the nearest one ahead that the law
+//! acts on, with the neighbours a robot must not avoid (its docked partners, its docking
+//! target) taken out, and the docking structures' test for a way blocked.
+
+use nalgebra::Vector2;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use crate::sim::angle::wrap_angle;
+use crate::sim::controller::{Neighbour, ObstacleReading, RobotId, Sensors};
+
+/// Neighbours and readings the avoidance must not react to.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Exemptions<'a> {
+    /// A neighbour the robot is deliberately approaching to dock with.
+    pub docking_target: Option<RobotId>,
+    /// The robot is part of a bridge: gap readings are expected and must not turn it.
+    pub ignore_gaps: bool,
+    /// The members of the structure the robot is taking a slot in: in contact they are read by
+    /// the IR ring alone (as further out), not by the range-and-bearing sensor, whose exact
+    /// contact would stall it beside them. Other robots — those queueing for the structure
+    /// too — stay exact obstacles: a joiner does not shove them (over an edge, at worst).
+    pub joining: &'a [RobotId],
+}
+
+/// The nearest IR reading in the front half (|θ_obs| < π/2) that does not come from an exempt
+/// neighbour: a docked partner (it touches the body) or the docking target. This, not the nearest
+/// reading overall, is what the law acts on: a robot sliding along a wall with another robot
+/// just ahead must react to the robot, though the wall is nearer.
+///
+/// Readings within [`TIE_M`] of the nearest are one obstacle, at the mean of their bearings: the
+/// ring is coarse (8 rays), and an obstacle between the rays at 0 and +π/4 taken as dead ahead
+/// would make the law turn into it.
+///
+/// Robots in contact are also read from the range-and-bearing sensor (see [`robot_readings`]),
+/// except those in `ring_only`.
+pub fn nearest_obstacle_ahead(
+    sensors: &Sensors,
+    body_radius_m: f64,
+    docking_target: Option<RobotId>,
+    ring_only: &[RobotId],
+) -> Option<ObstacleReading> {
+    let exempt = move |n: &Neighbour| n.docked || Some(n.id) == docking_target;
+    let ahead = || {
+        obstacle_readings(sensors, body_radius_m, exempt)
+            .chain(robot_readings(
+                sensors,
+                body_radius_m,
+                ROBOT_READING_RANGE_M,
+                move |n: &Neighbour| exempt(n) || ring_only.contains(&n.id),
+            ))
+            .filter(|o| o.bearing.abs() < FRAC_PI_2)
+    };
+    let distance_m = ahead().map(|o| o.distance_m).min_by(f64::total_cmp)?;
+    let (sum, count) = ahead()
+        .filter(|o| o.distance_m <= distance_m + TIE_M)
+        .fold((0.0, 0.0), |(sum, count), o| (sum + o.bearing, count + 1.0));
+    Some(ObstacleReading {
+        distance_m,
+        bearing: sum / count,
+    })
+}
+
+/// Other robots as the range-and-bearing sensor places them, as readings like the IR ring's
+/// (edge-to-edge distance, bearing of the centre), for those in contact or nearly. The
+/// ring alone is coarse: a robot touching this one between two rays reads several centimetres
+/// away, and the law would let this robot go on pushing it at a tenth of a metre per second —
+/// over an edge, if it stands on one.
+/// Only robots within `range_m` of this one's edge are read.
+fn robot_readings<'a>(
+    sensors: &'a Sensors,
+    body_radius_m: f64,
+    range_m: f64,
+    exempt: impl Fn(&Neighbour) -> bool + 'a,
+) -> impl Iterator<Item = ObstacleReading> + 'a {
+    sensors.neighbours.iter().filter_map(move |n| {
+        let distance_m = (n.distance_m - 2.0 * body_radius_m).max(0.0);
+        (!exempt(n) && distance_m <= range_m).then_some(ObstacleReading {
+            distance_m,
+            bearing: n.bearing,
+        })
+    })
+}
+
+/// Edge-to-edge distance within which another robot's position counts as an obstacle reading,
+/// metres: contact, or nearly (further out the ring's reading is good enough, and the law as
+/// tuned acts on it).
+const ROBOT_READING_RANGE_M: f64 = 0.05;
+
+/// Readings this close to the nearest one, metres, belong to the same obstacle.
+pub const TIE_M: f64 = 0.02;
+
+/// The IR readings whose rays do not end on a neighbour for which `exempt` holds: a ray belongs
+/// to a neighbour if its hit point lies on that neighbour's body (radius `body_radius_m`, like
+/// this robot's). With `|_| true` only static obstacles and barriers remain.
+pub fn obstacle_readings<'a>(
+    sensors: &'a Sensors,
+    body_radius_m: f64,
+    exempt: impl Fn(&Neighbour) -> bool + 'a,
+) -> impl Iterator<Item = ObstacleReading> + 'a {
+    let tolerance_m = 0.05 * body_radius_m.max(0.1);
+    // Most robots have no exempt neighbour: then no ray ends on one, and the hit points (a sine
+    // and a cosine per ray) are not needed.
+    let any_exempt = sensors.neighbours.iter().any(&exempt);
+    sensors.ir.iter().filter_map(move |ray| {
+        let distance_m = ray.distance_m?;
+        let on_exempt = any_exempt && {
+            let direction = sensors.pose.heading + ray.bearing;
+            let hit = Vector2::new(direction.cos(), direction.sin()) * (body_radius_m + distance_m);
+            sensors
+                .neighbours
+                .iter()
+                .any(|n| exempt(n) && (hit - n.offset).norm() <= body_radius_m + tolerance_m)
+        };
+        (!on_exempt).then_some(ObstacleReading {
+            distance_m,
+            bearing: ray.bearing,
+        })
+    })
+}
+
+/// Half-width of the cone in which an IR reading lies ahead of a travel bearing (50°: the rays
+/// at ±45° count).
+pub const AHEAD_HALF_ANGLE_RAD: f64 = 50.0 * PI / 180.0;
+
+/// Whether an IR reading not ending on an `exempt` neighbour lies within `within_m` of the body's
+/// edge and within [`AHEAD_HALF_ANGLE_RAD`] of `travel_bearing` (relative to the heading: 0 when
+/// driving forwards, π when backing). The docking structures' test for a way blocked.
+pub fn obstacle_ahead(
+    sensors: &Sensors,
+    body_radius_m: f64,
+    exempt: impl Fn(&Neighbour) -> bool,
+    within_m: f64,
+    travel_bearing: f64,
+) -> bool {
+    obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
+        o.distance_m <= within_m
+            && wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::avoidance::{AvoidanceParams, Twist};
+    use crate::sim::controller::IrRay;
+    use std::f64::consts::FRAC_PI_4;
+
+    fn reading(distance_m: f64, bearing: f64) -> ObstacleReading {
+        ObstacleReading {
+            distance_m,
+            bearing,
+        }
+    }
+
+    fn neighbour(id: u32, offset: Vector2<f64>, docked: bool) -> Neighbour {
+        Neighbour {
+            id: RobotId(id),
+            offset,
+            distance_m: offset.norm(),
+            bearing: offset.y.atan2(offset.x),
+            heading: 0.0,
+            docked,
+        }
+    }
+
+    #[test]
+    fn an_obstacle_seen_by_two_rays_lies_between_them() {
+        let ray = |bearing: f64, d: f64| IrRay {
+            bearing,
+            distance_m: Some(d),
+        };
+        let sensors = Sensors {
+            ir: vec![ray(0.0, 0.164), ray(FRAC_PI_4, 0.165), ray(-FRAC_PI_4, 0.3)],
+            ..Sensors::default()
+        };
+        let o = nearest_obstacle_ahead(&sensors, 0.3, None, &[]).unwrap();
+        assert_eq!(o.distance_m, 0.164);
+        assert!((o.bearing - FRAC_PI_4 / 2.0).abs() < 1e-12);
+        assert!(
+            AvoidanceParams::default().omega_multi(o.bearing) < 0.0,
+            "turns right, away"
+        );
+    }
+
+    #[test]
+    fn docked_partner_docking_target_and_obstacles_behind_are_ignored() {
+        // Robot at the origin facing +x: a docked partner touching it ahead-left, a docking target
+        // just ahead, a wall ahead-right at 0.4 m and a robot touching it from behind.
+        let ray = |bearing: f64, d: f64| IrRay {
+            bearing,
+            distance_m: Some(d),
+        };
+        let diagonal = Vector2::new(FRAC_PI_4.cos(), FRAC_PI_4.sin()) * 0.6;
+        let sensors = Sensors {
+            ir: vec![
+                ray(FRAC_PI_4, 0.0),
+                ray(0.0, 0.05),
+                ray(-FRAC_PI_4, 0.4),
+                ray(PI, 0.0),
+            ],
+            neighbours: vec![
+                neighbour(1, diagonal, true),
+                neighbour(2, Vector2::new(0.65, 0.0), false),
+                neighbour(3, Vector2::new(-0.6, 0.0), false),
+            ],
+            ..Sensors::default()
+        };
+        assert_eq!(
+            nearest_obstacle_ahead(&sensors, 0.3, None, &[RobotId(1)]),
+            Some(reading(0.05, 0.0))
+        );
+        assert_eq!(
+            nearest_obstacle_ahead(&sensors, 0.3, Some(RobotId(2)), &[RobotId(1)]),
+            Some(reading(0.4, -FRAC_PI_4))
+        );
+    }
+
+    #[test]
+    fn a_robot_touching_this_one_between_two_rays_is_in_contact() {
+        // A robot at bearing 22.5° (between the rays at 0 and 45°), touching: the rays read it
+        // a few centimetres off, the range-and-bearing sensor in contact.
+        let bearing = std::f64::consts::FRAC_PI_8;
+        let offset = Vector2::new(bearing.cos(), bearing.sin()) * 0.6;
+        let ray = |bearing: f64, d: f64| IrRay {
+            bearing,
+            distance_m: Some(d),
+        };
+        let sensors = Sensors {
+            ir: vec![ray(0.0, 0.062), ray(FRAC_PI_4, 0.062)],
+            neighbours: vec![neighbour(1, offset, false)],
+            ..Sensors::default()
+        };
+        let o = nearest_obstacle_ahead(&sensors, 0.3, None, &[]).unwrap();
+        assert!(o.distance_m < 1e-9, "{o:?}");
+        let joining = nearest_obstacle_ahead(&sensors, 0.3, None, &[RobotId(1)]).unwrap();
+        assert_eq!(
+            joining.distance_m, 0.062,
+            "a joiner reads its structure's members by the ring alone"
+        );
+        let out = AvoidanceParams::default().avoid(Some(o), Twist::new(0.5, 0.0));
+        assert!(out.linear_mps.abs() < 1e-9, "does not push it: {out:?}");
+    }
+}
