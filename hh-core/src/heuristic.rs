@@ -31,8 +31,11 @@ pub trait Heuristic<C: ?Sized> {
     /// A short, stable name (used in reports, traces and votes).
     fn name(&self) -> &str;
 
-    /// Called once when the heuristic is chosen for a new interval, before its first `apply`.
-    /// The default does nothing; behaviours use it to reset their internal phase.
+    /// Called when the heuristic takes over: before its first `apply`, and again whenever it is
+    /// chosen after another heuristic ran — not when it is chosen again to go on. The one
+    /// meaning everywhere: [`crate::Engine`] follows it iteration by iteration, and the swarm's
+    /// robots interval by interval (a behaviour re-chosen keeps its formation). The default does
+    /// nothing; behaviours use it to reset their internal phase.
     fn begin(&mut self, _context: &mut C, _rng: &mut dyn Rng) {}
 
     /// Apply the heuristic once.

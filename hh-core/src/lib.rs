@@ -26,6 +26,7 @@ pub mod engine;
 pub mod error;
 pub mod heuristic;
 pub mod objective;
+mod saturation;
 pub mod scoring;
 pub mod select;
 

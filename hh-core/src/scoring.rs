@@ -25,6 +25,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::credit::CreditAssignment;
 use crate::error::{ConfigError, check_finite, check_range};
+pub use crate::saturation::SCORE_LIMIT;
+use crate::saturation::saturate;
 
 /// The hyper-parameters of Eq. 1–3 besides the credit weights. `Default` is Table 1.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -98,16 +100,6 @@ impl Default for LearningParams {
     fn default() -> Self {
         Self::PAPER
     }
-}
-
-/// The largest magnitude a learned score takes (half of `f64::MAX`): the headroom above it lets
-/// an unexplored heuristic always be placed strictly above the best explored one.
-pub const SCORE_LIMIT: f64 = f64::MAX / 2.0;
-
-/// Clamps a result that may have overflowed (to ±∞) into `[−SCORE_LIMIT, SCORE_LIMIT]`.
-#[inline]
-pub(crate) fn saturate(x: f64) -> f64 {
-    x.clamp(-SCORE_LIMIT, SCORE_LIMIT)
 }
 
 /// Eq. 2: the bandit term for a heuristic used `n_i ≥ 1` times out of `total` decisions.

@@ -2,7 +2,7 @@ use serde::{Deserialize, Serialize};
 
 use super::ChangeDetector;
 use crate::error::{ConfigError, check_range};
-use crate::scoring::saturate;
+use crate::saturation::saturate;
 
 /// The Page–Hinkley test as used by DaCosta et al.'s dynamic multi-armed bandit: with
 /// `r̄_t` the running mean of the rewards, `m_t = Σ (r_t − r̄_t + δ)` and `M_t = max m`, a

@@ -2,7 +2,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{CreditAssignment, check_count};
 use crate::error::{ConfigError, check_finite};
-use crate::scoring::saturate;
+use crate::saturation::saturate;
 
 /// The performance part of the choice function, Eq. 1: `α f_t^i + β f_t^{ij}`.
 ///

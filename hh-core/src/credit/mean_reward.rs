@@ -2,7 +2,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{CreditAssignment, check_count};
 use crate::error::ConfigError;
-use crate::scoring::saturate;
+use crate::saturation::saturate;
 
 /// The empirical mean of the rewards each heuristic earned: the exploitation term of UCB1.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

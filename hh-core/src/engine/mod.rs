@@ -120,6 +120,10 @@ pub struct Engine<'a, Ctx: ?Sized, O, S = AnySelector, C = AnyCredit, D = AnyDet
     terminations: Vec<Box<dyn Termination + 'a>>,
     observers: Vec<Box<dyn Observer + 'a>>,
     progress: Progress,
+    /// The heuristic that has begun and run last ([`Heuristic::begin`] is called again only
+    /// when another takes over). Not in a checkpoint: a restored engine's heuristics are fresh
+    /// objects, so the first iteration after `restore` begins again.
+    running: Option<usize>,
 }
 
 /// Assembles an [`Engine`]: the repository, the agent's configuration, the seed, termination
@@ -235,6 +239,7 @@ impl<'a, Ctx: ?Sized, O: Objective<Ctx>> EngineBuilder<'a, Ctx, O> {
             terminations: self.terminations,
             observers: self.observers,
             progress: Progress::start(self.seed),
+            running: None,
         })
     }
 }
@@ -275,6 +280,7 @@ where
         }
         self.agent = checkpoint.agent;
         self.progress = checkpoint.progress;
+        self.running = None;
         Ok(())
     }
 
@@ -309,7 +315,10 @@ where
     fn step(&mut self, context: &mut Ctx) -> ControlFlow<()> {
         let ran = self.agent.current();
         let heuristic = &mut self.heuristics[ran];
-        heuristic.begin(context, &mut self.progress.rng);
+        if self.running != Some(ran) {
+            heuristic.begin(context, &mut self.progress.rng);
+            self.running = Some(ran);
+        }
         heuristic.apply(context, &mut self.progress.rng);
         let f = self.objective.evaluate(
             context,
@@ -395,6 +404,56 @@ mod tests {
                 ..
             })
         ));
+    }
+
+    /// Logs `('b', name)` on begin and `('a', name)` on apply.
+    struct Logged(&'static str);
+
+    impl Heuristic<Vec<(char, &'static str)>> for Logged {
+        fn name(&self) -> &str {
+            self.0
+        }
+        fn begin(&mut self, log: &mut Vec<(char, &'static str)>, _rng: &mut dyn rand::Rng) {
+            log.push(('b', self.0));
+        }
+        fn apply(&mut self, log: &mut Vec<(char, &'static str)>, _rng: &mut dyn rand::Rng) {
+            log.push(('a', self.0));
+        }
+    }
+
+    #[test]
+    fn begin_is_called_when_a_heuristic_takes_over_not_when_it_goes_on() {
+        let mut log = Vec::new();
+        Engine::builder(|_: &Vec<(char, &'static str)>| 1.0)
+            .heuristics([Logged("a"), Logged("b"), Logged("c")])
+            .config(AgentConfig::paper().with_selector(AnySelector::Random))
+            .seed(5)
+            .terminate_when(MaxIterations(200))
+            .build()
+            .unwrap()
+            .run(&mut log);
+        let mut last_applied = None;
+        for (k, &(event, name)) in log.iter().enumerate() {
+            if event == 'b' {
+                assert_ne!(
+                    last_applied,
+                    Some(name),
+                    "begun at {k} though it was running"
+                );
+                assert_eq!(log.get(k + 1), Some(&('a', name)), "begin, then its apply");
+            } else {
+                if k == 0 || log[k - 1] != ('b', name) {
+                    assert_eq!(last_applied, Some(name), "apply at {k} without a begin");
+                }
+                last_applied = Some(name);
+            }
+        }
+        let begins = log.iter().filter(|e| e.0 == 'b').count();
+        assert_eq!(log.len() - begins, 200);
+        assert!(
+            begins < 200,
+            "random selection repeats a heuristic now and then"
+        );
     }
 
     #[test]
