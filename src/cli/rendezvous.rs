@@ -36,7 +36,8 @@ pub struct RendezvousArgs {
     /// the scenario's].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     robots: Option<usize>,
-    /// Decision intervals of 40 s [default: 50, or the scenario's].
+    /// Decision intervals, each `[swarm] interval_s` long (40 s unless the scenario sets it)
+    /// [default: 50, or the scenario's].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
     /// Heuristic selection with learning: roulette, greedy, random, epsilon-greedy:ε or

@@ -44,7 +44,8 @@ pub struct ReproduceArgs {
     /// Robots per run (the paper does not give its count) [default: 10, or the scenario's].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     robots: Option<usize>,
-    /// Decision intervals of 40 s per run [default: 50, or the scenario's].
+    /// Decision intervals per run, each `[swarm] interval_s` long (40 s unless the scenario
+    /// sets it) [default: 50, or the scenario's].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
     /// A TOML scenario whose hyper-parameters (the [swarm] and [cleaning] tables, robots) every

@@ -32,7 +32,8 @@ pub struct RunArgs {
     /// Number of robots [default: 10].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     robots: Option<usize>,
-    /// Decision intervals of 40 s [default: 50].
+    /// Decision intervals, each `[swarm] interval_s` long (40 s unless the scenario sets it)
+    /// [default: 50].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
     /// Heuristic selection: roulette, greedy, random, epsilon-greedy:ε or softmax:τ

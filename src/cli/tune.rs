@@ -38,7 +38,7 @@ target-runner (irace's inputs; the runner calls `swarm-hh tune eval`); irace.Rda
 iteration's best elite). Run it again on the same folder and it resumes an interrupted race \
 (irace's recovery file) or, when the race is complete, rewrites its results.
 
-Size (release build): one experiment at 10 robots and 50 intervals of 40 s takes 0.75-1.3 s of \
+Size (release build): one experiment at the defaults (10 robots, 50 intervals of 40 s) takes 0.75-1.3 s of \
 one core by layout (0.9 s on average), so two free cores race about 125 experiments a minute and \
 the default budget of 4000 takes about 35 minutes. irace needs a budget of at least 300 for this \
 space."

@@ -92,11 +92,6 @@ impl GroupDecision {
         self.enter_round(0, now);
     }
 
-    /// Whether this robot is still deciding the current interval.
-    pub fn is_deciding(&self) -> bool {
-        self.phase != Phase::Done
-    }
-
     /// Whether this robot is the proposer of a round in progress.
     pub fn is_proposing(&self) -> bool {
         matches!(self.phase, Phase::Proposing { .. })
