@@ -5,10 +5,11 @@
 //!
 //! The meeting point is the swarm's centroid as the robot estimates it from its own localised
 //! position and the positions other robots broadcast in their radio beacons
-//! ([`PeerTable`]); beacons older than a horizon are ignored, so robots that fell or died drop
-//! out of the estimate.
+//! (heard through [`SwarmObjective::hear_beacon`] into its own [`PeerTable`]); beacons older
+//! than a horizon are ignored, so robots that fell or died drop out of the estimate.
 
-use hh_swarm::robot::hyper::{PeerTable, SwarmObjective};
+use hh_core::{HeuristicRun, Objective};
+use hh_swarm::robot::hyper::{Beacon, IntervalEnd, PeerTable, SwarmObjective};
 use hh_swarm::sim::controller::Sensors;
 use nalgebra::Point2;
 
@@ -22,6 +23,8 @@ use nalgebra::Point2;
 pub struct RendezvousObjective {
     horizon_ticks: u64,
     start: Option<Point2<f64>>,
+    /// Where the other robots last said they were.
+    peers: PeerTable,
 }
 
 impl RendezvousObjective {
@@ -30,6 +33,7 @@ impl RendezvousObjective {
         Self {
             horizon_ticks,
             start: None,
+            peers: PeerTable::default(),
         }
     }
 
@@ -40,10 +44,11 @@ impl RendezvousObjective {
 
     /// The robot's estimate of the swarm's centroid: the mean of its own position and the
     /// positions heard no more than `horizon_ticks` before `sensors.tick`.
-    pub fn meeting_point(&self, sensors: &Sensors, peers: &PeerTable) -> Point2<f64> {
+    pub fn meeting_point(&self, sensors: &Sensors) -> Point2<f64> {
         let since = sensors.tick.saturating_sub(self.horizon_ticks);
         let own = sensors.pose.position;
-        let (sum, count) = peers
+        let (sum, count) = self
+            .peers
             .positions_since(since)
             .fold((own.coords, 1.0), |(s, n), p| (s + p.coords, n + 1.0));
         Point2::from(sum / count)
@@ -51,17 +56,26 @@ impl RendezvousObjective {
 }
 
 impl SwarmObjective for RendezvousObjective {
-    fn begin(&mut self, sensors: &Sensors, _peers: &PeerTable) {
+    type Reading = ();
+
+    fn begin(&mut self, sensors: &Sensors) {
         self.start = Some(sensors.pose.position);
     }
 
-    fn record(&mut self, _sensors: &Sensors, _peers: &PeerTable) {}
+    fn record(&mut self, _sensors: &Sensors, _reading: &()) {}
 
-    fn finish(&mut self, sensors: &Sensors, peers: &PeerTable, interval_s: f64) -> f64 {
-        let end = sensors.pose.position;
-        let start = self.start.take().unwrap_or(end);
-        let c = self.meeting_point(sensors, peers);
-        ((start - c).norm() - (end - c).norm()) / interval_s
+    fn hear_beacon(&mut self, beacon: Beacon) {
+        self.peers.hear(beacon);
+    }
+}
+
+impl Objective<IntervalEnd<'_>> for RendezvousObjective {
+    fn evaluate(&mut self, end: &IntervalEnd<'_>, _ran: HeuristicRun<'_>) -> f64 {
+        let sensors = end.sensors;
+        let at = sensors.pose.position;
+        let start = self.start.take().unwrap_or(at);
+        let c = self.meeting_point(sensors);
+        ((start - c).norm() - (at - c).norm()) / end.interval_s
     }
 }
 
@@ -78,43 +92,63 @@ mod tests {
         }
     }
 
+    fn hear(objective: &mut RendezvousObjective, id: u32, x: f64, y: f64, tick: u64) {
+        objective.hear_beacon(Beacon {
+            from: RobotId(id),
+            position: Point2::new(x, y),
+            sent_tick: tick,
+        });
+    }
+
+    fn finish(objective: &mut RendezvousObjective, sensors: &Sensors, interval_s: f64) -> f64 {
+        let ran = HeuristicRun {
+            index: 0,
+            name: "sweeping",
+            iteration: 1,
+        };
+        objective.evaluate(
+            &IntervalEnd {
+                sensors,
+                interval_s,
+            },
+            ran,
+        )
+    }
+
     #[test]
     fn the_meeting_point_is_the_mean_of_own_and_recent_peer_positions() {
-        let mut peers = PeerTable::default();
-        peers.update(RobotId(1), Point2::new(4.0, 0.0), 95);
-        peers.update(RobotId(2), Point2::new(0.0, 4.0), 100);
-        peers.update(RobotId(3), Point2::new(90.0, 90.0), 10);
-        let objective = RendezvousObjective::new(10);
-        let c = objective.meeting_point(&at(2.0, 2.0, 100), &peers);
+        let mut objective = RendezvousObjective::new(10);
+        hear(&mut objective, 1, 4.0, 0.0, 95);
+        hear(&mut objective, 2, 0.0, 4.0, 100);
+        hear(&mut objective, 3, 90.0, 90.0, 10);
+        let c = objective.meeting_point(&at(2.0, 2.0, 100));
         assert_eq!(c, Point2::new(2.0, 2.0));
     }
 
     #[test]
     fn a_robot_that_hears_nobody_meets_itself() {
         let objective = RendezvousObjective::new(10);
-        let c = objective.meeting_point(&at(1.5, -3.0, 0), &PeerTable::default());
+        let c = objective.meeting_point(&at(1.5, -3.0, 0));
         assert_eq!(c, Point2::new(1.5, -3.0));
     }
 
     #[test]
     fn approaching_the_centroid_scores_the_distance_gained_per_second() {
-        let mut peers = PeerTable::default();
-        peers.update(RobotId(1), Point2::new(10.0, 0.0), 50);
         let mut objective = RendezvousObjective::new(100);
-        objective.begin(&at(0.0, 0.0, 0), &PeerTable::default());
+        objective.begin(&at(0.0, 0.0, 0));
+        hear(&mut objective, 1, 10.0, 0.0, 50);
         // Ends at x = 2: centroid (6, 0); distances 6 → 4 over 4 s.
-        let f = objective.finish(&at(2.0, 0.0, 100), &peers, 4.0);
+        let f = finish(&mut objective, &at(2.0, 0.0, 100), 4.0);
         assert!((f - 0.5).abs() < 1e-12, "{f}");
     }
 
     #[test]
     fn moving_away_is_negative_and_standing_still_is_zero() {
-        let mut peers = PeerTable::default();
-        peers.update(RobotId(1), Point2::new(0.0, 0.0), 10);
         let mut objective = RendezvousObjective::new(100);
-        objective.begin(&at(2.0, 0.0, 0), &peers);
-        assert!(objective.finish(&at(4.0, 0.0, 10), &peers, 1.0) < 0.0);
-        objective.begin(&at(4.0, 0.0, 10), &peers);
-        assert_eq!(objective.finish(&at(4.0, 0.0, 20), &peers, 1.0), 0.0);
+        hear(&mut objective, 1, 0.0, 0.0, 10);
+        objective.begin(&at(2.0, 0.0, 0));
+        assert!(finish(&mut objective, &at(4.0, 0.0, 10), 1.0) < 0.0);
+        objective.begin(&at(4.0, 0.0, 10));
+        assert_eq!(finish(&mut objective, &at(4.0, 0.0, 20), 1.0), 0.0);
     }
 }

@@ -2,10 +2,12 @@
 //! hyper-heuristic scored by [`RendezvousObjective`], the swarm diameter measured after each
 //! iteration.
 
+use std::cell::Cell;
 use std::collections::BTreeMap;
+use std::rc::Rc;
 use std::time::Instant;
 
-use hh_core::AnySelector;
+use hh_core::{AnySelector, Status, Until};
 use hh_swarm::run::trace::{RunLabel, TraceHeader, TraceMetric, TraceTo, TraceWriter};
 use hh_swarm::run::{IterationRecord, MAX_ROBOTS, SwarmConfig, SwarmRun};
 use hh_swarm::sim::controller::Pose;
@@ -223,6 +225,12 @@ fn run(
     let selector = swarm.effective_agent().selector.name().to_owned();
     let objective = config.objective(&swarm);
     let mut run = SwarmRun::new(facade, &starts, swarm, objective)?;
+    // Fig. 1's termination: the task is done once the swarm has gathered.
+    let gathered = Rc::new(Cell::new(false));
+    if config.stop_when_gathered {
+        let gathered = Rc::clone(&gathered);
+        run = run.terminate_when(Until::new("gathered", move |_: &Status| gathered.get()));
+    }
     let mut tracer = match trace {
         Some(to) => {
             let header = TraceHeader::of_run(&run, label(config), to.every_ticks);
@@ -250,9 +258,7 @@ fn run(
             t.iteration(&record, d, run.simulation())?;
         }
         on_iteration(&record, d);
-        if config.stop_when_gathered && d <= config.gather_threshold_m {
-            break;
-        }
+        gathered.set(d <= config.gather_threshold_m);
     }
     if let Some(t) = tracer {
         t.finish()?;

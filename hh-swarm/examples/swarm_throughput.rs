@@ -9,31 +9,12 @@
 #[path = "clock/mod.rs"]
 mod clock;
 
-use hh_swarm::robot::hyper::{PeerTable, SwarmObjective};
+use hh_swarm::robot::hyper::Travel;
 use hh_swarm::run::{SwarmConfig, SwarmRun};
-use hh_swarm::sim::controller::Sensors;
 use hh_swarm::sim::facade::{Layout, Placement, place_robots};
 
 /// Robot-ticks measured per size; the run covers several decision intervals.
 const ROBOT_TICKS: u64 = 4_000_000;
-
-/// Distance travelled per second: a cheap objective, so the figure is the swarm's own cost.
-#[derive(Clone, Default)]
-struct Travel(f64);
-
-impl SwarmObjective for Travel {
-    fn begin(&mut self, _: &Sensors, _: &PeerTable) {
-        self.0 = 0.0;
-    }
-
-    fn record(&mut self, sensors: &Sensors, _: &PeerTable) {
-        self.0 += sensors.odometry_m;
-    }
-
-    fn finish(&mut self, _: &Sensors, _: &PeerTable, interval_s: f64) -> f64 {
-        self.0 / interval_s
-    }
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     for robots in [10usize, 1000] {

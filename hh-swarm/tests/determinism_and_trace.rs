@@ -118,8 +118,15 @@ struct Straight;
 
 impl Controller for Straight {
     type Message = ();
+    type DomainReading = ();
     fn init(&mut self, _id: RobotId, _seed: u64) {}
-    fn control_step(&mut self, _: &Sensors, _: &[Envelope<()>], actuators: &mut Actuators<()>) {
+    fn control_step(
+        &mut self,
+        _: &Sensors,
+        _: &(),
+        _: &[Envelope<()>],
+        actuators: &mut Actuators<()>,
+    ) {
         actuators.set_velocity(0.5, 0.0);
     }
     fn reset(&mut self) {}

@@ -206,10 +206,11 @@ fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
     struct PinScript(u32);
     impl Controller for PinScript {
         type Message = ();
+        type DomainReading = ();
         fn init(&mut self, id: RobotId, _seed: u64) {
             self.0 = id.0;
         }
-        fn control_step(&mut self, s: &Sensors, _: &[Envelope<()>], a: &mut Actuators<()>) {
+        fn control_step(&mut self, s: &Sensors, _: &(), _: &[Envelope<()>], a: &mut Actuators<()>) {
             if self.0 == 1 && s.tick == 0 {
                 a.gripper = GripperCommand::Pin(RobotId(0));
             }

@@ -4,7 +4,7 @@ mod common;
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use common::{Scripted, flat_facade, gap_facade, sim};
+use common::{DomainTag, Scripted, flat_facade, gap_facade, sim};
 use hh_swarm::sim::controller::{Pose, RobotId};
 use hh_swarm::sim::facade::Obstacle;
 use hh_swarm::sim::{LoopFunctions, WorldView};
@@ -168,17 +168,17 @@ fn odometry_and_pose_follow_the_motion() {
     assert_eq!(sensed.support, 1.0);
 }
 
-/// A domain that writes 10 × id into each robot's domain slot and counts robots it saw.
+/// A domain that writes 10 × id into each robot's domain sensor and counts robots it saw.
 struct Tagger {
     seen: usize,
 }
 
-impl LoopFunctions for Tagger {
-    fn post_step(&mut self, world: &mut WorldView<'_>) {
+impl LoopFunctions<DomainTag> for Tagger {
+    fn post_step(&mut self, world: &mut WorldView<'_, DomainTag>) {
         let ids: Vec<RobotId> = world.live_robots().map(|r| r.id).collect();
         self.seen += ids.len();
         for id in ids {
-            world.set_domain_reading(id, 10.0 * id.0 as f64);
+            world.set_domain_reading(id, DomainTag(10.0 * id.0 as f64));
         }
     }
 }
@@ -194,23 +194,13 @@ fn loop_functions_write_the_domain_reading_seen_next_tick() {
     let mut tagger = Tagger { seen: 0 };
     s.step_with(&mut tagger);
     assert_eq!(
-        s.controller(RobotId(1))
-            .unwrap()
-            .last
-            .as_ref()
-            .unwrap()
-            .domain_reading,
-        0.0
+        s.controller(RobotId(1)).unwrap().last_reading,
+        Some(DomainTag(0.0))
     );
     s.step_with(&mut tagger);
     assert_eq!(
-        s.controller(RobotId(1))
-            .unwrap()
-            .last
-            .as_ref()
-            .unwrap()
-            .domain_reading,
-        10.0
+        s.controller(RobotId(1)).unwrap().last_reading,
+        Some(DomainTag(10.0))
     );
     assert_eq!(tagger.seen, 4);
 }

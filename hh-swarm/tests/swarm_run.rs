@@ -1,29 +1,13 @@
 //! The swarm run end to end: hyper-heuristic robots on a real simulated facade, voting by radio.
 
-use hh_swarm::robot::hyper::{PeerTable, SwarmObjective};
+use std::cell::Cell;
+use std::ops::ControlFlow;
+use std::rc::Rc;
+
+use hh_core::{IterationEvent, StopReason, Until};
+use hh_swarm::robot::hyper::Travel;
 use hh_swarm::run::{SwarmConfig, SwarmReport, SwarmRun};
-use hh_swarm::sim::controller::Sensors;
 use hh_swarm::sim::facade::{Layout, Placement, place_robots};
-
-/// A simple objective: distance travelled per second over the interval.
-#[derive(Clone, Default)]
-struct Travel {
-    metres: f64,
-}
-
-impl SwarmObjective for Travel {
-    fn begin(&mut self, _sensors: &Sensors, _peers: &PeerTable) {
-        self.metres = 0.0;
-    }
-
-    fn record(&mut self, sensors: &Sensors, _peers: &PeerTable) {
-        self.metres += sensors.odometry_m;
-    }
-
-    fn finish(&mut self, _sensors: &Sensors, _peers: &PeerTable, interval_s: f64) -> f64 {
-        self.metres / interval_s
-    }
-}
 
 fn short_config(seed: u64) -> SwarmConfig {
     let mut config = SwarmConfig {
@@ -48,7 +32,44 @@ fn run(layout: Layout, robots: usize, config: SwarmConfig) -> SwarmReport {
     .unwrap();
     SwarmRun::new(facade, &starts, config, Travel::default())
         .unwrap()
-        .run(&mut (), |_, _, _| {})
+        .run(&mut ())
+}
+
+#[test]
+fn hh_core_terminations_and_observers_stop_and_watch_the_swarm_run() {
+    let config = short_config(2);
+    let facade = Layout::Flat.generate(2).unwrap();
+    let starts = place_robots(&facade, 6, 0.3, 0.1, Placement::Scattered, 2).unwrap();
+    let seen = Rc::new(Cell::new(0u64));
+    let watch = Rc::clone(&seen);
+    let mut run = SwarmRun::new(facade.clone(), &starts, config.clone(), Travel::default())
+        .unwrap()
+        .terminate_when(Until::new("two done", |s| s.iteration >= 2))
+        .observe_with(move |e: &IterationEvent<'_>| {
+            assert_eq!(e.scores.len(), 5);
+            assert!(e.value.is_ok_and(f64::is_finite));
+            watch.set(e.iteration);
+            ControlFlow::Continue(())
+        });
+    while run.run_iteration(&mut (), |_| {}).is_some() {}
+    assert_eq!(run.report().iterations.len(), 2);
+    assert_eq!(seen.get(), 2, "observers see every iteration, 1-based");
+    assert_eq!(
+        run.stop_reason(),
+        Some(&StopReason::Condition("two done".into()))
+    );
+    let mut run = SwarmRun::new(facade, &starts, config, Travel::default())
+        .unwrap()
+        .observe_with(|e: &IterationEvent<'_>| {
+            if e.iteration == 3 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+    while run.run_iteration(&mut (), |_| {}).is_some() {}
+    assert_eq!(run.report().iterations.len(), 3);
+    assert_eq!(run.stop_reason(), Some(&StopReason::Observer));
 }
 
 #[test]

@@ -2,17 +2,18 @@ use hh_swarm::sim::controller::{Pose, RobotId};
 use hh_swarm::sim::facade::Facade;
 use hh_swarm::sim::{LoopFunctions, WorldView};
 
+use super::swarm_objective::DirtReading;
 use crate::dirt::{CellKind, DirtGrid};
 use crate::{CleaningError, CleaningParams};
 
 /// The dirt layer as the simulation's loop function: after every tick each live robot sweeps
-/// the cells it passed over, and its dirt sensor (the robot's domain sensor slot) is written
-/// for its next control step.
+/// the cells it passed over, and its dirt sensor ([`DirtReading`], the robot's domain sensor)
+/// is written for its next control step.
 pub struct CleaningLoop {
     grid: DirtGrid,
     previous: Vec<Pose>,
     /// This tick's dirt readings, kept between ticks so the loop allocates nothing.
-    readings: Vec<(RobotId, f64)>,
+    readings: Vec<(RobotId, DirtReading)>,
     error: Option<CleaningError>,
 }
 
@@ -53,13 +54,13 @@ impl CleaningLoop {
     }
 }
 
-impl LoopFunctions for CleaningLoop {
-    fn post_step(&mut self, world: &mut WorldView<'_>) {
+impl LoopFunctions<DirtReading> for CleaningLoop {
+    fn post_step(&mut self, world: &mut WorldView<'_, DirtReading>) {
         self.readings.clear();
         for robot in world.live_robots() {
             let i = robot.id.index();
             match self.grid.step_robot(i, &self.previous[i], &robot.pose) {
-                Ok(dirt) => self.readings.push((robot.id, dirt)),
+                Ok(dirt) => self.readings.push((robot.id, DirtReading(dirt))),
                 Err(e) => {
                     self.error.get_or_insert(e);
                 }

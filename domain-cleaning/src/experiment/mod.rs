@@ -15,5 +15,5 @@ pub use run::{
     CleaningIteration, CleaningOutcome, CleaningSummary, run_cleaning, run_cleaning_traced,
 };
 pub use scenario::Scenario;
-pub use swarm_objective::CleaningObjective;
+pub use swarm_objective::{CleaningObjective, DirtReading};
 pub use toml_shape::NotATable;

@@ -39,6 +39,7 @@ impl Default for WanderAvoid {
 
 impl Controller for WanderAvoid {
     type Message = ();
+    type DomainReading = ();
 
     fn init(&mut self, _id: RobotId, seed: u64) {
         self.seed = seed;
@@ -48,6 +49,7 @@ impl Controller for WanderAvoid {
     fn control_step(
         &mut self,
         sensors: &Sensors,
+        _domain: &(),
         _inbox: &[Envelope<()>],
         actuators: &mut Actuators<()>,
     ) {

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 use crate::robot::behaviours::{
     BehaviourParams, BehaviourParamsError, Repository, RepositoryError,
 };
+use crate::robot::hyper::RobotSettings;
 use crate::robot::vote::VoteParams;
 use crate::run::FaultConfig;
 use crate::sim::body::RobotParams;
@@ -54,8 +55,11 @@ pub struct SwarmConfig {
     pub robot: RobotParams,
     /// Tick, radio (range, loss, latency) and seed of the simulation.
     pub sim: SimConfig,
+    /// Faults injected into the run (none by default): the run installs a
+    /// [`FaultInjector`](crate::run::FaultInjector) hook only when this asks for one.
     pub faults: FaultConfig,
-    /// Broadcast a position beacon every this many ticks (`None`: no beacons).
+    /// Broadcast a position beacon every this many ticks (`None`: no beacons). An objective
+    /// hears them through `SwarmObjective::hear_beacon`.
     pub beacon_period_ticks: Option<u32>,
 }
 
@@ -87,6 +91,21 @@ impl SwarmConfig {
                 selector: AnySelector::Random,
                 ..self.agent.clone()
             }
+        }
+    }
+
+    /// What every robot's software is configured with.
+    pub fn robot_settings(&self) -> RobotSettings {
+        RobotSettings {
+            agent: self.effective_agent(),
+            vote: self.vote,
+            repository: self.repository.clone(),
+            behaviours: self.behaviour_params(),
+            learning: self.learning,
+            iterations: self.iterations,
+            interval_s: self.interval_s,
+            ticks_per_interval: self.ticks_per_interval(),
+            beacon_period_ticks: self.beacon_period_ticks,
         }
     }
 

@@ -1,5 +1,7 @@
-//! The swarm run: a hyper-heuristic on every robot, coordinated by the group decision of
-//! Fig. 2, over a facade simulation. The objective comes from outside
+//! The runner: a swarm run over decision intervals — a hyper-heuristic on every robot,
+//! coordinated by the group decision of Fig. 2, over a facade simulation — stopped by hh-core's
+//! termination criteria and watched by its observers; its configuration, records, reported
+//! hyper-parameters and trace. The objective comes from outside
 //! ([`SwarmObjective`](crate::sim::body::hyper::SwarmObjective)):
 //! the cleaning and rendezvous domains plug in here and nowhere else.
 
@@ -14,6 +16,6 @@ pub use config::{
     MAX_INTERVAL_S, MAX_ITERATIONS, MAX_ROBOTS, MAX_TICKS_PER_INTERVAL, MAX_TICKS_PER_RUN,
     SwarmConfig, SwarmError, check_robot_count,
 };
-pub use faults::FaultConfig;
+pub use faults::{FaultConfig, FaultInjector};
 pub use record::{IterationRecord, SwarmReport};
-pub use run::SwarmRun;
+pub use run::{RunHook, SwarmRun};

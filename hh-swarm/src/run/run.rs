@@ -1,21 +1,36 @@
-use rand::SeedableRng;
-use rand::seq::SliceRandom;
-use rand_chacha::ChaCha8Rng;
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+use hh_core::{IterationEvent, MaxIterations, Observer, Status, StopReason, Termination};
 
 use crate::robot::hyper::{HyperHeuristicRobot, SwarmObjective};
-use crate::run::{IterationRecord, SwarmConfig, SwarmError, SwarmReport};
+use crate::run::{FaultInjector, IterationRecord, SwarmConfig, SwarmError, SwarmReport};
 use crate::sim::controller::{Pose, RobotId};
 use crate::sim::facade::Facade;
 use crate::sim::radio::RadioStats;
-use crate::sim::{LoopFunctions, Simulation, derive_seed};
+use crate::sim::{LoopFunctions, Simulation};
 
-/// The seed stream the run draws its fault victims from (robots use streams 1..=N, the radio 0).
-const FAULT_STREAM: u64 = u64::MAX;
+/// Something done to the world from outside the robots between ticks (fault injection, say):
+/// an opt-in extension point of the run ([`SwarmRun::with_hook`]).
+pub trait RunHook<O: SwarmObjective> {
+    /// Called after every tick of `iteration` (0-based), after the loop functions.
+    fn after_tick(&mut self, iteration: u32, sim: &mut Simulation<HyperHeuristicRobot<O>>);
+}
 
-/// N hyper-heuristic robots on a facade, run interval by interval.
+/// N hyper-heuristic robots on a facade, run interval by interval: Fig. 1's loop for the
+/// swarm, with hh-core's [`Termination`] criteria and [`Observer`]s.
+///
+/// The run stops before an iteration when a criterion fires — always
+/// [`MaxIterations`]`(config.iterations)`, and any added with [`SwarmRun::terminate_when`] — or
+/// after one when an observer breaks. Observers see one [`IterationEvent`] per iteration, for
+/// the swarm as a whole: `heuristic` is the one most live robots ran once the interval's vote
+/// ended (ties to the lower index; 0 when no robot is alive), `value` the mean `f_t` over the
+/// live robots, `scores` the live robots' mean scores after the update, and `next` the same
+/// heuristic (the swarm runs it on until the next vote commits). The termination's
+/// [`Status`] carries the same mean `f_t` as `last_value`.
 ///
 /// ```text
-/// let mut run = SwarmRun::new(facade, &starts, config, objective)?;
+/// let mut run = SwarmRun::new(facade, &starts, config, objective)?.terminate_when(criterion);
 /// while let Some(record) = run.run_iteration(&mut loop_functions, |_sim| {}) { ... }
 /// ```
 pub struct SwarmRun<O: SwarmObjective> {
@@ -23,23 +38,30 @@ pub struct SwarmRun<O: SwarmObjective> {
     config: SwarmConfig,
     report: SwarmReport,
     next_iteration: u32,
-    killed: usize,
-    share_killed: bool,
-    proposer_killed: bool,
     radio_at_last_boundary: RadioStats,
+    hooks: Vec<Box<dyn RunHook<O>>>,
+    terminations: Vec<Box<dyn Termination>>,
+    observers: Vec<Box<dyn Observer>>,
+    started: Option<Instant>,
+    last_value: Option<f64>,
+    best_value: Option<f64>,
+    stop: Option<StopReason>,
 }
 
 impl<O: SwarmObjective> SwarmRun<O> {
     /// Builds the run: robot `i` starts at `starts[i]`; every robot gets a clone of `objective`.
+    /// The configuration is validated here; its faults, if any, are installed as a
+    /// [`FaultInjector`] hook.
     pub fn new(
         facade: Facade,
         starts: &[Pose],
         config: SwarmConfig,
         objective: O,
     ) -> Result<Self, SwarmError> {
+        config.validate()?;
         let robots = starts
             .iter()
-            .map(|_| HyperHeuristicRobot::new(&config, objective.clone()))
+            .map(|_| HyperHeuristicRobot::new(config.robot_settings(), objective.clone()))
             .collect::<Result<Vec<_>, _>>()?;
         let sim = Simulation::new(
             facade,
@@ -52,16 +74,51 @@ impl<O: SwarmObjective> SwarmRun<O> {
             heuristic_names: config.repository.names().map(str::to_owned).collect(),
             ..SwarmReport::default()
         };
+        let mut hooks: Vec<Box<dyn RunHook<O>>> = Vec::new();
+        if config.faults.is_active() {
+            hooks.push(Box::new(FaultInjector::new(
+                config.faults.clone(),
+                config.sim.seed,
+            )));
+        }
         Ok(Self {
             sim,
+            terminations: vec![Box::new(MaxIterations(u64::from(config.iterations)))],
             config,
             report,
             next_iteration: 0,
-            killed: 0,
-            share_killed: false,
-            proposer_killed: false,
             radio_at_last_boundary: RadioStats::default(),
+            hooks,
+            observers: Vec::new(),
+            started: None,
+            last_value: None,
+            best_value: None,
+            stop: None,
         })
+    }
+
+    /// Adds a termination criterion, checked before every iteration (besides the configured
+    /// number of iterations).
+    pub fn terminate_when(mut self, criterion: impl Termination + 'static) -> Self {
+        self.terminations.push(Box::new(criterion));
+        self
+    }
+
+    /// Adds an observer, called after every iteration.
+    pub fn observe_with(mut self, observer: impl Observer + 'static) -> Self {
+        self.observers.push(Box::new(observer));
+        self
+    }
+
+    /// Adds a hook called after every tick.
+    pub fn with_hook(mut self, hook: impl RunHook<O> + 'static) -> Self {
+        self.hooks.push(Box::new(hook));
+        self
+    }
+
+    /// Why the run stopped, once it has.
+    pub fn stop_reason(&self) -> Option<&StopReason> {
+        self.stop.as_ref()
     }
 
     pub fn simulation(&self) -> &Simulation<HyperHeuristicRobot<O>> {
@@ -77,26 +134,31 @@ impl<O: SwarmObjective> SwarmRun<O> {
         &self.report
     }
 
-    /// Runs the whole run, calling `on_iteration` after each interval.
-    pub fn run<L: LoopFunctions>(
-        mut self,
-        loop_functions: &mut L,
-        mut on_iteration: impl FnMut(&IterationRecord, &Simulation<HyperHeuristicRobot<O>>, &L),
-    ) -> SwarmReport {
-        while let Some(record) = self.run_iteration(loop_functions, |_| {}) {
-            on_iteration(&record, &self.sim, loop_functions);
-        }
+    /// Runs until a termination criterion or an observer stops it.
+    pub fn run<L: LoopFunctions<O::Reading>>(mut self, loop_functions: &mut L) -> SwarmReport {
+        while self.run_iteration(loop_functions, |_| {}).is_some() {}
         self.report
     }
 
-    /// Runs the next decision interval (`None` once all are done), calling `on_tick` after every
-    /// tick (for a trace, say).
-    pub fn run_iteration<L: LoopFunctions>(
+    /// Runs the next decision interval, calling `on_tick` after every tick (for a trace, say);
+    /// `None` once the run has stopped ([`SwarmRun::stop_reason`] says why).
+    pub fn run_iteration<L: LoopFunctions<O::Reading>>(
         &mut self,
         loop_functions: &mut L,
         mut on_tick: impl FnMut(&Simulation<HyperHeuristicRobot<O>>),
     ) -> Option<IterationRecord> {
-        if self.next_iteration >= self.config.iterations {
+        if self.stop.is_some() {
+            return None;
+        }
+        let started = *self.started.get_or_insert_with(Instant::now);
+        let status = Status {
+            iteration: u64::from(self.next_iteration),
+            elapsed: started.elapsed(),
+            last_value: self.last_value,
+            best_value: self.best_value,
+        };
+        if let Some(reason) = self.terminations.iter_mut().find_map(|t| t.check(&status)) {
+            self.stop = Some(reason);
             return None;
         }
         let iteration = self.next_iteration;
@@ -104,52 +166,71 @@ impl<O: SwarmObjective> SwarmRun<O> {
         let last_tick = (u64::from(iteration) + 1) * self.config.ticks_per_interval();
         while self.sim.tick() <= last_tick {
             self.sim.step_with(loop_functions);
-            self.inject_faults(iteration);
+            for hook in &mut self.hooks {
+                hook.after_tick(iteration, &mut self.sim);
+            }
             on_tick(&self.sim);
         }
         self.next_iteration += 1;
         let record = self.record(iteration);
         self.report.push(record.clone());
+        let f = record.mean_value;
+        self.last_value = Some(f);
+        self.best_value = Some(self.best_value.map_or(f, |b| b.max(f)));
+        if self.notify(&record).is_break() {
+            self.stop = Some(StopReason::Observer);
+        }
         Some(record)
     }
 
-    fn inject_faults(&mut self, iteration: u32) {
-        let faults = self.config.faults.clone();
-        if !self.share_killed && faults.kill_share > 0.0 && self.sim.time_s() >= faults.kill_at_s {
-            self.share_killed = true;
-            let mut live: Vec<RobotId> = self.sim.live_robots().map(|r| r.id).collect();
-            let count = (faults.kill_share * self.sim.robot_count() as f64).round() as usize;
-            live.shuffle(&mut ChaCha8Rng::seed_from_u64(derive_seed(
-                self.config.sim.seed,
-                FAULT_STREAM,
-            )));
-            for id in live.into_iter().take(count) {
-                self.kill(id);
-            }
+    /// The iteration's event, to every observer.
+    fn notify(&mut self, record: &IterationRecord) -> ControlFlow<()> {
+        if self.observers.is_empty() {
+            return ControlFlow::Continue(());
         }
-        if !self.proposer_killed && faults.kill_proposer_in_iteration == Some(iteration) {
-            let proposer = self
-                .sim
-                .controllers()
+        let k = self.config.repository.len();
+        let (mut ran, mut scores, mut agents) = (vec![0u32; k], vec![0.0; k], 0.0);
+        for (i, robot) in self.sim.controllers().iter().enumerate() {
+            if !self.sim.is_alive(RobotId(i as u32)) {
+                continue;
+            }
+            if let Some(o) = robot
+                .outcomes()
                 .iter()
-                .enumerate()
-                .find(|(i, c)| {
-                    c.is_proposing()
-                        && c.vote_interval() == Some(iteration)
-                        && self.sim.is_alive(RobotId(*i as u32))
-                })
-                .map(|(i, _)| RobotId(i as u32));
-            if let Some(id) = proposer {
-                self.proposer_killed = true;
-                self.kill(id);
+                .find(|o| o.interval == record.iteration)
+            {
+                ran[o.heuristic] += 1;
+            }
+            if let Some(agent) = robot.agent() {
+                agents += 1.0;
+                for (sum, s) in scores.iter_mut().zip(agent.scores()) {
+                    *sum += s;
+                }
             }
         }
-    }
-
-    fn kill(&mut self, id: RobotId) {
-        if self.sim.kill(id) {
-            self.killed += 1;
+        if agents > 0.0 {
+            scores.iter_mut().for_each(|s| *s /= agents);
         }
+        let heuristic = ran
+            .iter()
+            .enumerate()
+            .max_by_key(|&(i, &n)| (n, std::cmp::Reverse(i)))
+            .map_or(0, |(i, _)| i);
+        let event = IterationEvent {
+            iteration: u64::from(record.iteration) + 1,
+            heuristic,
+            heuristic_name: self.config.repository.name(heuristic).unwrap_or(""),
+            value: Ok(record.mean_value),
+            scores: &scores,
+            next: heuristic,
+        };
+        let mut flow = ControlFlow::Continue(());
+        for observer in &mut self.observers {
+            if observer.on_iteration(&event).is_break() {
+                flow = ControlFlow::Break(());
+            }
+        }
+        flow
     }
 
     fn record(&mut self, iteration: u32) -> IterationRecord {
@@ -213,7 +294,7 @@ impl<O: SwarmObjective> SwarmRun<O> {
             rejected_values: rejected,
             robots_alive: alive,
             robots_lost: self.sim.lost_count(),
-            robots_killed: self.killed,
+            robots_killed: self.sim.killed_count(),
             messages_sent: radio.sent - self.radio_at_last_boundary.sent,
             messages_lost: radio.lost - self.radio_at_last_boundary.lost,
         };

@@ -100,7 +100,8 @@ pub struct Neighbour {
     pub docked: bool,
 }
 
-/// Everything one robot senses in one tick. Buffers are reused from tick to tick.
+/// Everything one robot's own body senses in one tick (a domain's sensor comes beside it, typed
+/// by [`Controller::DomainReading`]). Buffers are reused from tick to tick.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Sensors {
     /// Tick number since the start of the run.
@@ -133,9 +134,6 @@ pub struct Sensors {
     /// below the fall threshold plus a margin): were it to lose its footing, that robot would
     /// fall. The load its links carry tells it.
     pub sole_support: bool,
-    /// The domain's sensor slot (the dirt sensor in the cleaning domain), written by the domain's
-    /// loop functions after each physics step; 0 when no domain sensor is installed.
-    pub domain_reading: f64,
 }
 
 /// Support at or above this is full: the whole footprint is over a surface.
@@ -237,15 +235,23 @@ pub trait Controller {
     /// What this controller's radio carries.
     type Message: Clone;
 
+    /// What the domain's sensor reads (the cleaning domain's dirt sensor, say): written by the
+    /// domain's loop functions after each tick ([`crate::sim::WorldView::set_domain_reading`]),
+    /// read at the next control step; `Default` until first written. `()` when the domain adds
+    /// no sensor.
+    type DomainReading: Copy + Default;
+
     /// Called once before the first tick. `seed` is this robot's own seed, derived from the run
     /// seed and the id: a controller that needs randomness seeds its own RNG from it.
     fn init(&mut self, id: RobotId, seed: u64);
 
-    /// One control step: read the sensors and the inbox (messages delivered since the last step),
-    /// set the actuators. `actuators` arrives reset (zero velocity, `Hold`, empty outbox).
+    /// One control step: read the sensors, the domain sensor and the inbox (messages delivered
+    /// since the last step), set the actuators. `actuators` arrives reset (zero velocity, `Hold`,
+    /// empty outbox).
     fn control_step(
         &mut self,
         sensors: &Sensors,
+        domain: &Self::DomainReading,
         inbox: &[Envelope<Self::Message>],
         actuators: &mut Actuators<Self::Message>,
     );

@@ -12,8 +12,8 @@ pub mod radio;
 pub mod range;
 pub(crate) mod sensing;
 mod simulation;
+pub(crate) mod state;
 
-pub(crate) use simulation::RobotState;
 #[cfg(test)]
 pub(crate) use simulation::allocation_tests;
 pub use simulation::{

@@ -50,6 +50,8 @@ pub struct Scripted {
     pub broadcast: bool,
     pub received: Vec<(u64, RobotId)>,
     pub last: Option<Sensors>,
+    /// The domain sensor's reading at the last control step.
+    pub last_reading: Option<DomainTag>,
 }
 
 impl Scripted {
@@ -62,8 +64,13 @@ impl Scripted {
     }
 }
 
+/// A domain sensor reading for the tests: a number the loop functions write.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DomainTag(pub f64);
+
 impl Controller for Scripted {
     type Message = u32;
+    type DomainReading = DomainTag;
 
     fn init(&mut self, id: RobotId, _seed: u64) {
         self.id = Some(id);
@@ -72,6 +79,7 @@ impl Controller for Scripted {
     fn control_step(
         &mut self,
         sensors: &Sensors,
+        domain: &DomainTag,
         inbox: &[Envelope<u32>],
         actuators: &mut Actuators<u32>,
     ) {
@@ -91,6 +99,7 @@ impl Controller for Scripted {
             actuators.set_velocity(self.linear_mps, self.angular_radps);
         }
         self.last = Some(sensors.clone());
+        self.last_reading = Some(*domain);
     }
 
     fn reset(&mut self) {}

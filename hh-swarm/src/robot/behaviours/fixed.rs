@@ -39,6 +39,7 @@ impl FixedBehaviour {
 
 impl Controller for FixedBehaviour {
     type Message = ();
+    type DomainReading = ();
 
     fn init(&mut self, id: RobotId, seed: u64) {
         self.id = id;
@@ -49,6 +50,7 @@ impl Controller for FixedBehaviour {
     fn control_step(
         &mut self,
         sensors: &Sensors,
+        _domain: &(),
         _inbox: &[Envelope<()>],
         actuators: &mut Actuators<()>,
     ) {

@@ -1,13 +1,12 @@
-use hh_core::{Agent, AgentConfig, ObjectiveError};
+use hh_core::{Agent, AgentConfig, ConfigError, HeuristicRun, ObjectiveError};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::robot::behaviours::{
     Behaviour, BehaviourIo, BehaviourKind, BehaviourParams, Motion, Repository,
 };
-use crate::robot::hyper::{PeerTable, SwarmMessage, SwarmObjective};
+use crate::robot::hyper::{Beacon, IntervalEnd, SwarmMessage, SwarmObjective};
 use crate::robot::vote::{Commit, GroupDecision, VoteMessage, VoteParams};
-use crate::run::{SwarmConfig, SwarmError};
 use crate::sim::controller::{Actuators, Controller, Envelope, RobotId, Sensors};
 use crate::sim::derive_seed;
 
@@ -27,35 +26,50 @@ pub struct IntervalOutcome {
 /// The hyper-heuristic controller every robot runs (Fig. 1 on a robot): its own agent, the
 /// behaviour repository, the group-decision protocol and the domain's objective.
 ///
-/// Each control tick: read the radio (beacons, vote messages); at an interval boundary score
-/// the interval that ended (`f_t`, Eq. 1–3) and open the vote on the next; advance the vote and,
-/// on a commit, switch behaviour; run the current behaviour; record the tick for the objective.
+/// Each control tick: read the radio (beacons go to the objective, vote messages to the vote);
+/// at an interval boundary score the interval that ended (`f_t`, Eq. 1–3) and open the vote on
+/// the next; advance the vote and, on a commit, switch behaviour; run the current behaviour;
+/// record the tick for the objective.
+///
+/// A behaviour's `begin` is called when it takes over — at the first tick, and whenever the vote
+/// commits a behaviour other than the one running — not when the vote keeps the one running:
+/// hh-core's one meaning of [`hh_core::Heuristic::begin`].
 pub struct HyperHeuristicRobot<O> {
     settings: RobotSettings,
     /// The id and seed `init` was given, so `reset` can start over.
     identity: Option<(RobotId, u64)>,
+    /// The objective as given, which `reset` starts over from.
+    fresh_objective: O,
     objective: O,
     behaviours: Vec<Box<dyn Behaviour>>,
     brain: Option<Brain>,
-    peers: PeerTable,
     motion: Motion,
     votes_out: Vec<(Option<RobotId>, VoteMessage)>,
     outcomes: Vec<IntervalOutcome>,
     pending_commit: Option<Commit>,
 }
 
-/// The parts of [`SwarmConfig`] a robot needs.
+/// What a robot's software is configured with (the run builds it from its configuration:
+/// `SwarmConfig::robot_settings`).
 #[derive(Clone, Debug)]
-struct RobotSettings {
-    agent: AgentConfig,
-    vote: VoteParams,
-    repository: Repository,
-    behaviours: BehaviourParams,
-    learning: bool,
-    iterations: u32,
-    interval_s: f64,
-    ticks_per_interval: u64,
-    beacon_period_ticks: Option<u32>,
+pub struct RobotSettings {
+    /// The agent the robot runs (already simple random when `learning` is off).
+    pub agent: AgentConfig,
+    pub vote: VoteParams,
+    /// The behaviours it chooses from, in order.
+    pub repository: Repository,
+    /// The behaviours' parameters, with the robot's own quantities filled in.
+    pub behaviours: BehaviourParams,
+    /// Whether the agent learns from `f_t` (off: values are recorded, not observed).
+    pub learning: bool,
+    /// Decision intervals in the run: no vote opens at the last boundary.
+    pub iterations: u32,
+    /// Length T of one decision interval, seconds.
+    pub interval_s: f64,
+    /// Ticks in one decision interval (at least one).
+    pub ticks_per_interval: u64,
+    /// Broadcast a position beacon every this many ticks (`None`: no beacons).
+    pub beacon_period_ticks: Option<u32>,
 }
 
 /// The state built in `init`, once the robot knows its id and seed.
@@ -69,27 +83,18 @@ struct Brain {
 }
 
 impl<O: SwarmObjective> HyperHeuristicRobot<O> {
-    /// A robot for a run configured by `config` (validated here), scoring with `objective`.
-    pub fn new(config: &SwarmConfig, objective: O) -> Result<Self, SwarmError> {
-        config.validate()?;
-        let settings = RobotSettings {
-            agent: config.effective_agent(),
-            vote: config.vote,
-            repository: config.repository.clone(),
-            behaviours: config.behaviour_params(),
-            learning: config.learning,
-            iterations: config.iterations,
-            interval_s: config.interval_s,
-            ticks_per_interval: config.ticks_per_interval(),
-            beacon_period_ticks: config.beacon_period_ticks,
-        };
+    /// A robot with `settings`, scoring with `objective`. The agent's configuration (for the
+    /// repository's size) and the vote's parameters are checked here, so that `init` cannot fail.
+    pub fn new(settings: RobotSettings, objective: O) -> Result<Self, ConfigError> {
+        Agent::new(settings.repository.len(), &settings.agent, 0)?;
+        settings.vote.validate()?;
         Ok(Self {
             behaviours: settings.repository.build(&settings.behaviours),
             settings,
             identity: None,
+            fresh_objective: objective.clone(),
             objective,
             brain: None,
-            peers: PeerTable::default(),
             motion: Motion::default(),
             votes_out: Vec::new(),
             outcomes: Vec::new(),
@@ -139,14 +144,15 @@ impl<O: SwarmObjective> HyperHeuristicRobot<O> {
         self.brain.as_ref().map(|b| b.vote.interval())
     }
 
-    /// The positions heard from other robots' beacons.
-    pub fn peers(&self) -> &PeerTable {
-        &self.peers
+    /// The robot's objective, as it stands now.
+    pub fn objective(&self) -> &O {
+        &self.objective
     }
 }
 
 impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
     type Message = SwarmMessage;
+    type DomainReading = O::Reading;
 
     fn init(&mut self, id: RobotId, seed: u64) {
         self.identity = Some((id, seed));
@@ -168,6 +174,7 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
     fn control_step(
         &mut self,
         sensors: &Sensors,
+        reading: &O::Reading,
         inbox: &[Envelope<SwarmMessage>],
         actuators: &mut Actuators<SwarmMessage>,
     ) {
@@ -181,10 +188,11 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
             let mut send = |to: Option<RobotId>, m: VoteMessage| votes_out.push((to, m));
             for envelope in inbox {
                 match envelope.payload {
-                    SwarmMessage::Beacon { position } => {
-                        self.peers
-                            .update(envelope.from, position, envelope.sent_tick)
-                    }
+                    SwarmMessage::Beacon { position } => self.objective.hear_beacon(Beacon {
+                        from: envelope.from,
+                        position,
+                        sent_tick: envelope.sent_tick,
+                    }),
                     SwarmMessage::Vote(m) => {
                         if let Some(c) = brain.vote.on_message(
                             &mut brain.agent,
@@ -202,9 +210,16 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
                 let boundary =
                     u32::try_from(tick / self.settings.ticks_per_interval).unwrap_or(u32::MAX);
                 if boundary > 0 {
-                    let f = self
-                        .objective
-                        .finish(sensors, &self.peers, self.settings.interval_s);
+                    let end = IntervalEnd {
+                        sensors,
+                        interval_s: self.settings.interval_s,
+                    };
+                    let ran = HeuristicRun {
+                        index: brain.running,
+                        name: self.settings.repository.name(brain.running).unwrap_or(""),
+                        iteration: u64::from(boundary),
+                    };
+                    let f = self.objective.evaluate(&end, ran);
                     let value = if self.settings.learning {
                         brain.agent.observe(f).map(|()| f)
                     } else if f.is_finite() {
@@ -224,7 +239,7 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
                 }
                 if boundary < self.settings.iterations {
                     brain.vote.start(boundary, tick);
-                    self.objective.begin(sensors, &self.peers);
+                    self.objective.begin(sensors);
                 }
             }
             if let Some(c) = brain.vote.on_tick(&mut brain.agent, tick, &mut send) {
@@ -254,7 +269,7 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
         behaviour.apply(&mut io, &mut brain.rng);
         actuators.set_velocity(self.motion.linear_mps, self.motion.angular_radps);
         actuators.gripper = self.motion.gripper;
-        self.objective.record(sensors, &self.peers);
+        self.objective.record(sensors, reading);
         if let Some(period) = self.settings.beacon_period_ticks
             && tick.is_multiple_of(u64::from(period))
         {
@@ -271,7 +286,7 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
 
     fn reset(&mut self) {
         self.behaviours = self.settings.repository.build(&self.settings.behaviours);
-        self.peers.clear();
+        self.objective = self.fresh_objective.clone();
         self.outcomes.clear();
         self.pending_commit = None;
         self.votes_out.clear();

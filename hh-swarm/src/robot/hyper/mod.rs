@@ -7,7 +7,7 @@ mod message;
 mod objective;
 mod peers;
 
-pub use controller::{HyperHeuristicRobot, IntervalOutcome};
-pub use message::SwarmMessage;
-pub use objective::SwarmObjective;
+pub use controller::{HyperHeuristicRobot, IntervalOutcome, RobotSettings};
+pub use message::{Beacon, SwarmMessage};
+pub use objective::{IntervalEnd, SwarmObjective, Travel};
 pub use peers::PeerTable;

@@ -1,9 +1,11 @@
 use nalgebra::Point2;
 
+use crate::robot::hyper::Beacon;
 use crate::sim::controller::RobotId;
 
-/// Where the other robots last said they were, from their radio beacons. Only robots heard
-/// are stored (sorted by id), so a robot that hears nobody costs nothing.
+/// Where the other robots last said they were, from their radio beacons: a store an objective
+/// that opts into beacons ([`crate::robot::hyper::SwarmObjective::hear_beacon`]) may keep. Only
+/// robots heard are stored (sorted by id), so a robot that hears nobody costs nothing.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct PeerTable {
     entries: Vec<(RobotId, Point2<f64>, u64)>,
@@ -18,6 +20,11 @@ impl PeerTable {
         }
     }
 
+    /// Records a beacon heard.
+    pub fn hear(&mut self, beacon: Beacon) {
+        self.update(beacon.from, beacon.position, beacon.sent_tick);
+    }
+
     /// The positions heard no earlier than `since_tick`.
     pub fn positions_since(&self, since_tick: u64) -> impl Iterator<Item = Point2<f64>> + '_ {
         self.entries
@@ -26,16 +33,14 @@ impl PeerTable {
             .map(|e| e.1)
     }
 
+    /// How many robots have been heard.
     pub fn len(&self) -> usize {
         self.entries.len()
     }
 
+    /// Whether no robot has been heard.
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
-    }
-
-    pub fn clear(&mut self) {
-        self.entries.clear();
     }
 }
 

@@ -21,12 +21,12 @@ mod statics;
 
 use nalgebra::{Point2, Vector2};
 
-use crate::sim::RobotState;
 use crate::sim::angle::wrap_angle;
 use crate::sim::assembly::Links;
 use crate::sim::body::RobotParams;
 use crate::sim::controller::{CliffReading, IrRay, Neighbour, ObstacleReading, RobotId, Sensors};
 use crate::sim::facade::Facade;
+use crate::sim::state::RobotState;
 use cache::StaticCaches;
 use grid::RobotGrid;
 use ray::RayScratch;
@@ -50,7 +50,7 @@ struct NeighbourQuery {
     ranks: Vec<u32>,
 }
 
-/// Swarms up to this size take the branchy neighbour search (see `Sensing::sense`); larger
+/// Swarms up to this size take the branchy neighbour search (see `neighbours_branchy`); larger
 /// ones the branch-free one. Both give the same lists, bit for bit.
 const BRANCHY_MAX_ROBOTS: usize = 200;
 
@@ -139,7 +139,8 @@ impl Sensing {
         }
     }
 
-    /// Fills `sensors[i]` for every live robot `i`.
+    /// Fills `sensors[i]` for every live robot `i`: its own state, then the range-and-bearing
+    /// sensor (by one of two neighbour searches), the IR ring and the cliff probes.
     pub(crate) fn sense(
         &mut self,
         facade: &Facade,
@@ -151,19 +152,13 @@ impl Sensing {
     ) {
         self.robots
             .rebuild(robots.iter().map(|r| r.alive.then_some(r.pose.position)));
-        let params = &self.params;
-        let r = params.radius_m;
-        let ir_reach = r + params.ir_range_m;
-        let neighbour_range2 = params.neighbour_range_m * params.neighbour_range_m;
-        let robot_ir_range2 = (ir_reach + r) * (ir_reach + r);
-        let query_m = params.neighbour_range_m.max(ir_reach + r);
+        let reach = Reach::of(&self.params);
         self.bodies.clear();
         self.bodies.extend(
             robots
                 .iter()
                 .map(|r| [r.pose.position.x, r.pose.position.y, r.pose.heading]),
         );
-        let bodies = &self.bodies;
         // Robots are visited in index order, so each robot's own state, sensors and static
         // list stream through memory; the neighbour queries read only the compact `bodies` and
         // the grid, which stay in cache.
@@ -171,171 +166,274 @@ impl Sensing {
             if !state.alive {
                 continue;
             }
-            let p = state.pose.position;
-            let (cos_h, sin_h) = (state.forward.x, state.forward.y);
-            s.tick = tick;
-            s.time_s = time_s;
-            s.pose = state.pose;
-            s.odometry_m = state.odometry_m;
-            s.speed_mps = state.speed_mps;
-            s.support = state.support;
-            s.domain_reading = state.domain_reading;
-            s.docked_to.clear();
-            s.docked_to.extend_from_slice(links.partners(i));
-            s.sole_support = state.sole_support;
-            s.partner_support.clear();
-            s.partner_support
-                .extend(links.partners(i).iter().map(|p| robots[p.index()].support));
-
+            own_state(s, i, robots, links, tick, time_s);
             // Range and bearing, and the robots the IR ring may see, nearest first.
             self.near.clear();
-            let partners = links.partners(i);
+            let me = Me {
+                index: i,
+                state,
+                partners: links.partners(i),
+            };
             if robots.len() <= self.branchy_max_robots {
-                // A few robots: their distances and bearings change little from tick to tick,
-                // so the branches below are predicted well.
-                s.neighbours.clear();
-                let near = &mut self.near;
-                self.robots.for_each_near(p, query_m, |j| {
-                    if j == i {
-                        return;
-                    }
-                    let [x, y, heading] = bodies[j];
-                    let offset = Vector2::new(x - p.x, y - p.y);
-                    let d2 = offset.norm_squared();
-                    let docked = !partners.is_empty() && partners.contains(&RobotId(j as u32));
-                    if d2 <= robot_ir_range2 && !docked {
-                        near.disks.push([-offset.x, -offset.y, d2 - r * r]);
-                    }
-                    if d2 <= neighbour_range2 {
-                        // Bearing in the robot's frame: atan2 of the rotated offset.
-                        let ahead = cos_h * offset.x + sin_h * offset.y;
-                        let left = cos_h * offset.y - sin_h * offset.x;
-                        s.neighbours.push(Neighbour {
-                            id: RobotId(j as u32),
-                            offset,
-                            distance_m: d2.sqrt(),
-                            bearing: crate::sim::angle::atan2(left, ahead),
-                            heading,
-                            docked,
-                        });
-                    }
-                });
-                s.neighbours.sort_unstable_by(|a, b| {
-                    a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id))
-                });
+                neighbours_branchy(&self.robots, &self.bodies, &me, &reach, &mut self.near, s);
             } else {
-                // Many robots: the outcomes are as good as random, so the candidates in range
-                // are picked without branching on their distances, bearings come from a
-                // branch-free batch atan2 and short lists are sorted by rank.
-                let q = &mut self.query;
-                q.candidates.clear();
-                self.robots.extend_near(p, query_m, &mut q.candidates);
-                let count = q.candidates.len();
-                q.offsets.clear();
-                q.in_range.resize(count, 0);
-                q.in_ir.resize(count, 0);
-                let (mut in_range, mut in_ir) = (0, 0);
-                for (k, &j) in q.candidates.iter().enumerate() {
-                    let [x, y, _] = bodies[j as usize];
-                    let offset = Vector2::new(x - p.x, y - p.y);
-                    let d2 = offset.norm_squared();
-                    q.offsets.push((offset, d2));
-                    let other = j as usize != i;
-                    let docked = !partners.is_empty() && partners.contains(&RobotId(j));
-                    q.in_range[in_range] = k as u32;
-                    in_range += usize::from(other & (d2 <= neighbour_range2));
-                    q.in_ir[in_ir] = k as u32;
-                    in_ir += usize::from(other & (d2 <= robot_ir_range2) & !docked);
-                }
-                for &k in &q.in_ir[..in_ir] {
-                    let (offset, d2) = q.offsets[k as usize];
-                    self.near.disks.push([-offset.x, -offset.y, d2 - r * r]);
-                }
-                q.lefts.clear();
-                q.aheads.clear();
-                q.found.clear();
-                for &k in &q.in_range[..in_range] {
-                    let (offset, d2) = q.offsets[k as usize];
-                    let j = q.candidates[k as usize];
-                    // The offset in the robot's frame; its bearing is filled in below.
-                    q.aheads.push(cos_h * offset.x + sin_h * offset.y);
-                    q.lefts.push(cos_h * offset.y - sin_h * offset.x);
-                    q.found.push(Neighbour {
-                        id: RobotId(j),
-                        offset,
-                        distance_m: d2.sqrt(),
-                        bearing: 0.0,
-                        heading: bodies[j as usize][2],
-                        docked: !partners.is_empty() && partners.contains(&RobotId(j)),
-                    });
-                }
-                // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
-                q.bearings.resize(in_range, 0.0);
-                bearing::atan2_batch(&q.lefts, &q.aheads, &mut q.bearings);
-                for (n, &b) in q.found.iter_mut().zip(&q.bearings) {
-                    n.bearing = b;
-                }
-                q.sort_into(&mut s.neighbours);
-            }
-
-            // IR ring.
-            let shapes = self
-                .caches
-                .near(&mut self.statics, robots.len(), i, p, ir_reach);
-            self.near.add_statics(p, ir_reach, shapes);
-            s.ir.resize(
-                self.rays.len(),
-                IrRay {
-                    bearing: 0.0,
-                    distance_m: None,
-                },
-            );
-            // Every ray against every candidate, a candidate at a time so the inner loop over
-            // the rays is branch-free and vectorises.
-            let rays = &mut self.ray_scratch;
-            for (k, &(cb, sb, _)) in self.rays.iter().enumerate() {
-                rays.dx[k] = cos_h * cb - sin_h * sb;
-                rays.dy[k] = sin_h * cb + cos_h * sb;
-                rays.t[k] = ir_reach;
-            }
-            for &mc in &self.near.disks {
-                rays.cast_disk(mc);
-            }
-            if !self.near.boxes.is_empty() {
-                rays.invert();
-            }
-            for (b, circle) in &self.near.boxes {
-                rays.cast_box(p, b, *circle);
-            }
-            let mut nearest: Option<ObstacleReading> = None;
-            for ((ray, &(_, _, bearing)), &t) in s.ir.iter_mut().zip(&self.rays).zip(&rays.t) {
-                ray.bearing = bearing;
-                ray.distance_m = (t < ir_reach).then(|| (t - r).max(0.0));
-                if let Some(d) = ray.distance_m
-                    && nearest.is_none_or(|n| d < n.distance_m)
-                {
-                    nearest = Some(ObstacleReading {
-                        distance_m: d,
-                        bearing,
-                    });
-                }
-            }
-            s.nearest_obstacle = nearest;
-
-            // Cliff probes.
-            let probe = |v: &Vector2<f64>| {
-                let q = Point2::new(
-                    p.x + cos_h * v.x - sin_h * v.y,
-                    p.y + sin_h * v.x + cos_h * v.y,
+                self.query.neighbours_branch_free(
+                    &self.robots,
+                    &self.bodies,
+                    &me,
+                    &reach,
+                    &mut self.near,
+                    s,
                 );
-                !facade.is_over_surface(q)
-            };
-            s.cliff = CliffReading {
-                left: probe(&self.probes[0]),
-                centre: probe(&self.probes[1]),
-                right: probe(&self.probes[2]),
-            };
+            }
+            self.ir_ring(robots.len(), &me, &reach, s);
+            s.cliff = self.cliff_probes(facade, state);
         }
+    }
+
+    /// The IR ring: every ray against every candidate near the robot (the robots `near` holds
+    /// already, and the statics added here), and the nearest reading.
+    fn ir_ring(&mut self, robot_count: usize, me: &Me<'_>, reach: &Reach, s: &mut Sensors) {
+        let (i, p) = (me.index, me.state.pose.position);
+        let (cos_h, sin_h) = (me.state.forward.x, me.state.forward.y);
+        let (r, ir_reach) = (reach.radius_m, reach.ir_reach_m);
+        let shapes = self
+            .caches
+            .near(&mut self.statics, robot_count, i, p, ir_reach);
+        self.near.add_statics(p, ir_reach, shapes);
+        s.ir.resize(
+            self.rays.len(),
+            IrRay {
+                bearing: 0.0,
+                distance_m: None,
+            },
+        );
+        // Every ray against every candidate, a candidate at a time so the inner loop over
+        // the rays is branch-free and vectorises.
+        let rays = &mut self.ray_scratch;
+        for (k, &(cb, sb, _)) in self.rays.iter().enumerate() {
+            rays.dx[k] = cos_h * cb - sin_h * sb;
+            rays.dy[k] = sin_h * cb + cos_h * sb;
+            rays.t[k] = ir_reach;
+        }
+        for &mc in &self.near.disks {
+            rays.cast_disk(mc);
+        }
+        if !self.near.boxes.is_empty() {
+            rays.invert();
+        }
+        for (b, circle) in &self.near.boxes {
+            rays.cast_box(p, b, *circle);
+        }
+        let mut nearest: Option<ObstacleReading> = None;
+        for ((ray, &(_, _, bearing)), &t) in s.ir.iter_mut().zip(&self.rays).zip(&rays.t) {
+            ray.bearing = bearing;
+            ray.distance_m = (t < ir_reach).then(|| (t - r).max(0.0));
+            if let Some(d) = ray.distance_m
+                && nearest.is_none_or(|n| d < n.distance_m)
+            {
+                nearest = Some(ObstacleReading {
+                    distance_m: d,
+                    bearing,
+                });
+            }
+        }
+        s.nearest_obstacle = nearest;
+    }
+
+    /// The cliff probes: `true` where no surface is under a probe.
+    fn cliff_probes(&self, facade: &Facade, state: &RobotState) -> CliffReading {
+        let p = state.pose.position;
+        let (cos_h, sin_h) = (state.forward.x, state.forward.y);
+        let probe = |v: &Vector2<f64>| {
+            let q = Point2::new(
+                p.x + cos_h * v.x - sin_h * v.y,
+                p.y + sin_h * v.x + cos_h * v.y,
+            );
+            !facade.is_over_surface(q)
+        };
+        CliffReading {
+            left: probe(&self.probes[0]),
+            centre: probe(&self.probes[1]),
+            right: probe(&self.probes[2]),
+        }
+    }
+}
+
+/// The distances every query of a tick uses, from the robot parameters.
+struct Reach {
+    radius_m: f64,
+    /// From a robot's centre to the end of its IR rays.
+    ir_reach_m: f64,
+    neighbour_range2: f64,
+    /// Squared centre distance within which another robot's body may meet an IR ray.
+    robot_ir_range2: f64,
+    /// Radius of the neighbour query: the neighbour range, or the IR ring's reach for robots.
+    query_m: f64,
+}
+
+impl Reach {
+    fn of(params: &RobotParams) -> Self {
+        let r = params.radius_m;
+        let ir_reach = r + params.ir_range_m;
+        Self {
+            radius_m: r,
+            ir_reach_m: ir_reach,
+            neighbour_range2: params.neighbour_range_m * params.neighbour_range_m,
+            robot_ir_range2: (ir_reach + r) * (ir_reach + r),
+            query_m: params.neighbour_range_m.max(ir_reach + r),
+        }
+    }
+}
+
+/// The robot being sensed.
+struct Me<'a> {
+    index: usize,
+    state: &'a RobotState,
+    /// The robots it is docked to.
+    partners: &'a [RobotId],
+}
+
+impl Me<'_> {
+    fn docked_to(&self, j: u32) -> bool {
+        !self.partners.is_empty() && self.partners.contains(&RobotId(j))
+    }
+}
+
+/// Copies the robot's own state into its sensors: time, pose, odometry, speed, support and
+/// docking links (with the partners' support).
+fn own_state(
+    s: &mut Sensors,
+    i: usize,
+    robots: &[RobotState],
+    links: &Links,
+    tick: u64,
+    time_s: f64,
+) {
+    let state = &robots[i];
+    s.tick = tick;
+    s.time_s = time_s;
+    s.pose = state.pose;
+    s.odometry_m = state.odometry_m;
+    s.speed_mps = state.speed_mps;
+    s.support = state.support;
+    s.docked_to.clear();
+    s.docked_to.extend_from_slice(links.partners(i));
+    s.sole_support = state.sole_support;
+    s.partner_support.clear();
+    s.partner_support
+        .extend(links.partners(i).iter().map(|p| robots[p.index()].support));
+}
+
+/// The neighbour search for a few robots: their distances and bearings change little from tick
+/// to tick, so the branches are predicted well. Fills `s.neighbours` nearest first (ties by id)
+/// and puts the robots the IR ring may see into `near`.
+fn neighbours_branchy(
+    grid: &RobotGrid,
+    bodies: &[[f64; 3]],
+    me: &Me<'_>,
+    reach: &Reach,
+    near: &mut Candidates,
+    s: &mut Sensors,
+) {
+    let (i, p) = (me.index, me.state.pose.position);
+    let (cos_h, sin_h) = (me.state.forward.x, me.state.forward.y);
+    let r = reach.radius_m;
+    s.neighbours.clear();
+    grid.for_each_near(p, reach.query_m, |j| {
+        if j == i {
+            return;
+        }
+        let [x, y, heading] = bodies[j];
+        let offset = Vector2::new(x - p.x, y - p.y);
+        let d2 = offset.norm_squared();
+        let docked = me.docked_to(j as u32);
+        if d2 <= reach.robot_ir_range2 && !docked {
+            near.disks.push([-offset.x, -offset.y, d2 - r * r]);
+        }
+        if d2 <= reach.neighbour_range2 {
+            // Bearing in the robot's frame: atan2 of the rotated offset.
+            let ahead = cos_h * offset.x + sin_h * offset.y;
+            let left = cos_h * offset.y - sin_h * offset.x;
+            s.neighbours.push(Neighbour {
+                id: RobotId(j as u32),
+                offset,
+                distance_m: d2.sqrt(),
+                bearing: crate::sim::angle::atan2(left, ahead),
+                heading,
+                docked,
+            });
+        }
+    });
+    s.neighbours
+        .sort_unstable_by(|a, b| a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id)));
+}
+
+impl NeighbourQuery {
+    /// The neighbour search for many robots: the outcomes are as good as random, so the
+    /// candidates in range are picked without branching on their distances, bearings come from
+    /// a branch-free batch atan2 and short lists are sorted by rank. Gives the same lists as
+    /// [`neighbours_branchy`], bit for bit.
+    fn neighbours_branch_free(
+        &mut self,
+        grid: &RobotGrid,
+        bodies: &[[f64; 3]],
+        me: &Me<'_>,
+        reach: &Reach,
+        near: &mut Candidates,
+        s: &mut Sensors,
+    ) {
+        let (i, p) = (me.index, me.state.pose.position);
+        let (cos_h, sin_h) = (me.state.forward.x, me.state.forward.y);
+        let r = reach.radius_m;
+        self.candidates.clear();
+        grid.extend_near(p, reach.query_m, &mut self.candidates);
+        let count = self.candidates.len();
+        self.offsets.clear();
+        self.in_range.resize(count, 0);
+        self.in_ir.resize(count, 0);
+        let (mut in_range, mut in_ir) = (0, 0);
+        for (k, &j) in self.candidates.iter().enumerate() {
+            let [x, y, _] = bodies[j as usize];
+            let offset = Vector2::new(x - p.x, y - p.y);
+            let d2 = offset.norm_squared();
+            self.offsets.push((offset, d2));
+            let other = j as usize != i;
+            let docked = me.docked_to(j);
+            self.in_range[in_range] = k as u32;
+            in_range += usize::from(other & (d2 <= reach.neighbour_range2));
+            self.in_ir[in_ir] = k as u32;
+            in_ir += usize::from(other & (d2 <= reach.robot_ir_range2) & !docked);
+        }
+        for &k in &self.in_ir[..in_ir] {
+            let (offset, d2) = self.offsets[k as usize];
+            near.disks.push([-offset.x, -offset.y, d2 - r * r]);
+        }
+        self.lefts.clear();
+        self.aheads.clear();
+        self.found.clear();
+        for &k in &self.in_range[..in_range] {
+            let (offset, d2) = self.offsets[k as usize];
+            let j = self.candidates[k as usize];
+            // The offset in the robot's frame; its bearing is filled in below.
+            self.aheads.push(cos_h * offset.x + sin_h * offset.y);
+            self.lefts.push(cos_h * offset.y - sin_h * offset.x);
+            self.found.push(Neighbour {
+                id: RobotId(j),
+                offset,
+                distance_m: d2.sqrt(),
+                bearing: 0.0,
+                heading: bodies[j as usize][2],
+                docked: me.docked_to(j),
+            });
+        }
+        // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
+        self.bearings.resize(in_range, 0.0);
+        bearing::atan2_batch(&self.lefts, &self.aheads, &mut self.bearings);
+        for (n, &b) in self.found.iter_mut().zip(&self.bearings) {
+            n.bearing = b;
+        }
+        self.sort_into(&mut s.neighbours);
     }
 }
 
@@ -405,7 +503,6 @@ mod tests {
                 speed_mps: 0.0,
                 support: 1.0,
                 sole_support: false,
-                domain_reading: 0.0,
             })
             .collect();
         robots[3].alive = false;
@@ -469,7 +566,6 @@ mod tests {
                 speed_mps: 0.0,
                 support: 1.0,
                 sole_support: false,
-                domain_reading: 0.0,
             })
             .collect();
         robots[7].alive = false;

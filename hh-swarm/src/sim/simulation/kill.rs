@@ -5,8 +5,8 @@ use crate::sim::controller::{Controller, RobotId};
 
 impl<C: Controller> Simulation<C> {
     /// Kills robot `id` (a hardware fault, not a fall): it releases its gripper links, leaves
-    /// the physics and stops sensing, acting and talking; it is not counted as lost. Returns
-    /// whether it was alive.
+    /// the physics and stops sensing, acting and talking; it is not counted as lost, but
+    /// as killed ([`Simulation::killed_count`]). Returns whether it was alive.
     pub fn kill(&mut self, id: RobotId) -> bool {
         let i = id.index();
         if !self.robots.get(i).is_some_and(|r| r.alive) {
@@ -15,6 +15,7 @@ impl<C: Controller> Simulation<C> {
         self.undock_all(i);
         self.physics.remove_robot(i);
         self.robots[i].alive = false;
+        self.killed += 1;
         true
     }
 }

@@ -58,22 +58,7 @@ use crate::sim::facade::Facade;
 use crate::sim::physics::Physics;
 use crate::sim::radio::{Radio, RadioStats};
 use crate::sim::sensing::Sensing;
-
-/// A robot's state between ticks.
-#[derive(Clone, Debug)]
-pub(crate) struct RobotState {
-    pub(crate) pose: Pose,
-    /// Unit vector along the heading (cos, sin), kept beside the pose to spare trigonometry.
-    pub(crate) forward: Vector2<f64>,
-    pub(crate) alive: bool,
-    pub(crate) odometry_m: f64,
-    pub(crate) speed_mps: f64,
-    pub(crate) support: f64,
-    /// Whether this robot is the only one with full support that some hanging robot of its
-    /// structure rests on (see `Sensors::sole_support`).
-    pub(crate) sole_support: bool,
-    pub(crate) domain_reading: f64,
-}
+use crate::sim::state::RobotState;
 
 /// Neighbour-list capacity reserved per robot, so that lists rarely grow during a run (a list
 /// grows, amortised, only when a robot sees more neighbours than ever before).
@@ -93,6 +78,9 @@ pub struct Simulation<C: Controller> {
     robots: Vec<RobotState>,
     controllers: Vec<C>,
     sensors: Vec<Sensors>,
+    /// What each robot's domain sensor reads at its next control step, as the loop functions
+    /// last wrote it.
+    domain_readings: Vec<C::DomainReading>,
     actuators: Vec<Actuators<C::Message>>,
     commands: Vec<Command>,
     radio: Radio<C::Message>,
@@ -106,6 +94,8 @@ pub struct Simulation<C: Controller> {
     radio_positions: Vec<Option<Point2<f64>>>,
     tick: u64,
     lost: usize,
+    /// Robots killed by [`Simulation::kill`].
+    killed: usize,
 }
 
 impl<C: Controller> Simulation<C> {
@@ -142,7 +132,6 @@ impl<C: Controller> Simulation<C> {
                 speed_mps: 0.0,
                 support: facade.support(start.position, params.radius_m),
                 sole_support: false,
-                domain_reading: 0.0,
             });
         }
         for (i, c) in controllers.iter_mut().enumerate() {
@@ -160,6 +149,7 @@ impl<C: Controller> Simulation<C> {
                     ..Sensors::default()
                 })
                 .collect(),
+            domain_readings: vec![C::DomainReading::default(); n],
             actuators: (0..n).map(|_| Actuators::default()).collect(),
             commands: starts
                 .iter()
@@ -179,6 +169,7 @@ impl<C: Controller> Simulation<C> {
             radio_positions: Vec::with_capacity(n),
             tick: 0,
             lost: 0,
+            killed: 0,
             facade,
             params,
             config,
@@ -191,14 +182,14 @@ impl<C: Controller> Simulation<C> {
     }
 
     /// Runs `ticks` ticks, calling `loop_functions` after each.
-    pub fn run<L: LoopFunctions>(&mut self, ticks: u64, loop_functions: &mut L) {
+    pub fn run<L: LoopFunctions<C::DomainReading>>(&mut self, ticks: u64, loop_functions: &mut L) {
         for _ in 0..ticks {
             self.step_with(loop_functions);
         }
     }
 
     /// One tick: the phases of the module docs, in order.
-    pub fn step_with<L: LoopFunctions>(&mut self, loop_functions: &mut L) {
+    pub fn step_with<L: LoopFunctions<C::DomainReading>>(&mut self, loop_functions: &mut L) {
         self.sense();
         self.control();
         self.gripper_and_radio_out();
@@ -214,7 +205,8 @@ impl<C: Controller> Simulation<C> {
             time_s: self.time_s(),
             tick_s: self.config.tick_s,
             facade: &self.facade,
-            robots: &mut self.robots,
+            robots: &self.robots,
+            readings: &mut self.domain_readings,
             links: &self.links,
             lost: self.lost,
         };
@@ -243,7 +235,12 @@ impl<C: Controller> Simulation<C> {
             a.angular_radps = 0.0;
             a.gripper = GripperCommand::Hold;
             a.outbox.clear();
-            c.control_step(&self.sensors[i], self.radio.inbox(RobotId(i as u32)), a);
+            c.control_step(
+                &self.sensors[i],
+                &self.domain_readings[i],
+                self.radio.inbox(RobotId(i as u32)),
+                a,
+            );
         }
     }
 
@@ -461,6 +458,11 @@ impl<C: Controller> Simulation<C> {
     /// Robots lost to falls.
     pub fn lost_count(&self) -> usize {
         self.lost
+    }
+
+    /// Robots killed by injected faults ([`Simulation::kill`]).
+    pub fn killed_count(&self) -> usize {
+        self.killed
     }
 
     /// Live robots, in id order.

@@ -1,13 +1,14 @@
 //! What the domains' loop functions see and may write after each tick (after ARGoS's
 //! `CLoopFunctions::PostStep`): each live robot's id, pose, odometry and speed, the docking
-//! links, the loss count and the facade; and each robot's `domain_reading` for the next tick
-//! (the cleaning domain's dirt sensor).
+//! links, the loss count and the facade; and each robot's domain sensor reading for the next
+//! tick (the cleaning domain's dirt sensor), of the type the robots' controller declares
+//! ([`Controller::DomainReading`](crate::sim::controller::Controller::DomainReading)).
 
 use crate::sim::assembly::Links;
 use crate::sim::controller::{Pose, RobotId};
 use crate::sim::facade::Facade;
 
-use super::RobotState;
+use crate::sim::state::RobotState;
 
 /// One live robot as the experiment sees it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,8 +21,6 @@ pub struct RobotView {
     pub speed_mps: f64,
     /// Fraction of the footprint over a surface, in [0, 1].
     pub support: f64,
-    /// The value its domain sensor will read next tick.
-    pub domain_reading: f64,
 }
 
 pub(crate) fn robot_view(i: usize, r: &RobotState) -> Option<RobotView> {
@@ -31,22 +30,22 @@ pub(crate) fn robot_view(i: usize, r: &RobotState) -> Option<RobotView> {
         odometry_m: r.odometry_m,
         speed_mps: r.speed_mps,
         support: r.support,
-        domain_reading: r.domain_reading,
     })
 }
 
-/// The world after a tick, as loop functions see it.
-pub struct WorldView<'a> {
+/// The world after a tick, as loop functions see it; `R` is the robots' domain sensor reading.
+pub struct WorldView<'a, R = ()> {
     pub(crate) tick: u64,
     pub(crate) time_s: f64,
     pub(crate) tick_s: f64,
     pub(crate) facade: &'a Facade,
-    pub(crate) robots: &'a mut [RobotState],
+    pub(crate) robots: &'a [RobotState],
+    pub(crate) readings: &'a mut [R],
     pub(crate) links: &'a Links,
     pub(crate) lost: usize,
 }
 
-impl WorldView<'_> {
+impl<R> WorldView<'_, R> {
     /// Ticks completed so far.
     pub fn tick(&self) -> u64 {
         self.tick
@@ -97,20 +96,21 @@ impl WorldView<'_> {
     }
 
     /// Sets what robot `id`'s domain sensor reads in the next tick (ignored for unknown ids).
-    pub fn set_domain_reading(&mut self, id: RobotId, value: f64) {
-        if let Some(r) = self.robots.get_mut(id.index()) {
-            r.domain_reading = value;
+    pub fn set_domain_reading(&mut self, id: RobotId, value: R) {
+        if let Some(r) = self.readings.get_mut(id.index()) {
+            *r = value;
         }
     }
 }
 
-/// Experiment logic run by the simulation after every tick.
-pub trait LoopFunctions {
+/// Experiment logic run by the simulation after every tick, for robots whose domain sensor reads
+/// an `R` (`()`: none).
+pub trait LoopFunctions<R = ()> {
     /// Called once after each tick's phases, with the new state.
-    fn post_step(&mut self, world: &mut WorldView<'_>);
+    fn post_step(&mut self, world: &mut WorldView<'_, R>);
 }
 
 /// No experiment logic.
-impl LoopFunctions for () {
-    fn post_step(&mut self, _world: &mut WorldView<'_>) {}
+impl<R> LoopFunctions<R> for () {
+    fn post_step(&mut self, _world: &mut WorldView<'_, R>) {}
 }
