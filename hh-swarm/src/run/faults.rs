@@ -24,6 +24,7 @@ pub struct FaultConfig {
 }
 
 impl FaultConfig {
+    /// Checks the share and the time; the error names the field.
     pub fn validate(&self) -> Result<(), SwarmError> {
         if !(self.kill_share.is_finite() && (0.0..=1.0).contains(&self.kill_share)) {
             return Err(SwarmError::Field {

@@ -105,13 +105,7 @@ impl AvoidanceParams {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn reading(distance_m: f64, bearing: f64) -> ObstacleReading {
-        ObstacleReading {
-            distance_m,
-            bearing,
-        }
-    }
+    use crate::robot::avoidance::test_support::reading;
 
     #[test]
     fn v_multi_follows_the_exponential_rise() {

@@ -64,6 +64,8 @@ pub mod field;
 pub mod gap;
 pub mod readings;
 pub mod steer;
+#[cfg(test)]
+mod test_support;
 pub mod twist;
 
 pub use field::{AvoidanceParams, DEAD_AHEAD_RAD};

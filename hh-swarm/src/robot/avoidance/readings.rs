@@ -141,27 +141,10 @@ pub fn obstacle_ahead(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::robot::avoidance::test_support::{neighbour, reading};
     use crate::robot::avoidance::{AvoidanceParams, Twist};
     use crate::sim::controller::IrRay;
     use std::f64::consts::FRAC_PI_4;
-
-    fn reading(distance_m: f64, bearing: f64) -> ObstacleReading {
-        ObstacleReading {
-            distance_m,
-            bearing,
-        }
-    }
-
-    fn neighbour(id: u32, offset: Vector2<f64>, docked: bool) -> Neighbour {
-        Neighbour {
-            id: RobotId(id),
-            offset,
-            distance_m: offset.norm(),
-            bearing: offset.y.atan2(offset.x),
-            heading: 0.0,
-            docked,
-        }
-    }
 
     #[test]
     fn an_obstacle_seen_by_two_rays_lies_between_them() {

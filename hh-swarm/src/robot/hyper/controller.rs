@@ -55,6 +55,7 @@ pub struct HyperHeuristicRobot<O> {
 pub struct RobotSettings {
     /// The agent the robot runs (already simple random when `learning` is off).
     pub agent: AgentConfig,
+    /// The group vote's parameters (δ, rounds, timings).
     pub vote: VoteParams,
     /// The behaviours it chooses from, in order.
     pub repository: Repository,
