@@ -2,8 +2,9 @@
 //!
 //! Each behaviour is an [`hh_core::Heuristic`] over one robot's [`BehaviourIo`]: it reads only
 //! that robot's own [`Sensors`] (no radio, no global state) and writes one [`Motion`] per control
-//! tick. `begin` is called when the behaviour is chosen for a new interval and resets its phase;
-//! `apply` is called every tick. [`repository`] builds the five in a fixed order
+//! tick. `begin` is called when the behaviour takes over (at the start, or when the vote chooses
+//! it after another ran; not when the vote keeps it: hh-core's one meaning of
+//! [`Heuristic::begin`]) and resets its phase; `apply` is called every tick. [`repository`] builds the five in a fixed order
 //! ([`BehaviourKind::ALL`]); [`FixedBehaviour`] runs one of them as a plain [`Controller`].
 //!
 //! A swarm run is handed a [`Repository`] (`SwarmConfig::repository`): by default the five, or

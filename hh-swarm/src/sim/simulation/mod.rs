@@ -12,7 +12,8 @@
 //!    unless at most `max_unsupported_links` links from a fully supported robot of their
 //!    structure;
 //! 8. **radio delivery** — messages due are put into inboxes for the next control step;
-//! 9. **loop functions** — the domain's `post_step` sees the new state.
+//! 9. **loop functions** — the domain's `post_step` sees the new state (and writes each robot's
+//!    domain sensor reading for its next control step).
 //!
 //! Deterministic: the same facade, parameters, start poses, controllers and seed give
 //! bit-identical trajectories. The hot loop reuses its buffers and allocates nothing once warm
