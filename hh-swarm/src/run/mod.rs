@@ -9,7 +9,7 @@ mod config;
 mod faults;
 pub mod parameters;
 mod record;
-mod run;
+mod swarm_run;
 pub mod trace;
 
 pub use config::{
@@ -18,4 +18,4 @@ pub use config::{
 };
 pub use faults::{FaultConfig, FaultInjector};
 pub use record::{IterationRecord, SwarmReport};
-pub use run::{RunHook, SwarmRun};
+pub use swarm_run::{RunHook, SwarmRun};
