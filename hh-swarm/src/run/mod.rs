@@ -1,9 +1,10 @@
 //! The runner: a swarm run over decision intervals — a hyper-heuristic on every robot,
 //! coordinated by the group decision of Fig. 2, over a facade simulation — stopped by hh-core's
 //! termination criteria and watched by its observers; its configuration, records, reported
-//! hyper-parameters and trace. The objective comes from outside
-//! ([`SwarmObjective`](crate::sim::body::hyper::SwarmObjective)):
-//! the cleaning and rendezvous domains plug in here and nowhere else.
+//! hyper-parameters and trace. A domain brings its objective
+//! ([`SwarmObjective`](crate::robot::hyper::SwarmObjective), with its domain sensor's reading
+//! type) and its loop functions ([`LoopFunctions`](crate::sim::LoopFunctions)); the run adds
+//! hooks ([`RunHook`]: fault injection), terminations and observers.
 
 mod config;
 mod faults;
