@@ -478,22 +478,21 @@ mod tests {
         (t < reach).then(|| (t - r).max(0.0))
     }
 
-    #[test]
-    fn branchy_and_branch_free_neighbour_searches_agree_bit_for_bit() {
+    /// `n` robots scattered over the gaps-and-obstacles layout of `seed`, fully supported.
+    fn scattered(seed: u64, n: usize) -> (Facade, Vec<RobotState>) {
         let facade = crate::sim::facade::Layout::GapsObstacles
-            .generate(3)
+            .generate(seed)
             .unwrap();
-        let params = RobotParams::default();
         let starts = crate::sim::facade::place_robots(
             &facade,
-            60,
+            n,
             0.3,
             0.0,
             crate::sim::facade::Placement::Scattered,
-            3,
+            seed,
         )
         .unwrap();
-        let mut robots: Vec<RobotState> = starts
+        let robots = starts
             .iter()
             .map(|p| RobotState {
                 pose: *p,
@@ -505,6 +504,13 @@ mod tests {
                 sole_support: false,
             })
             .collect();
+        (facade, robots)
+    }
+
+    #[test]
+    fn branchy_and_branch_free_neighbour_searches_agree_bit_for_bit() {
+        let (facade, mut robots) = scattered(3, 60);
+        let params = RobotParams::default();
         robots[3].alive = false;
         let mut links = Links::new(robots.len());
         links.add(10, 11, crate::sim::physics::tests_support::joint_key());
@@ -543,31 +549,8 @@ mod tests {
 
     #[test]
     fn grid_and_cache_give_the_brute_force_ir_and_neighbours_as_robots_move() {
-        let facade = crate::sim::facade::Layout::GapsObstacles
-            .generate(5)
-            .unwrap();
+        let (facade, mut robots) = scattered(5, 40);
         let params = RobotParams::default();
-        let starts = crate::sim::facade::place_robots(
-            &facade,
-            40,
-            0.3,
-            0.0,
-            crate::sim::facade::Placement::Scattered,
-            5,
-        )
-        .unwrap();
-        let mut robots: Vec<RobotState> = starts
-            .iter()
-            .map(|p| RobotState {
-                pose: *p,
-                forward: p.forward(),
-                alive: true,
-                odometry_m: 0.0,
-                speed_mps: 0.0,
-                support: 1.0,
-                sole_support: false,
-            })
-            .collect();
         robots[7].alive = false;
         let links = Links::new(robots.len());
         let mut sensing = Sensing::new(&facade, &params);
