@@ -50,7 +50,7 @@ struct NeighbourQuery {
     ranks: Vec<u32>,
 }
 
-/// Swarms up to this size take the branchy neighbour search (see `neighbours_branchy`); larger
+/// Swarms up to this size take the branchy neighbour search (see `NeighbourSearch::branchy`); larger
 /// ones the branch-free one. Both give the same lists, bit for bit.
 const BRANCHY_MAX_ROBOTS: usize = 200;
 
@@ -169,22 +169,17 @@ impl Sensing {
             own_state(s, i, robots, links, tick, time_s);
             // Range and bearing, and the robots the IR ring may see, nearest first.
             self.near.clear();
-            let me = Me {
-                index: i,
-                state,
-                partners: links.partners(i),
+            let me = Me::new(i, state, links.partners(i));
+            let search = NeighbourSearch {
+                grid: &self.robots,
+                bodies: &self.bodies,
+                me: &me,
+                reach: &reach,
             };
             if robots.len() <= self.branchy_max_robots {
-                neighbours_branchy(&self.robots, &self.bodies, &me, &reach, &mut self.near, s);
+                search.branchy(&mut self.near, s);
             } else {
-                self.query.neighbours_branch_free(
-                    &self.robots,
-                    &self.bodies,
-                    &me,
-                    &reach,
-                    &mut self.near,
-                    s,
-                );
+                search.branch_free(&mut self.query, &mut self.near, s);
             }
             self.ir_ring(robots.len(), &me, &reach, s);
             s.cliff = self.cliff_probes(facade, state);
@@ -194,8 +189,7 @@ impl Sensing {
     /// The IR ring: every ray against every candidate near the robot (the robots `near` holds
     /// already, and the statics added here), and the nearest reading.
     fn ir_ring(&mut self, robot_count: usize, me: &Me<'_>, reach: &Reach, s: &mut Sensors) {
-        let (i, p) = (me.index, me.state.pose.position);
-        let (cos_h, sin_h) = (me.state.forward.x, me.state.forward.y);
+        let (i, p, (cos_h, sin_h)) = (me.index, me.position, me.cos_sin);
         let (r, ir_reach) = (reach.radius_m, reach.ir_reach_m);
         let shapes = self
             .caches
@@ -289,12 +283,23 @@ impl Reach {
 /// The robot being sensed.
 struct Me<'a> {
     index: usize,
-    state: &'a RobotState,
+    position: Point2<f64>,
+    /// (cos, sin) of its heading.
+    cos_sin: (f64, f64),
     /// The robots it is docked to.
     partners: &'a [RobotId],
 }
 
-impl Me<'_> {
+impl<'a> Me<'a> {
+    fn new(index: usize, state: &RobotState, partners: &'a [RobotId]) -> Self {
+        Self {
+            index,
+            position: state.pose.position,
+            cos_sin: (state.forward.x, state.forward.y),
+            partners,
+        }
+    }
+
     fn docked_to(&self, j: u32) -> bool {
         !self.partners.is_empty() && self.partners.contains(&RobotId(j))
     }
@@ -325,100 +330,92 @@ fn own_state(
         .extend(links.partners(i).iter().map(|p| robots[p.index()].support));
 }
 
-/// The neighbour search for a few robots: their distances and bearings change little from tick
-/// to tick, so the branches are predicted well. Fills `s.neighbours` nearest first (ties by id)
-/// and puts the robots the IR ring may see into `near`.
-fn neighbours_branchy(
-    grid: &RobotGrid,
-    bodies: &[[f64; 3]],
-    me: &Me<'_>,
-    reach: &Reach,
-    near: &mut Candidates,
-    s: &mut Sensors,
-) {
-    let (i, p) = (me.index, me.state.pose.position);
-    let (cos_h, sin_h) = (me.state.forward.x, me.state.forward.y);
-    let r = reach.radius_m;
-    s.neighbours.clear();
-    grid.for_each_near(p, reach.query_m, |j| {
-        if j == i {
-            return;
-        }
-        let [x, y, heading] = bodies[j];
-        let offset = Vector2::new(x - p.x, y - p.y);
-        let d2 = offset.norm_squared();
-        let docked = me.docked_to(j as u32);
-        if d2 <= reach.robot_ir_range2 && !docked {
-            near.disks.push([-offset.x, -offset.y, d2 - r * r]);
-        }
-        if d2 <= reach.neighbour_range2 {
-            // Bearing in the robot's frame: atan2 of the rotated offset.
-            let ahead = cos_h * offset.x + sin_h * offset.y;
-            let left = cos_h * offset.y - sin_h * offset.x;
-            s.neighbours.push(Neighbour {
-                id: RobotId(j as u32),
-                offset,
-                distance_m: d2.sqrt(),
-                bearing: crate::sim::angle::atan2(left, ahead),
-                heading,
-                docked,
-            });
-        }
-    });
-    s.neighbours
-        .sort_unstable_by(|a, b| a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id)));
+/// One robot's neighbour query: the grid of robots, their compact bodies, the robot and the
+/// tick's distances.
+struct NeighbourSearch<'a> {
+    grid: &'a RobotGrid,
+    bodies: &'a [[f64; 3]],
+    me: &'a Me<'a>,
+    reach: &'a Reach,
 }
 
-impl NeighbourQuery {
+impl NeighbourSearch<'_> {
+    /// The neighbour search for a few robots: their distances and bearings change little from
+    /// tick to tick, so the branches are predicted well. Fills `s.neighbours` nearest first (ties
+    /// by id) and puts the robots the IR ring may see into `near`.
+    fn branchy(&self, near: &mut Candidates, s: &mut Sensors) {
+        let (me, reach, bodies) = (self.me, self.reach, self.bodies);
+        let (i, p, (cos_h, sin_h), r) = (me.index, me.position, me.cos_sin, reach.radius_m);
+        s.neighbours.clear();
+        self.grid.for_each_near(p, reach.query_m, |j| {
+            if j == i {
+                return;
+            }
+            let [x, y, heading] = bodies[j];
+            let offset = Vector2::new(x - p.x, y - p.y);
+            let d2 = offset.norm_squared();
+            let docked = me.docked_to(j as u32);
+            if d2 <= reach.robot_ir_range2 && !docked {
+                near.disks.push([-offset.x, -offset.y, d2 - r * r]);
+            }
+            if d2 <= reach.neighbour_range2 {
+                // Bearing in the robot's frame: atan2 of the rotated offset.
+                let ahead = cos_h * offset.x + sin_h * offset.y;
+                let left = cos_h * offset.y - sin_h * offset.x;
+                s.neighbours.push(Neighbour {
+                    id: RobotId(j as u32),
+                    offset,
+                    distance_m: d2.sqrt(),
+                    bearing: crate::sim::angle::atan2(left, ahead),
+                    heading,
+                    docked,
+                });
+            }
+        });
+        s.neighbours
+            .sort_unstable_by(|a, b| a.distance_m.total_cmp(&b.distance_m).then(a.id.cmp(&b.id)));
+    }
+
     /// The neighbour search for many robots: the outcomes are as good as random, so the
     /// candidates in range are picked without branching on their distances, bearings come from
     /// a branch-free batch atan2 and short lists are sorted by rank. Gives the same lists as
-    /// [`neighbours_branchy`], bit for bit.
-    fn neighbours_branch_free(
-        &mut self,
-        grid: &RobotGrid,
-        bodies: &[[f64; 3]],
-        me: &Me<'_>,
-        reach: &Reach,
-        near: &mut Candidates,
-        s: &mut Sensors,
-    ) {
-        let (i, p) = (me.index, me.state.pose.position);
-        let (cos_h, sin_h) = (me.state.forward.x, me.state.forward.y);
-        let r = reach.radius_m;
-        self.candidates.clear();
-        grid.extend_near(p, reach.query_m, &mut self.candidates);
-        let count = self.candidates.len();
-        self.offsets.clear();
-        self.in_range.resize(count, 0);
-        self.in_ir.resize(count, 0);
+    /// [`NeighbourSearch::branchy`], bit for bit; `q` is its scratch.
+    fn branch_free(&self, q: &mut NeighbourQuery, near: &mut Candidates, s: &mut Sensors) {
+        let (me, reach, bodies) = (self.me, self.reach, self.bodies);
+        let (i, p, (cos_h, sin_h), r) = (me.index, me.position, me.cos_sin, reach.radius_m);
+        q.candidates.clear();
+        self.grid.extend_near(p, reach.query_m, &mut q.candidates);
+        let count = q.candidates.len();
+        q.offsets.clear();
+        q.in_range.resize(count, 0);
+        q.in_ir.resize(count, 0);
         let (mut in_range, mut in_ir) = (0, 0);
-        for (k, &j) in self.candidates.iter().enumerate() {
+        for (k, &j) in q.candidates.iter().enumerate() {
             let [x, y, _] = bodies[j as usize];
             let offset = Vector2::new(x - p.x, y - p.y);
             let d2 = offset.norm_squared();
-            self.offsets.push((offset, d2));
+            q.offsets.push((offset, d2));
             let other = j as usize != i;
             let docked = me.docked_to(j);
-            self.in_range[in_range] = k as u32;
+            q.in_range[in_range] = k as u32;
             in_range += usize::from(other & (d2 <= reach.neighbour_range2));
-            self.in_ir[in_ir] = k as u32;
+            q.in_ir[in_ir] = k as u32;
             in_ir += usize::from(other & (d2 <= reach.robot_ir_range2) & !docked);
         }
-        for &k in &self.in_ir[..in_ir] {
-            let (offset, d2) = self.offsets[k as usize];
+        for &k in &q.in_ir[..in_ir] {
+            let (offset, d2) = q.offsets[k as usize];
             near.disks.push([-offset.x, -offset.y, d2 - r * r]);
         }
-        self.lefts.clear();
-        self.aheads.clear();
-        self.found.clear();
-        for &k in &self.in_range[..in_range] {
-            let (offset, d2) = self.offsets[k as usize];
-            let j = self.candidates[k as usize];
+        q.lefts.clear();
+        q.aheads.clear();
+        q.found.clear();
+        for &k in &q.in_range[..in_range] {
+            let (offset, d2) = q.offsets[k as usize];
+            let j = q.candidates[k as usize];
             // The offset in the robot's frame; its bearing is filled in below.
-            self.aheads.push(cos_h * offset.x + sin_h * offset.y);
-            self.lefts.push(cos_h * offset.y - sin_h * offset.x);
-            self.found.push(Neighbour {
+            q.aheads.push(cos_h * offset.x + sin_h * offset.y);
+            q.lefts.push(cos_h * offset.y - sin_h * offset.x);
+            q.found.push(Neighbour {
                 id: RobotId(j),
                 offset,
                 distance_m: d2.sqrt(),
@@ -428,12 +425,12 @@ impl NeighbourQuery {
             });
         }
         // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
-        self.bearings.resize(in_range, 0.0);
-        bearing::atan2_batch(&self.lefts, &self.aheads, &mut self.bearings);
-        for (n, &b) in self.found.iter_mut().zip(&self.bearings) {
+        q.bearings.resize(in_range, 0.0);
+        bearing::atan2_batch(&q.lefts, &q.aheads, &mut q.bearings);
+        for (n, &b) in q.found.iter_mut().zip(&q.bearings) {
             n.bearing = b;
         }
-        self.sort_into(&mut s.neighbours);
+        q.sort_into(&mut s.neighbours);
     }
 }
 
