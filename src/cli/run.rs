@@ -8,9 +8,9 @@ use domain_cleaning::experiment::{
 };
 use domain_cleaning::plots;
 use hh_core::AnySelector;
-use hh_swarm::behaviours::Repository;
-use hh_swarm::facade::Layout;
-use hh_swarm::trace::TraceTo;
+use hh_swarm::robot::behaviours::Repository;
+use hh_swarm::run::trace::TraceTo;
+use hh_swarm::sim::facade::Layout;
 use serde::Serialize;
 
 use hh_experiment::report::{write_csv, write_json};
@@ -32,7 +32,8 @@ pub struct RunArgs {
     /// Number of robots [default: 10].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     robots: Option<usize>,
-    /// Decision intervals of 40 s [default: 50].
+    /// Decision intervals, each `[swarm] interval_s` long (40 s unless the scenario sets it)
+    /// [default: 50].
     #[arg(long, allow_negative_numbers = true, value_name = "N")]
     iterations: Option<u32>,
     /// Heuristic selection: roulette, greedy, random, epsilon-greedy:ε or softmax:τ
