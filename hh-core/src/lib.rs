@@ -11,7 +11,10 @@
 //! - [`change`]: change detection (Page–Hinkley) for dynamic bandits;
 //! - [`accept`]: the group threshold δ;
 //! - [`agent`]: the unit each robot carries (observe, propose, vote, commit);
-//! - [`engine`]: the single-agent loop with termination, observers and checkpoints.
+//! - [`engine`]: the single-agent loop with termination, observers and checkpoints;
+//! - [`bench`]: a cross-domain benchmark of configurations (domains × configurations × seeds);
+//! - [`domains`] (feature `domains`, on by default): MAX-SAT and online bin packing;
+//! - `testing` (feature `proptest`): strategies and the checks a domain author runs on a domain.
 //!
 //! The paper's choice function, plain UCB1 and DaCosta et al.'s dynamic multi-armed bandit are
 //! three configurations of the same parts ([`AgentConfig::paper`], [`AgentConfig::ucb1`],
@@ -20,14 +23,19 @@
 
 pub mod accept;
 pub mod agent;
+pub mod bench;
 pub mod change;
 pub mod credit;
+#[cfg(feature = "domains")]
+pub mod domains;
 pub mod engine;
 pub mod error;
 pub mod heuristic;
 pub mod objective;
 pub mod scoring;
 pub mod select;
+#[cfg(feature = "proptest")]
+pub mod testing;
 
 /// The `rand` hh-core is built with. Name the random source of [`Heuristic`] and [`Selector`]
 /// as `hh_core::rand::Rng` (and its helpers as `hh_core::rand::RngExt`), and your crate builds

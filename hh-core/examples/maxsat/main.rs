@@ -14,24 +14,19 @@
 //! Without a file, a random 3-SAT instance (200 variables, 852 clauses) is generated from a
 //! fixed seed. A malformed file is reported with its line number (exit code 2).
 //!
-//! One idea per file: `cnf.rs` reads and generates formulas, `solution.rs` keeps the
-//! incremental bookkeeping of an assignment, `heuristics.rs` holds the flip rules (the
-//! heuristic repository), and this file runs the experiment.
-
-mod cnf;
-mod heuristics;
-mod solution;
+//! The domain itself — formulas, the incremental bookkeeping of an assignment, the flip rules —
+//! is library code, [`hh_core::domains::maxsat`] (the benchmark `swarm-hh bench` runs it too);
+//! this file runs the experiment.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::Parser;
-use hh_core::{AgentConfig, AnySelector, Engine, EngineBuilder, MaxIterations, Objective};
-
-use cnf::Cnf;
-use heuristics::{Flips, Gsat, Novelty, RandomWalk, WalkSat};
-use solution::Solution;
+use hh_core::bench::{BenchDomain, Outcome};
+use hh_core::domains::maxsat::cnf::{self, Cnf};
+use hh_core::domains::maxsat::{INSTANCE_SEED, MaxSat};
+use hh_core::{AgentConfig, AnySelector};
 
 /// MAX-SAT with hh-core: learning (AgentConfig::default() and Table 1) against simple random
 /// selection of four flip heuristics (random walk, GSAT, WalkSAT, Novelty).
@@ -59,9 +54,6 @@ fn positive(text: &str) -> Result<usize, String> {
     }
 }
 
-/// The seed of the generated instance (printed, so a run can be reproduced).
-const INSTANCE_SEED: u64 = 2026;
-
 fn load(options: &Options) -> Result<(String, Cnf), String> {
     match &options.file {
         None => Ok((
@@ -77,86 +69,24 @@ fn load(options: &Options) -> Result<(String, Cnf), String> {
     }
 }
 
-/// An engine over the four flip heuristics, each making `per_iteration` flips per iteration.
-fn with_repository<'f, O: Objective<Solution<'f>>>(
-    builder: EngineBuilder<'f, Solution<'f>, O>,
-    per_iteration: usize,
-) -> EngineBuilder<'f, Solution<'f>, O> {
-    builder
-        .heuristic(Flips {
-            rule: RandomWalk,
-            per_iteration,
-        })
-        .heuristic(Flips {
-            rule: Gsat,
-            per_iteration,
-        })
-        .heuristic(Flips {
-            rule: WalkSat { noise: 0.5 },
-            per_iteration,
-        })
-        .heuristic(Flips {
-            rule: Novelty { noise: 0.5 },
-            per_iteration,
-        })
-}
-
-/// The outcome of one run.
-struct RunResult {
-    best_unsat: usize,
-    /// How often each heuristic ran, in repository order.
-    counts: Vec<u64>,
-    /// The heuristics' names, in repository order.
-    names: Vec<String>,
-}
-
 /// One run of the hyper-heuristic with `config` from the seed's random assignment.
-fn run(
-    formula: &solution::Formula,
-    config: &AgentConfig,
-    seed: u64,
-    options: &Options,
-) -> RunResult {
-    use rand::SeedableRng;
-
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut s = Solution::random(formula, &mut rng);
-    // f_t: clauses gained over the iteration (higher is better).
-    let mut previous = s.unsat_count();
-    let objective = move |s: &Solution<'_>| {
-        let gained = previous as f64 - s.unsat_count() as f64;
-        previous = s.unsat_count();
-        gained
-    };
-    let mut engine = with_repository(Engine::builder(objective), options.flips)
-        .config(config.clone())
-        .seed(seed)
-        .terminate_when(MaxIterations(options.iterations))
-        .build()
-        .expect("the configurations compared here are valid");
-    let report = engine.run(&mut s);
-    RunResult {
-        best_unsat: s.best_unsat(),
-        counts: report.counts,
-        names: engine
-            .heuristic_names()
-            .iter()
-            .map(|n| n.to_string())
-            .collect(),
-    }
+fn run(domain: &MaxSat, config: &AgentConfig, seed: u64) -> Outcome {
+    domain
+        .run(config, seed)
+        .expect("the configurations compared here are valid")
 }
 
 /// Mean, best and worst of the runs' best unsatisfied counts, and the mean share of each
 /// heuristic.
-fn summarise(name: &str, results: &[RunResult]) {
-    let unsat: Vec<usize> = results.iter().map(|r| r.best_unsat).collect();
+fn summarise(name: &str, results: &[Outcome]) {
+    let unsat: Vec<usize> = results.iter().map(|r| r.score as usize).collect();
     let mean = unsat.iter().sum::<usize>() as f64 / unsat.len() as f64;
     let best = unsat.iter().min().copied().unwrap_or(0);
     let worst = unsat.iter().max().copied().unwrap_or(0);
     let solved = unsat.iter().filter(|&&u| u == 0).count();
     println!("{name:<38} {mean:>10.2} {best:>6} {worst:>6} {solved:>7}");
     let total: u64 = results.iter().flat_map(|r| &r.counts).sum();
-    let names = results.first().map_or(&[][..], |r| &r.names[..]);
+    let names = results.first().map_or(&[][..], |r| &r.heuristics[..]);
     let shares: Vec<String> = names
         .iter()
         .enumerate()
@@ -177,7 +107,7 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let formula = solution::Formula::new(&cnf);
+    let domain = MaxSat::new(&cnf, options.iterations, options.flips);
     println!(
         "MAX-SAT: {source}, {} variables, {} clauses{}",
         cnf.variables,
@@ -204,11 +134,11 @@ fn main() -> ExitCode {
         "best unsatisfied clauses per run", "mean", "best", "worst", "solved"
     );
     let started = Instant::now();
-    let results: Vec<Vec<RunResult>> = strategies
+    let results: Vec<Vec<Outcome>> = strategies
         .iter()
         .map(|(name, config)| {
-            let results: Vec<RunResult> = (0..options.seeds)
-                .map(|seed| run(&formula, config, seed, &options))
+            let results: Vec<Outcome> = (0..options.seeds)
+                .map(|seed| run(&domain, config, seed))
                 .collect();
             summarise(name, &results);
             results
@@ -218,7 +148,7 @@ fn main() -> ExitCode {
     // random seed by seed.
     let (mut better, mut equal, mut worse) = (0, 0, 0);
     for (l, r) in results[0].iter().zip(&results[2]) {
-        match l.best_unsat.cmp(&r.best_unsat) {
+        match l.score.total_cmp(&r.score) {
             std::cmp::Ordering::Less => better += 1,
             std::cmp::Ordering::Equal => equal += 1,
             std::cmp::Ordering::Greater => worse += 1,

@@ -1,28 +1,32 @@
 //! The heuristic repository: flip rules, each run a few times per iteration.
 
-use hh_core::Heuristic;
 use rand::{Rng, RngExt};
 
-use crate::solution::{Literal, Solution};
+use super::solution::{Literal, Solution};
+use crate::Heuristic;
 
 /// Chooses the next variable to flip, or `None` when every clause is satisfied.
 pub trait FlipRule {
+    /// The rule's name, which is its heuristic's.
     fn name(&self) -> &str;
-    fn pick(&mut self, s: &Solution<'_>, rng: &mut dyn Rng) -> Option<usize>;
+    /// The variable to flip next in `s`.
+    fn pick(&mut self, s: &Solution, rng: &mut dyn Rng) -> Option<usize>;
 }
 
 /// A flip rule as a low-level heuristic: one `apply` makes `per_iteration` flips.
 pub struct Flips<R> {
+    /// The flip rule.
     pub rule: R,
+    /// Flips per `apply` (per iteration of the hyper-heuristic).
     pub per_iteration: usize,
 }
 
-impl<'f, R: FlipRule> Heuristic<Solution<'f>> for Flips<R> {
+impl<R: FlipRule> Heuristic<Solution> for Flips<R> {
     fn name(&self) -> &str {
         self.rule.name()
     }
 
-    fn apply(&mut self, s: &mut Solution<'f>, rng: &mut dyn Rng) {
+    fn apply(&mut self, s: &mut Solution, rng: &mut dyn Rng) {
         for _ in 0..self.per_iteration {
             match self.rule.pick(s, rng) {
                 Some(var) => s.flip(var),
@@ -71,7 +75,7 @@ impl FlipRule for RandomWalk {
         "random-walk"
     }
 
-    fn pick(&mut self, s: &Solution<'_>, rng: &mut dyn Rng) -> Option<usize> {
+    fn pick(&mut self, s: &Solution, rng: &mut dyn Rng) -> Option<usize> {
         (s.unsat_count() > 0).then(|| rng.random_range(0..s.formula().variables()))
     }
 }
@@ -84,7 +88,7 @@ impl FlipRule for Gsat {
         "gsat"
     }
 
-    fn pick(&mut self, s: &Solution<'_>, rng: &mut dyn Rng) -> Option<usize> {
+    fn pick(&mut self, s: &Solution, rng: &mut dyn Rng) -> Option<usize> {
         if s.unsat_count() == 0 {
             return None;
         }
@@ -96,6 +100,7 @@ impl FlipRule for Gsat {
 /// there is one; otherwise, with probability `noise` a random variable of the clause, else
 /// one with the fewest breaks.
 pub struct WalkSat {
+    /// The probability of a random flip in the clause when every flip breaks something.
     pub noise: f64,
 }
 
@@ -104,7 +109,7 @@ impl FlipRule for WalkSat {
         "walksat"
     }
 
-    fn pick(&mut self, s: &Solution<'_>, rng: &mut dyn Rng) -> Option<usize> {
+    fn pick(&mut self, s: &Solution, rng: &mut dyn Rng) -> Option<usize> {
         let clause = s.random_unsat_clause(rng)?;
         let fewest = best_by(vars(clause), |v| std::cmp::Reverse(s.break_count(v)), rng)?;
         if s.break_count(fewest) > 0 && rng.random_bool(self.noise) {
@@ -119,6 +124,7 @@ impl FlipRule for WalkSat {
 /// (older flips first among equals); flip the best unless it is the clause's most recently
 /// flipped variable, in which case flip the second best with probability `noise`.
 pub struct Novelty {
+    /// The probability of flipping the second best when the best is the newest flip.
     pub noise: f64,
 }
 
@@ -127,7 +133,7 @@ impl FlipRule for Novelty {
         "novelty"
     }
 
-    fn pick(&mut self, s: &Solution<'_>, rng: &mut dyn Rng) -> Option<usize> {
+    fn pick(&mut self, s: &Solution, rng: &mut dyn Rng) -> Option<usize> {
         let clause = s.random_unsat_clause(rng)?;
         let rank = |v: usize| (s.gain(v), std::cmp::Reverse(s.last_flip(v)));
         let best = best_by(vars(clause), rank, rng)?;
@@ -145,9 +151,11 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
+    use std::sync::Arc;
+
+    use super::super::cnf::{Cnf, random_ksat};
+    use super::super::solution::Formula;
     use super::*;
-    use crate::cnf::{Cnf, random_ksat};
-    use crate::solution::Formula;
 
     fn rules() -> Vec<Box<dyn FlipRule>> {
         vec![
@@ -160,9 +168,9 @@ mod tests {
 
     #[test]
     fn gsat_flips_a_best_gain_variable_and_local_rules_stay_in_unsat_clauses() {
-        let formula = Formula::new(&random_ksat(40, 180, 3, 1));
+        let formula = Arc::new(Formula::new(&random_ksat(40, 180, 3, 1)));
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        let mut s = Solution::random(&formula, &mut rng);
+        let mut s = Solution::random(Arc::clone(&formula), &mut rng);
         let mut rules = rules();
         for round in 0..300 {
             if s.unsat_count() == 0 {
@@ -195,9 +203,9 @@ mod tests {
             clauses: vec![vec![1, 2], vec![-1, 2]],
             tautologies: 0,
         };
-        let formula = Formula::new(&cnf);
+        let formula = Arc::new(Formula::new(&cnf));
         let mut rng = ChaCha8Rng::seed_from_u64(0);
-        let mut s = Solution::random(&formula, &mut rng);
+        let mut s = Solution::random(formula, &mut rng);
         while s.unsat_count() > 0 {
             let var = Gsat.pick(&s, &mut rng).unwrap();
             s.flip(var);

@@ -2,14 +2,18 @@
 //! variable: per clause the number of true literals, per variable its make and break counts
 //! (clauses a flip would satisfy / falsify), and the set of unsatisfied clauses.
 
+use std::sync::Arc;
+
 use rand::{Rng, RngExt};
 
-use crate::cnf::Cnf;
+use super::cnf::Cnf;
 
 /// One literal: a 0-based variable and its sign.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Literal {
+    /// The variable, 0-based.
     pub var: u32,
+    /// Whether the literal is the variable itself (`true`) or its negation.
     pub positive: bool,
 }
 
@@ -24,6 +28,7 @@ pub struct Formula {
 }
 
 impl Formula {
+    /// The formula of `cnf`, indexed for incremental flips.
     pub fn new(cnf: &Cnf) -> Self {
         let mut literals = Vec::new();
         let mut starts = vec![0];
@@ -46,23 +51,27 @@ impl Formula {
         }
     }
 
+    /// The number of variables.
     pub fn variables(&self) -> usize {
         self.occurrences.len()
     }
 
+    /// The number of clauses (tautologies left out).
     pub fn clauses(&self) -> usize {
         self.starts.len() - 1
     }
 
+    /// The literals of clause `c`.
     pub fn clause(&self, c: usize) -> &[Literal] {
         &self.literals[self.starts[c]..self.starts[c + 1]]
     }
 }
 
-/// The changing part, over a formula.
+/// The changing part, over a formula it shares (an `Arc`, so a solution owns what it needs and
+/// can be a benchmark's context).
 #[derive(Clone, Debug)]
-pub struct Solution<'f> {
-    formula: &'f Formula,
+pub struct Solution {
+    formula: Arc<Formula>,
     value: Vec<bool>,
     true_literals: Vec<u32>,
     make: Vec<u32>,
@@ -76,9 +85,9 @@ pub struct Solution<'f> {
     best_unsat: usize,
 }
 
-impl<'f> Solution<'f> {
+impl Solution {
     /// A uniformly random assignment.
-    pub fn random(formula: &'f Formula, rng: &mut dyn Rng) -> Self {
+    pub fn random(formula: Arc<Formula>, rng: &mut dyn Rng) -> Self {
         let n = formula.variables();
         let m = formula.clauses();
         let mut s = Self {
@@ -98,10 +107,12 @@ impl<'f> Solution<'f> {
         s
     }
 
-    pub fn formula(&self) -> &'f Formula {
-        self.formula
+    /// The formula.
+    pub fn formula(&self) -> &Formula {
+        &self.formula
     }
 
+    /// How many clauses are unsatisfied now.
     pub fn unsat_count(&self) -> usize {
         self.unsat.len()
     }
@@ -133,7 +144,7 @@ impl<'f> Solution<'f> {
     }
 
     /// A uniformly random unsatisfied clause, if there is one.
-    pub fn random_unsat_clause(&self, rng: &mut dyn Rng) -> Option<&'f [Literal]> {
+    pub fn random_unsat_clause(&self, rng: &mut dyn Rng) -> Option<&[Literal]> {
         if self.unsat.is_empty() {
             return None;
         }
@@ -147,7 +158,7 @@ impl<'f> Solution<'f> {
         self.brk.fill(0);
         self.unsat.clear();
         self.unsat_pos.fill(u32::MAX);
-        let formula = self.formula;
+        let formula = Arc::clone(&self.formula);
         for c in 0..formula.clauses() {
             let clause = formula.clause(c);
             let t = clause.iter().filter(|&&l| self.is_true(l)).count();
@@ -199,7 +210,7 @@ impl<'f> Solution<'f> {
         self.value[var] = !self.value[var];
         self.flips += 1;
         self.last_flip[var] = self.flips;
-        let formula = self.formula;
+        let formula = Arc::clone(&self.formula);
         for &(c, positive) in &formula.occurrences[var] {
             let c = c as usize;
             let before = self.true_literals[c];
@@ -269,15 +280,15 @@ mod tests {
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
+    use super::super::cnf::random_ksat;
     use super::*;
-    use crate::cnf::random_ksat;
 
     #[test]
     fn incremental_bookkeeping_matches_a_recount_after_every_flip() {
         let cnf = random_ksat(30, 130, 3, 9);
-        let formula = Formula::new(&cnf);
+        let formula = Arc::new(Formula::new(&cnf));
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let mut s = Solution::random(&formula, &mut rng);
+        let mut s = Solution::random(Arc::clone(&formula), &mut rng);
         s.assert_consistent();
         for _ in 0..500 {
             let var = rng.random_range(0..formula.variables());

@@ -10,15 +10,20 @@ use rand_chacha::ChaCha8Rng;
 /// so they are counted but not kept.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cnf {
+    /// The number of variables the header declares.
     pub variables: usize,
+    /// The clauses kept (tautologies left out).
     pub clauses: Vec<Vec<i32>>,
+    /// How many tautological clauses the file held.
     pub tautologies: usize,
 }
 
 /// What is wrong with a CNF file, and on which line (1-based).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ParseError {
+    /// The line, 1-based.
     pub line: usize,
+    /// What is wrong there.
     pub message: String,
 }
 
@@ -213,7 +218,7 @@ mod tests {
 
     #[test]
     fn the_sample_file_parses() {
-        let cnf = parse(include_str!("small.cnf")).unwrap();
+        let cnf = parse(include_str!("../../../examples/maxsat/small.cnf")).unwrap();
         assert_eq!((cnf.variables, cnf.clauses.len()), (20, 91));
     }
 
