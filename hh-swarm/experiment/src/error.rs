@@ -31,6 +31,9 @@ pub enum ExperimentError {
     /// plotters failed while drawing a figure.
     #[error("drawing `{}`: {message}", path.display())]
     Plot { path: PathBuf, message: String },
+    /// A rank statistic (the Friedman test) refused its input, said in a sentence.
+    #[error("{0}")]
+    Statistics(String),
     /// The Mann–Whitney U test refused its input (an empty sample, a NaN).
     #[error("Mann–Whitney U test `{what}`: {source}")]
     MannWhitney {

@@ -1,7 +1,11 @@
 //! The report kit: every file of a report, written atomically ([`crate::store::write_atomic`]) —
-//! JSON, text and CSV here, PNG figures in [`plot`] — and the statistics in [`stats`].
+//! JSON, text and CSV here, PNG and SVG figures in [`plot`] — the statistics in [`stats`]
+//! (Mann–Whitney U) and [`ranking`] (ranks, Formula-1 points, Friedman, Nemenyi), and the
+//! critical-difference diagram in [`cd_plot`].
 
+pub mod cd_plot;
 pub mod plot;
+pub mod ranking;
 pub mod stats;
 
 use std::path::Path;

@@ -1,4 +1,4 @@
-//! Figures as PNG files, drawn with plotters' bitmap backend. Text uses DejaVu Sans, embedded
+//! Figures as PNG files, drawn with plotters' bitmap backend, or SVG files (its SVG backend). Text uses DejaVu Sans, embedded
 //! once here from `assets/fonts/` and registered with plotters' `ab_glyph` font table, so no
 //! system font library is involved. A figure is drawn into a temporary file beside its path and
 //! persisted over it ([`crate::store`]), so a reader — or an interrupted batch — never sees
@@ -12,7 +12,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::ExperimentError;
-use crate::store::temp_beside;
+use crate::store::{temp_beside, write_atomic};
 
 /// DejaVu Sans 2.37, Bitstream Vera licence (`assets/fonts/LICENSE`).
 const FONT_TTF: &[u8] = include_bytes!("../../../../assets/fonts/DejaVuSans.ttf");
@@ -22,6 +22,8 @@ pub const FONT_FAMILY: &str = "sans-serif";
 
 /// The drawing area of a PNG figure.
 pub type Root<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+/// The drawing area of an SVG figure.
+pub type SvgRoot<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 /// What a figure's drawing code returns: plotters' errors, boxed.
 pub type DrawResult = Result<(), Box<dyn Error>>;
 
@@ -61,6 +63,29 @@ pub fn render_png(
     temp.persist(path)
         .map(drop)
         .map_err(|e| ExperimentError::io(path)(e.error))
+}
+
+/// Draws a `size_px` SVG on a white page with `draw` and writes it to `path` atomically,
+/// creating `path`'s folder if need be. Its text names the font family [`FONT_FAMILY`].
+pub fn render_svg(
+    path: &Path,
+    size_px: (u32, u32),
+    draw: impl FnOnce(&SvgRoot<'_>) -> DrawResult,
+) -> Result<(), ExperimentError> {
+    register_font()?;
+    let mut svg = String::new();
+    let drawn = (|| {
+        let root = SVGBackend::with_string(&mut svg, size_px).into_drawing_area();
+        root.fill(&WHITE)?;
+        draw(&root)?;
+        root.present()?;
+        DrawResult::Ok(())
+    })();
+    drawn.map_err(|e| ExperimentError::Plot {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })?;
+    write_atomic(path, svg.as_bytes()).map_err(ExperimentError::io(path))
 }
 
 #[cfg(test)]
