@@ -1,6 +1,7 @@
 //! domain-cleaning: the facade-cleaning domain of Sect. 5 — the dirt layer and dirt sensor, the
 //! cleaning objective, and the statistics, plots and report of the paper's experiments.
 
+pub mod bench;
 pub mod dirt;
 mod error;
 pub mod experiment;

@@ -12,6 +12,7 @@
 //! It depends only on the public APIs of `hh-core` and `hh-swarm`.
 
 pub mod batch;
+pub mod bench;
 mod error;
 pub mod gathering;
 mod objective;
