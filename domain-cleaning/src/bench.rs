@@ -93,7 +93,9 @@ mod tests {
             interval_s: 10.0,
             ..CleaningBench::default()
         };
-        let greedy = hh_core::bench::NamedConfig::builtin("greedy").unwrap().config;
+        let greedy = hh_core::bench::NamedConfig::builtin("greedy")
+            .unwrap()
+            .config;
         assert_eq!(domain.scenario(&greedy, 5).swarm.agent, greedy);
         let run = domain.run(&greedy, 5).unwrap();
         assert_eq!(run.iterations, 3);

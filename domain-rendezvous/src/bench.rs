@@ -103,7 +103,10 @@ mod tests {
         };
         let ucb = AgentConfig::ucb1(0.5);
         let config = domain.run_config(&ucb, 2);
-        assert_eq!((config.swarm.agent.clone(), config.selector), (ucb.clone(), ucb.selector));
+        assert_eq!(
+            (config.swarm.agent.clone(), config.selector),
+            (ucb.clone(), ucb.selector)
+        );
         let run = domain.run(&ucb, 2).unwrap();
         let summary = run_rendezvous(&config).unwrap();
         let ends = &summary.diameter_per_iteration[1..];

@@ -1,5 +1,6 @@
 //! The command line: one subcommand per job, each a thin layer over a domain crate.
 
+mod bench;
 mod error;
 mod output;
 mod progress;
@@ -39,6 +40,10 @@ enum Command {
     /// Tune the hyper-heuristic, the vote and the controllers with irace (the R package), as
     /// the paper tuned Table 1; writes tuned.toml, a scenario for run and reproduce. Resumable.
     Tune(tune::TuneArgs),
+    /// Benchmark agent configurations across domains (MAX-SAT, bin packing, cleaning,
+    /// rendezvous): per-domain tables, CHeSC's Formula-1 points, the Friedman test and a
+    /// critical-difference diagram, into REPORT.md. Resumable.
+    Bench(bench::BenchArgs),
     /// Replay a run in the browser: one self-contained HTML file (no network, no server) made
     /// from the run folder's trace.jsonl (written by `run --trace` or `rendezvous --trace`).
     View(view::ViewArgs),
@@ -51,6 +56,7 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Reproduce(args) => reproduce::execute(args),
         Command::Rendezvous(args) => rendezvous::execute(args),
         Command::Tune(args) => tune::execute(args),
+        Command::Bench(args) => bench::execute(args),
         Command::View(args) => view::execute(args),
     }
 }

@@ -36,7 +36,10 @@ impl CdDiagram<'_> {
     pub fn size(&self) -> (u32, u32) {
         let half = self.names.len().div_ceil(2) as i32;
         let groups = self.groups().len() as i32;
-        (WIDTH as u32, (AXIS_Y + 40 + groups * 8 + half * ROW + 30) as u32)
+        (
+            WIDTH as u32,
+            (AXIS_Y + 40 + groups * 8 + half * ROW + 30) as u32,
+        )
     }
 
     fn groups(&self) -> Vec<Vec<usize>> {
@@ -83,7 +86,10 @@ impl CdDiagram<'_> {
         }
         if let Some(cd) = self.critical_difference {
             let (x0, x1) = (x_of(1.0), x_of(1.0 + cd));
-            root.draw(&PathElement::new(vec![(x0, 48), (x1, 48)], BLACK.stroke_width(2)))?;
+            root.draw(&PathElement::new(
+                vec![(x0, 48), (x1, 48)],
+                BLACK.stroke_width(2),
+            ))?;
             for x in [x0, x1] {
                 root.draw(&PathElement::new(vec![(x, 43), (x, 53)], black))?;
             }
@@ -114,8 +120,15 @@ impl CdDiagram<'_> {
             let row = if left { place } else { order.len() - 1 - place };
             let y = first_row + row as i32 * ROW;
             let x = x_of(self.mean_ranks[i]);
-            let end = if left { MARGIN - 20 } else { WIDTH - MARGIN + 20 };
-            root.draw(&PathElement::new(vec![(x, AXIS_Y), (x, y), (end, y)], black))?;
+            let end = if left {
+                MARGIN - 20
+            } else {
+                WIDTH - MARGIN + 20
+            };
+            root.draw(&PathElement::new(
+                vec![(x, AXIS_Y), (x, y), (end, y)],
+                black,
+            ))?;
             let label = format!("{} ({:.2})", self.names[i], self.mean_ranks[i]);
             let anchor = if left {
                 Pos::new(HPos::Right, VPos::Center)

@@ -30,7 +30,9 @@ pub fn ranks(values: &[f64]) -> Vec<f64> {
 /// CHeSC's Formula-1 points of `values` ([`FORMULA_ONE`] by place, highest first), ties sharing
 /// the mean of the points of the places they occupy.
 pub fn formula_one_points(values: &[f64]) -> Vec<f64> {
-    shared(values, |place| FORMULA_ONE.get(place).copied().unwrap_or(0.0))
+    shared(values, |place| {
+        FORMULA_ONE.get(place).copied().unwrap_or(0.0)
+    })
 }
 
 /// Gives each value the mean of `worth(place)` over the 0-based places its tie group occupies,
@@ -215,8 +217,16 @@ mod tests {
         assert_eq!((f.blocks, f.treatments), (3, 3));
         assert_eq!(f.mean_ranks, [1.5, 2.0, 2.5]);
         assert!(close(f.chi_square, 1.5), "{}", f.chi_square);
-        assert!(close(f.p_chi_square, (-0.75f64).exp()), "{}", f.p_chi_square);
-        assert!(close(f.iman_davenport_f, 2.0 / 3.0), "{}", f.iman_davenport_f);
+        assert!(
+            close(f.p_chi_square, (-0.75f64).exp()),
+            "{}",
+            f.p_chi_square
+        );
+        assert!(
+            close(f.iman_davenport_f, 2.0 / 3.0),
+            "{}",
+            f.iman_davenport_f
+        );
         assert!(close(f.p_f, 0.5625), "{}", f.p_f);
         let cd = f.critical_difference.unwrap();
         assert!(close(cd, 2.343 * (2.0f64 / 3.0).sqrt()), "{cd}");
