@@ -39,6 +39,27 @@ fn register_font() -> Result<(), ExperimentError> {
     }
 }
 
+/// Fills `root` white, draws on it with `draw` and presents it; a failure names `path`.
+fn draw_page<DB: DrawingBackend>(
+    path: &Path,
+    root: DrawingArea<DB, Shift>,
+    draw: impl FnOnce(&DrawingArea<DB, Shift>) -> DrawResult,
+) -> Result<(), ExperimentError>
+where
+    DB::ErrorType: 'static,
+{
+    let drawn = (|| {
+        root.fill(&WHITE)?;
+        draw(&root)?;
+        root.present()?;
+        DrawResult::Ok(())
+    })();
+    drawn.map_err(|e| ExperimentError::Plot {
+        path: path.to_owned(),
+        message: e.to_string(),
+    })
+}
+
 /// Draws a `size_px` PNG on a white page with `draw` and moves it to `path` atomically,
 /// creating `path`'s folder if need be.
 pub fn render_png(
@@ -49,17 +70,8 @@ pub fn render_png(
     register_font()?;
     // The bitmap backend picks its encoder by extension.
     let temp = temp_beside(path, ".png").map_err(ExperimentError::io(path))?;
-    let drawn = (|| {
-        let root = BitMapBackend::new(temp.path(), size_px).into_drawing_area();
-        root.fill(&WHITE)?;
-        draw(&root)?;
-        root.present()?;
-        DrawResult::Ok(())
-    })();
-    drawn.map_err(|e| ExperimentError::Plot {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })?;
+    let root = BitMapBackend::new(temp.path(), size_px).into_drawing_area();
+    draw_page(path, root, draw)?;
     temp.persist(path)
         .map(drop)
         .map_err(|e| ExperimentError::io(path)(e.error))
@@ -74,17 +86,8 @@ pub fn render_svg(
 ) -> Result<(), ExperimentError> {
     register_font()?;
     let mut svg = String::new();
-    let drawn = (|| {
-        let root = SVGBackend::with_string(&mut svg, size_px).into_drawing_area();
-        root.fill(&WHITE)?;
-        draw(&root)?;
-        root.present()?;
-        DrawResult::Ok(())
-    })();
-    drawn.map_err(|e| ExperimentError::Plot {
-        path: path.to_owned(),
-        message: e.to_string(),
-    })?;
+    let root = SVGBackend::with_string(&mut svg, size_px).into_drawing_area();
+    draw_page(path, root, draw)?;
     write_atomic(path, svg.as_bytes()).map_err(ExperimentError::io(path))
 }
 
