@@ -143,13 +143,12 @@ pub fn summarise(bench: &Bench<'_>, sizes: &[String], runs: &[StoredRun], meta: 
                 ),
             })
             .collect();
-        for s in 0..ns {
-            instance_blocks.push(
-                (0..nc)
-                    .map(|c| direction.higher_is_better(scores[c][s]))
-                    .collect(),
-            );
-        }
+        instance_blocks.extend((0..ns).map(|s| {
+            scores
+                .iter()
+                .map(|per_seed| direction.higher_is_better(per_seed[s]))
+                .collect::<Vec<f64>>()
+        }));
         median_blocks.push(better);
         domains.push(DomainTable {
             domain: domain.name().to_owned(),
