@@ -8,7 +8,9 @@ use common::{fresh_dir, read_json, swarm_hh, text};
 #[test]
 fn a_small_benchmark_writes_its_report_and_resumes_to_the_same_numbers() {
     let out = fresh_dir("small");
-    let toml = out.with_extension("greedy-low.toml");
+    let files = fresh_dir("small-configs");
+    std::fs::create_dir_all(&files).unwrap();
+    let toml = files.join("greedy-low.toml");
     std::fs::write(
         &toml,
         "learning = { gamma = 0.1 }\nselector = { kind = \"greedy\" }\n",
@@ -38,10 +40,13 @@ fn a_small_benchmark_writes_its_report_and_resumes_to_the_same_numbers() {
         "cd.svg",
         "cd-instances.png",
         "cd-instances.svg",
-        "runs/maxsat/greedy-low/seed-0.json",
     ] {
         assert!(out.join(file).exists(), "{file} missing");
     }
+    let stored = std::fs::read_dir(out.join("runs/maxsat/greedy-low"))
+        .unwrap()
+        .count();
+    assert_eq!(stored, 3, "one file per seed of the TOML configuration");
     let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     assert_eq!(csv.lines().count(), 1 + 2 * 4 * 3);
     let summary = read_json(&out.join("summary.json"));
@@ -73,7 +78,7 @@ fn a_small_benchmark_writes_its_report_and_resumes_to_the_same_numbers() {
         summary["domains"][0]["rows"][0]["median"]
     );
     let _ = std::fs::remove_dir_all(&out);
-    let _ = std::fs::remove_file(&toml);
+    let _ = std::fs::remove_dir_all(&files);
 }
 
 #[test]
@@ -92,6 +97,7 @@ fn bad_input_is_one_line_exit_code_2_naming_it_and_nothing_written() {
         (vec!["--configs", &bad_list], "bad.toml: line 1"),
         (vec!["--configs", "nowhere.toml"], "--configs nowhere.toml"),
         (vec!["--domains", "cleaning,cleaning"], "given twice"),
+        (vec!["--jobs", "257"], "--jobs"),
     ] {
         let mut all = vec!["bench", "--out", out.to_str().unwrap()];
         all.extend(&args);

@@ -15,7 +15,7 @@ use hh_core::AgentConfig;
 use hh_core::bench::{Bench, BenchDomain, BenchKey, BenchRun, NamedConfig};
 use hh_core::domains::binpacking::BinPacking;
 use hh_core::domains::maxsat::MaxSat;
-use hh_experiment::batch::{self, Batch};
+use hh_experiment::batch::{self, Batch, MAX_THREADS};
 use hh_experiment::report::write_json;
 use hh_experiment::seeds::run_seed;
 use hh_experiment::store::{RunStore, Stored};
@@ -57,9 +57,9 @@ pub struct BenchArgs {
     /// Batch seed; the run seeds derive from it.
     #[arg(long, value_name = "SEED", default_value_t = 0)]
     seed: u64,
-    /// Worker threads (0: one per core). Results do not depend on it.
-    #[arg(long, value_name = "N", default_value_t = 0)]
-    jobs: usize,
+    /// Worker threads, at most 256 (0: one per core). Results do not depend on it.
+    #[arg(long, value_name = "N", default_value_t = 0, value_parser = clap::value_parser!(u16).range(0..=MAX_THREADS as i64))]
+    jobs: u16,
     /// Report folder: REPORT.md, summary.json, runs.csv, runs.json, cd.png/cd.svg and the
     /// runs under runs/. Run again on the same folder to resume.
     #[arg(long, value_name = "DIR", default_value = "out/bench")]
@@ -323,7 +323,7 @@ pub fn execute(args: BenchArgs) -> Result<(), CliError> {
         &BenchBatch { bench: &bench },
         &store,
         &keys,
-        args.jobs,
+        usize::from(args.jobs),
         |p| {
             bar.set_position(p.done as u64);
             if let Some((key, _)) = p.finished {
@@ -340,7 +340,7 @@ pub fn execute(args: BenchArgs) -> Result<(), CliError> {
         &finished.runs,
         report::Meta {
             batch_seed: args.seed,
-            threads: batch::threads(args.jobs),
+            threads: batch::threads(usize::from(args.jobs)),
             wall_seconds: started.elapsed().as_secs_f64(),
             resumed: finished.resumed,
         },

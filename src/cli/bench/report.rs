@@ -402,3 +402,21 @@ pub fn write(
     write_text(&out.join("REPORT.md"), &markdown(&summary, &meta))?;
     Ok(summary)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn median_and_sample_sd_by_hand() {
+        assert_eq!(median(&[3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
+        // Mean 5, squared deviations 9 + 1 + 1 + 1 + 0 + 0 + 4 + 16 = 32, over n − 1 = 7.
+        let v = [2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0];
+        assert!((sd(&v) - (32.0f64 / 7.0).sqrt()).abs() < 1e-12);
+        assert_eq!(sd(&[3.0]), 0.0);
+        assert_eq!(points(6.625), "6.62");
+        assert_eq!(points(9.0), "9");
+        assert_eq!(points(34.5), "34.5");
+    }
+}
