@@ -245,6 +245,18 @@ fn friedman_paragraph(out: &mut String, what: &str, f: &Friedman, names: &[Strin
     let _ = writeln!(out, "Mean ranks: {}.\n", ranked.join(", "));
 }
 
+/// A markdown table: `header`, then `rows`; the first column left-aligned, the others right.
+fn table(out: &mut String, header: &[&str], rows: impl Iterator<Item = Vec<String>>) {
+    let _ = writeln!(out, "| {} |", header.join(" | "));
+    let align: Vec<&str> = (0..header.len())
+        .map(|i| if i == 0 { "---" } else { "---:" })
+        .collect();
+    let _ = writeln!(out, "|{}|", align.join("|"));
+    for row in rows {
+        let _ = writeln!(out, "| {} |", row.join(" | "));
+    }
+}
+
 /// The markdown of REPORT.md.
 pub fn markdown(s: &Summary, meta: &Meta) -> String {
     let mut out = String::from("# Selection strategies across domains\n\n");
@@ -274,19 +286,19 @@ pub fn markdown(s: &Summary, meta: &Meta) -> String {
         points(s.overall[0].points),
         s.overall[0].mean_rank
     );
-    out.push_str(
-        "## Overall\n\n| place | configuration | points | mean rank |\n|---:|---|---:|---:|\n",
+    out.push_str("## Overall\n\n");
+    table(
+        &mut out,
+        &["place", "configuration", "points", "mean rank"],
+        s.overall.iter().map(|st| {
+            vec![
+                st.place.to_string(),
+                st.config.clone(),
+                points(st.points),
+                format!("{:.2}", st.mean_rank),
+            ]
+        }),
     );
-    for st in &s.overall {
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {:.2} |",
-            st.place,
-            st.config,
-            points(st.points),
-            st.mean_rank
-        );
-    }
     out.push_str(
         "\nPoints: CHeSC's Formula-1 scheme, 10, 8, 6, 5, 4, 3, 2, 1 for places 1–8 of each \
          domain by median score (ties share the points of the places they hold), summed over \
@@ -317,26 +329,36 @@ pub fn markdown(s: &Summary, meta: &Meta) -> String {
     for t in &s.domains {
         let _ = writeln!(
             out,
-            "## {}\n\n{}; score {} is better.\n\n| configuration | mean | median | sd | rank | points | s per run |\n|---|---:|---:|---:|---:|---:|---:|",
+            "## {}\n\n{}; score {} is better.\n",
             t.domain,
             t.size,
             t.direction.better()
         );
         let mut rows = t.rows.clone();
         rows.sort_by(|a, b| a.rank.total_cmp(&b.rank));
-        for r in rows {
-            let _ = writeln!(
-                out,
-                "| {} | {} | {} | {} | {} | {} | {:.2} |",
-                r.config,
-                num(r.mean),
-                num(r.median),
-                num(r.sd),
-                r.rank,
-                points(r.points),
-                r.mean_wall_seconds
-            );
-        }
+        table(
+            &mut out,
+            &[
+                "configuration",
+                "mean",
+                "median",
+                "sd",
+                "rank",
+                "points",
+                "s per run",
+            ],
+            rows.iter().map(|r| {
+                vec![
+                    r.config.clone(),
+                    num(r.mean),
+                    num(r.median),
+                    num(r.sd),
+                    r.rank.to_string(),
+                    points(r.points),
+                    format!("{:.2}", r.mean_wall_seconds),
+                ]
+            }),
+        );
         out.push('\n');
     }
     out.push_str(
