@@ -57,7 +57,7 @@
 //!     seeds: (0..3).collect(),
 //! };
 //! let runs = bench.run(2).unwrap();
-//! assert_eq!(runs.len(), 1 * NamedConfig::BUILTIN.len() * 3);
+//! assert_eq!(runs.len(), NamedConfig::BUILTIN.len() * 3);
 //! assert_eq!(runs, bench.run(1).unwrap(), "the same whatever the thread count");
 //! ```
 
