@@ -323,13 +323,13 @@ mod tests {
         assert_eq!(driver.settle_links(&moving), Some(Twist::STOP));
         // Moving into a robot it touches (ahead, not its partner): it brakes.
         let mut pushing = moving.clone();
-        pushing.ir = vec![crate::controller::IrRay {
+        pushing.ir = vec![crate::sim::controller::IrRay {
             bearing: 0.0,
             distance_m: Some(0.01),
         }];
         pushing
             .neighbours
-            .push(crate::behaviours::test_support::neighbour(
+            .push(crate::robot::behaviours::test_support::neighbour(
                 2,
                 Vector2::new(0.61, 0.0),
                 0.0,
