@@ -376,10 +376,11 @@ impl DockingParams {
     }
 }
 
-/// The command that takes a claimant into its slot and grips: drive to a lead-in point on the
-/// axis outside the slot (nearer the slot the better aligned the robot already is), enter along
-/// the axis, turn on the spot to the slot's heading, then dock to the end member. An unclaimed
-/// robot closes in to the queueing distance; anchors and members hold still.
+/// The command that takes a claimant into its slot and grips: drive straight to the slot from
+/// outside it (round by a lead-in point on the axis outside the slot from the member's side),
+/// creep in to a point inside the gripper's range, turn on the spot to the slot's heading, then
+/// dock to the end member. An unclaimed robot closes in to the queueing distance; anchors and
+/// members hold still.
 pub fn join_command(
     params: &DockingParams,
     steering: &Steering,
