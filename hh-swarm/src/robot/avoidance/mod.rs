@@ -72,7 +72,7 @@ pub use field::{AvoidanceParams, DEAD_AHEAD_RAD};
 pub use gap::{DRIVE_OFF_LIMIT_S, GapEscape};
 pub use readings::{
     AHEAD_HALF_ANGLE_RAD, Exemptions, TIE_M, nearest_obstacle_ahead, obstacle_ahead,
-    obstacle_readings,
+    obstacle_readings, travel_bearing,
 };
 pub use steer::{Avoidance, Reaction};
 pub use twist::{SpeedLimits, Twist};

@@ -122,6 +122,12 @@ pub fn obstacle_readings<'a>(
 /// at ±45° count).
 pub const AHEAD_HALF_ANGLE_RAD: f64 = 50.0 * PI / 180.0;
 
+/// The bearing a robot driving at `speed_mps` travels, relative to its heading: 0 forwards, π
+/// backwards — the `travel_bearing` of [`obstacle_ahead`].
+pub fn travel_bearing(speed_mps: f64) -> f64 {
+    if speed_mps < 0.0 { PI } else { 0.0 }
+}
+
 /// Whether an IR reading not ending on an `exempt` neighbour lies within `within_m` of the body's
 /// edge and within [`AHEAD_HALF_ANGLE_RAD`] of `travel_bearing` (relative to the heading: 0 when
 /// driving forwards, π when backing). The docking structures' test for a way blocked.

@@ -65,7 +65,6 @@
 use nalgebra::{Point2, Vector2};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
 use super::formation::{
     Approach, DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming,
@@ -74,7 +73,7 @@ use super::scout::{Scout, ScoutParams, grid_heading};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
-use crate::robot::avoidance::{Exemptions, Twist, obstacle_ahead};
+use crate::robot::avoidance::{Exemptions, Twist, obstacle_ahead, travel_bearing};
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{FULL_SUPPORT, GripperCommand, RobotId, Sensors};
 use hh_core::Heuristic;
@@ -569,7 +568,7 @@ impl Bridging {
             self.body_radius_m,
             |_| true,
             self.params.shuttle.reverse_distance_m,
-            if sensors.speed_mps < 0.0 { PI } else { 0.0 },
+            travel_bearing(sensors.speed_mps),
         );
         let released = sensors
             .neighbours

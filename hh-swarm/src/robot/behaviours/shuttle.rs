@@ -289,11 +289,10 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_member_blocked_both_ways_stands() {
+    /// A gap ahead, a barrier just behind.
+    fn blocked_both_ways() -> Sensors {
         use crate::sim::controller::{CliffReading, IrRay};
-        // A gap ahead, a barrier just behind.
-        let sensors = Sensors {
+        Sensors {
             cliff: CliffReading {
                 left: false,
                 centre: true,
@@ -305,7 +304,12 @@ mod tests {
             }],
             support: 1.0,
             ..Sensors::default()
-        };
+        }
+    }
+
+    #[test]
+    fn a_member_blocked_both_ways_stands() {
+        let sensors = blocked_both_ways();
         let mut s = Shuttle::start(0.0);
         let twist = s.member_command(&ShuttleParams::default(), &sensors, 0.3, leg());
         assert_eq!(twist.linear_mps, 0.0, "{twist:?}");
@@ -313,22 +317,11 @@ mod tests {
 
     #[test]
     fn a_member_carried_towards_a_blocked_way_brakes() {
-        use crate::sim::controller::{CliffReading, IrRay};
-        // Blocked both ways, as above, while the others push the structure on at 0.2 m/s: the
-        // member's brake grows against the drift, and holds once the drift is gone.
+        // Blocked both ways while the others push the structure on at 0.2 m/s: the member's
+        // brake grows against the drift, and holds once the drift is gone.
         let mut sensors = Sensors {
-            cliff: CliffReading {
-                left: false,
-                centre: true,
-                right: false,
-            },
-            ir: vec![IrRay {
-                bearing: PI,
-                distance_m: Some(0.1),
-            }],
-            support: 1.0,
             speed_mps: 0.2,
-            ..Sensors::default()
+            ..blocked_both_ways()
         };
         let leg = Leg {
             speed_mps: 0.3,

@@ -9,6 +9,7 @@ use std::f64::consts::PI;
 use super::{BehaviourIo, Motion};
 use crate::robot::avoidance::{
     Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist, obstacle_ahead,
+    travel_bearing,
 };
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{GripperCommand, Pose, Sensors};
@@ -119,18 +120,16 @@ impl Driver {
             // Carried by a hanging partner's drive into a robot or an obstacle it touches: brake
             // against it, so that the structure stops rather than shove robots that stand
             // beside it over an edge (the hanging partner stays held).
-            let drift = sensors.speed_mps;
-            let travel_bearing = if drift > 0.0 { 0.0 } else { PI };
             let pushing = !still
                 && obstacle_ahead(
                     sensors,
                     self.avoidance.params.body_radius_m,
                     |n| sensors.docked_to.contains(&n.id),
                     PUSHING_WITHIN_M,
-                    travel_bearing,
+                    travel_bearing(sensors.speed_mps),
                 );
             return Some(if pushing {
-                Twist::new(-drift.signum() * SETTLE_MPS, 0.0)
+                Twist::new(-sensors.speed_mps.signum() * SETTLE_MPS, 0.0)
             } else {
                 Twist::STOP
             });
