@@ -33,7 +33,9 @@
 //!     on and that robot falls;
 //!   - towards a partner behind it that does not stand wholly on a surface, when it is the sole
 //!     support of a hanging robot: the edge lies between them, where its probes do not look;
-//!   - back, when it has crossed and holds a partner still over the gap.
+//!   - back, when it has crossed and holds a partner still over the gap, and back, when it is
+//!     that partner: it hangs behind a partner across, which alone holds it and would be
+//!     dragged off the far side by the edge behind it, where its probes do not look.
 //!
 //!   A member that the structure carries a way it finds blocked brakes ([`super::shuttle`]).
 //! - **Undocking on the far surface**: a member notes where it regained full support after losing
@@ -254,6 +256,22 @@ impl Crossing {
             .any(|n| self.is_behind(n.offset))
     }
 
+    /// For a member that hangs over a gap (below [`HANGING_SUPPORT`]) behind a partner that
+    /// stands wholly on a surface ahead of it, the way it entered the gap: that partner is
+    /// across, with the edge behind it, where its probes do not look. Backing (returns the
+    /// way back) would drag it off the far side and drop this member, which only it holds.
+    fn behind_partner_across(&self, sensors: &Sensors) -> Option<Vector2<f64>> {
+        let Self::OverGap { entering, .. } = *self else {
+            return None;
+        };
+        let across_ahead = sensors
+            .partners()
+            .filter(|(_, support)| *support >= FULL_SUPPORT)
+            .filter_map(|(id, _)| sensors.neighbours.iter().find(|n| n.id == id))
+            .any(|n| n.offset.dot(&entering) > 0.0);
+        (sensors.support < HANGING_SUPPORT && across_ahead).then_some(-entering)
+    }
+
     /// Whether this member has crossed a gap and a partner at `offset` is behind it, the way it
     /// crossed.
     fn is_behind(&self, offset: Vector2<f64>) -> bool {
@@ -309,7 +327,8 @@ pub struct Bridging {
     leader_heading: Option<f64>,
     /// Support at the last tick on the move.
     last_support: f64,
-    /// While this robot leads a forming chain and holds no links: its search for an edge.
+    /// While this robot leads a forming chain: its search for an edge, kept once others have
+    /// docked to it (it then knows whether it stands at an edge, and sets off from there).
     scout: Option<Scout>,
     /// The episode of the run's clock this robot last started bridging in (see
     /// [`BridgingParams::episode_s`]).
@@ -608,7 +627,8 @@ impl Bridging {
         let last_hold =
             (sensors.sole_support && sensors.cliff.any()).then(|| sensors.pose.forward());
         let braced_behind = dependent_behind(sensors);
-        let mut unsafe_towards = [Vector2::zeros(); 5];
+        let behind_across = self.crossing.behind_partner_across(sensors);
+        let mut unsafe_towards = [Vector2::zeros(); 6];
         let mut ways = 0;
         for way in [
             self.crossing.beyond_hold(sensors, hold_reach_m),
@@ -616,6 +636,7 @@ impl Bridging {
             holding_back,
             last_hold,
             braced_behind,
+            behind_across,
         ]
         .into_iter()
         .flatten()
@@ -693,7 +714,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         }
         let r = self.body_radius_m;
         let leads = sensors.neighbours.iter().all(|n| n.id > io.id);
-        if !leads || docked || self.phase != Phase::Forming {
+        if !leads || self.phase != Phase::Forming {
             self.scout = None;
         }
         self.leader_heading = match (self.leader_heading, self.scout) {
@@ -889,6 +910,41 @@ mod tests {
         member.cross(&mut io, 0.0);
         assert!(motion.linear_mps <= 0.0, "{motion:?}");
         assert_eq!(motion.gripper, GripperCommand::Hold);
+    }
+
+    #[test]
+    fn a_member_hanging_behind_a_partner_across_never_backs() {
+        // Robot 1 entered a gap driving +x; robot 0, ahead of it, stands wholly on the far side
+        // and alone holds it. Backing would drag robot 0 off the far side.
+        let mut crossing = Crossing::Before;
+        crossing.update(&at(3.5, 0.9, 0.3));
+        let mut across = neighbour(0, Vector2::new(0.64, 0.0), 0.0);
+        across.docked = true;
+        let hanging = Sensors {
+            neighbours: vec![across],
+            docked_to: vec![RobotId(0)],
+            partner_support: vec![1.0],
+            ..at(3.6, 0.3, 0.0)
+        };
+        crossing.update(&hanging);
+        assert_eq!(
+            crossing.behind_partner_across(&hanging),
+            Some(Vector2::new(-1.0, 0.0))
+        );
+        // Standing on its own, or with its only partner behind it (the head of a chain going
+        // in), it may back.
+        let standing = Sensors {
+            support: 0.7,
+            ..hanging.clone()
+        };
+        assert_eq!(crossing.behind_partner_across(&standing), None);
+        let mut behind = across;
+        behind.offset = Vector2::new(-0.64, 0.0);
+        let head = Sensors {
+            neighbours: vec![behind],
+            ..hanging
+        };
+        assert_eq!(crossing.behind_partner_across(&head), None);
     }
 
     #[test]
