@@ -7,13 +7,15 @@
 //! pure functions of their configuration, so the results do not depend on `jobs`. When all runs
 //! are in, the report (`rendezvous.json`, `REPORT.md`, `rendezvous-usage.png`) is written. The
 //! run store, the atomic writes and the thread pool are the experiment layer's
-//! ([`hh_experiment::batch`]).
+//! ([`hh_experiment::batch`]); [`run_share`] runs one share `K/N` of the runs, so that many
+//! processes (a Slurm job array) fill one folder at once before `run_batch` reports.
 
 use std::path::PathBuf;
 
-use hh_experiment::batch::{self, Batch, MAX_THREADS, Progress};
+use hh_experiment::batch::{self, Batch, Finished, MAX_THREADS, Progress};
 use hh_experiment::report::write_json;
 use hh_experiment::seeds::run_seed;
+use hh_experiment::shard::Shard;
 use hh_experiment::store::{RunStore, Stored};
 use hh_swarm::sim::facade::Layout;
 use serde::{Deserialize, Serialize};
@@ -199,6 +201,27 @@ pub fn run_batch(
         resumed: finished.resumed,
         summaries,
     })
+}
+
+/// Runs (or resumes) `shard`'s share of the batch's runs into `out_dir/runs/`, and nothing
+/// else: [`run_batch`] on the same folder makes the report once every share is in (it then
+/// runs nothing). Shares may run at once, anywhere the folder is shared. Returns the share's
+/// runs, in key order.
+pub fn run_share(
+    config: &BatchConfig,
+    shard: Shard,
+    progress: impl Fn(BatchProgress<'_>) + Sync,
+) -> Result<Finished<RendezvousSummary>, RendezvousError> {
+    config.validate()?;
+    config.claim()?;
+    let store = RunStore::open(config.out_dir.join(RUNS_DIR))?;
+    batch::run(
+        config,
+        &store,
+        &shard.select(&config.keys()),
+        config.jobs,
+        progress,
+    )
 }
 
 /// The run template without the fields each run sets itself.

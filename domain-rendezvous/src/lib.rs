@@ -19,7 +19,7 @@ mod objective;
 pub mod report;
 mod run;
 
-pub use batch::{BatchConfig, BatchOutcome, BatchProgress, RunKey, run_batch};
+pub use batch::{BatchConfig, BatchOutcome, BatchProgress, RunKey, run_batch, run_share};
 pub use error::RendezvousError;
 pub use gathering::{DEFAULT_GATHER_THRESHOLD_M, iterations_to_gather, swarm_diameter};
 pub use objective::RendezvousObjective;

@@ -8,6 +8,8 @@ mod rendezvous;
 mod replays;
 mod reproduce;
 mod run;
+mod shard;
+mod slurm;
 mod trace_file;
 mod tune;
 mod view;
@@ -44,6 +46,9 @@ enum Command {
     /// rendezvous): per-domain tables, CHeSC's Formula-1 points, the Friedman test and a
     /// critical-difference diagram, into REPORT.md. Resumable.
     Bench(bench::BenchArgs),
+    /// Run `reproduce` or a `rendezvous` batch on a Slurm cluster: a job array whose task K
+    /// runs shard K/N of the batch into one shared output folder, and a report job after it.
+    Slurm(slurm::SlurmArgs),
     /// Replay a run in the browser: one self-contained HTML file (no network, no server) made
     /// from the run folder's trace.jsonl (written by `run --trace` or `rendezvous --trace`).
     View(view::ViewArgs),
@@ -57,6 +62,7 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Rendezvous(args) => rendezvous::execute(args),
         Command::Tune(args) => tune::execute(args),
         Command::Bench(args) => bench::execute(args),
+        Command::Slurm(args) => slurm::execute(args),
         Command::View(args) => view::execute(args),
     }
 }

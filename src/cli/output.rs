@@ -4,6 +4,8 @@
 
 use std::path::Path;
 
+use hh_experiment::store::temp_beside;
+
 use super::CliError;
 
 /// Makes sure results can land in the output folder `out` before any work starts: it is a
@@ -15,8 +17,9 @@ pub fn prepare_out(out: &Path) -> Result<(), CliError> {
         return Err(refuse("exists and is not a folder".into()));
     }
     std::fs::create_dir_all(out).map_err(|e| refuse(format!("cannot create the folder: {e}")))?;
-    let probe = out.join(".swarm-hh-write-probe");
-    std::fs::write(&probe, b"")
-        .and_then(|()| std::fs::remove_file(&probe))
+    // A probe named uniquely, as every temporary file is, and removed when dropped: processes
+    // sharing the folder (shards of one batch) each probe their own.
+    temp_beside(&out.join("write-probe"), "")
+        .map(drop)
         .map_err(|e| refuse(format!("cannot write in the folder: {e}")))
 }

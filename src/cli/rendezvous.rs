@@ -10,12 +10,13 @@ use domain_cleaning::CleaningParams;
 use domain_cleaning::experiment::{CleaningSummary, Scenario, run_cleaning};
 use domain_rendezvous::{
     BatchConfig, CleaningUsage, RendezvousError, RendezvousRunConfig, run_batch, run_rendezvous,
-    run_rendezvous_traced,
+    run_rendezvous_traced, run_share,
 };
 use hh_core::AnySelector;
-use hh_experiment::batch::{self, Batch};
+use hh_experiment::batch::{self, Batch, Finished};
 use hh_experiment::report::{write_csv, write_json};
 use hh_experiment::seeds::run_seed;
+use hh_experiment::shard::Shard;
 use hh_experiment::store::{RunStore, Stored};
 use hh_swarm::run::trace::TraceTo;
 use hh_swarm::sim::facade::Layout;
@@ -23,6 +24,7 @@ use serde::Serialize;
 
 use super::output::prepare_out;
 use super::replays::{self, Replay};
+use super::shard::{self, ShardArgs};
 use super::trace_file::{self, TraceArgs};
 use super::{CliError, progress};
 
@@ -86,9 +88,14 @@ pub struct RendezvousArgs {
     #[command(flatten)]
     trace: TraceArgs,
     /// With --runs: keep replays of the first N learning runs on each layout (traces/ holds
-    /// their trace.jsonl and replay.html, and REPORT.md links them).
+    /// their trace.jsonl and replay.html, and REPORT.md links them; made with the report, so
+    /// not by a --shard).
     #[arg(long, value_name = "N", default_value_t = 0)]
     trace_runs: usize,
+    /// With --runs: a share of the batch's runs, the cleaning runs of the usage contrast
+    /// included.
+    #[command(flatten)]
+    shard: ShardArgs,
 }
 
 impl RendezvousArgs {
@@ -127,6 +134,52 @@ impl RendezvousArgs {
         }
     }
 
+    /// The batch of `--runs`, checked in full (bad input names its flag), with the scenario
+    /// it came from; nothing is written.
+    pub(super) fn batch(&self) -> Result<(Scenario, BatchConfig), CliError> {
+        let Some(runs) = self.runs else {
+            return Err(CliError::Input(
+                "a batch needs --runs N (seeds per layout and arm)".into(),
+            ));
+        };
+        if self.trace.trace {
+            return Err(CliError::Input(
+                "--trace traces one run: for a batch (--runs) use --trace-runs N".into(),
+            ));
+        }
+        let template = self.template()?;
+        let jobs = if self.jobs == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            self.jobs
+        };
+        let config = BatchConfig {
+            layouts: self
+                .layout
+                .or(template.layout)
+                .map_or_else(|| Layout::ALL.to_vec(), |l| vec![l]),
+            runs,
+            seed: self.seed,
+            jobs,
+            out_dir: self.out.clone(),
+            run: self.run_config(&template),
+            cleaning_usage: None,
+            scenario: self.scenario_name(),
+        };
+        config.validate().map_err(CliError::input)?;
+        for &layout in &config.layouts {
+            cleaning_scenario(&config, template.cleaning, layout, 0)
+                .prepare()
+                .map_err(|e| CliError::Input(format!("the cleaning runs on {layout}: {e}")))?;
+        }
+        Ok((template, config))
+    }
+
+    /// `--shard`, which `slurm rendezvous` sets per array task itself.
+    pub(super) fn shard(&self) -> Option<Shard> {
+        self.shard.shard
+    }
+
     fn scenario_name(&self) -> Option<String> {
         self.scenario.as_ref().map(|p| p.display().to_string())
     }
@@ -142,17 +195,29 @@ struct IterationRow<'a> {
 }
 
 pub fn execute(args: RendezvousArgs) -> Result<(), CliError> {
-    let template = args.template()?;
-    match args.runs {
-        None if args.trace_runs > 0 => Err(CliError::Input(
-            "--trace-runs keeps replays of a batch's runs: give --runs too (one run: --trace)"
-                .into(),
-        )),
-        None => one_run(&args, &template),
-        Some(_) if args.trace.trace => Err(CliError::Input(
-            "--trace traces one run: for a batch (--runs) use --trace-runs N".into(),
-        )),
-        Some(runs) => batch(&args, &template, runs),
+    if args.runs.is_none() {
+        let template = args.template()?;
+        if args.trace_runs > 0 {
+            return Err(CliError::Input(
+                "--trace-runs keeps replays of a batch's runs: give --runs too (one run: --trace)"
+                    .into(),
+            ));
+        }
+        if args.shard.shard.is_some() {
+            return Err(CliError::Input(
+                "--shard runs a share of a batch: give --runs too".into(),
+            ));
+        }
+        return one_run(&args, &template);
+    }
+    let (template, config) = args.batch()?;
+    prepare_out(&args.out)?;
+    config
+        .claim()
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+    match args.shard.shard {
+        Some(shard) => batch_share(&config, template.cleaning, shard),
+        None => batch(&args, &template, config),
     }
 }
 
@@ -209,35 +274,12 @@ fn one_run(args: &RendezvousArgs, template: &Scenario) -> Result<(), CliError> {
     Ok(())
 }
 
-fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), CliError> {
-    let jobs = if args.jobs == 0 {
-        std::thread::available_parallelism().map_or(1, |n| n.get())
-    } else {
-        args.jobs
-    };
-    let mut config = BatchConfig {
-        layouts: args
-            .layout
-            .or(template.layout)
-            .map_or_else(|| Layout::ALL.to_vec(), |l| vec![l]),
-        runs,
-        seed: args.seed,
-        jobs,
-        out_dir: args.out.clone(),
-        run: args.run_config(template),
-        cleaning_usage: None,
-        scenario: args.scenario_name(),
-    };
-    config.validate().map_err(CliError::input)?;
-    for &layout in &config.layouts {
-        cleaning_scenario(&config, template.cleaning, layout, 0)
-            .prepare()
-            .map_err(|e| CliError::Input(format!("the cleaning runs on {layout}: {e}")))?;
-    }
-    prepare_out(&args.out)?;
-    config
-        .claim()
-        .map_err(|e| CliError::Failed(e.to_string()))?;
+fn batch(
+    args: &RendezvousArgs,
+    template: &Scenario,
+    mut config: BatchConfig,
+) -> Result<(), CliError> {
+    let runs = config.runs;
     let total = config.keys().len() + config.layouts.len() * runs;
     let bar = progress::bar(total as u64, "rendezvous vs cleaning", "runs");
     config.cleaning_usage = Some(cleaning_usage(&config, template.cleaning, &bar)?);
@@ -273,6 +315,34 @@ fn batch(args: &RendezvousArgs, template: &Scenario, runs: usize) -> Result<(), 
         outcome.resumed,
         config.layouts.len() * runs,
         args.out.join("REPORT.md").display()
+    );
+    Ok(())
+}
+
+/// `shard`'s share of the batch: its share of the cleaning runs of the usage contrast, then of
+/// the rendezvous runs, into the folder; no report.
+fn batch_share(
+    config: &BatchConfig,
+    cleaning: CleaningParams,
+    shard: Shard,
+) -> Result<(), CliError> {
+    let bar = progress::bar(0, &format!("rendezvous vs cleaning, shard {shard}"), "runs");
+    let keys = shard.select(&cleaning_keys(config));
+    let cleaned = cleaning_runs(config, cleaning, &keys, &bar)?;
+    let met = run_share(config, shard, |p| {
+        bar.set_length((keys.len() + p.total) as u64);
+        bar.set_position((keys.len() + p.done) as u64);
+    })
+    .map_err(|e| CliError::Failed(e.to_string()))?;
+    bar.finish_and_clear();
+    println!(
+        "{}",
+        shard::done_line(
+            shard,
+            cleaned.runs.len() + met.runs.len(),
+            cleaned.resumed + met.resumed,
+            &config.out_dir
+        )
     );
     Ok(())
 }
@@ -361,16 +431,8 @@ fn cleaning_usage(
     cleaning: CleaningParams,
     bar: &indicatif::ProgressBar,
 ) -> Result<CleaningUsage, CliError> {
-    let store = RunStore::open(config.out_dir.join("cleaning"))?;
-    let keys: Vec<(Layout, usize)> = config
-        .layouts
-        .iter()
-        .flat_map(|&l| (0..config.runs).map(move |i| (l, i)))
-        .collect();
-    let runs = CleaningRuns { config, cleaning };
-    let results = batch::run(&runs, &store, &keys, config.jobs, |p| {
-        bar.set_position(p.done as u64)
-    })?;
+    let keys = cleaning_keys(config);
+    let results = cleaning_runs(config, cleaning, &keys, bar)?;
     let mut usage: CleaningUsage = BTreeMap::new();
     for ((layout, _), summary) in keys.iter().zip(results.runs) {
         let shares = usage.entry(layout.to_string()).or_default();
@@ -383,4 +445,27 @@ fn cleaning_usage(
         shares.values_mut().for_each(|v| *v /= total.max(1.0));
     }
     Ok(usage)
+}
+
+/// The cleaning runs of the usage contrast: each layout of the batch with each of its seeds.
+fn cleaning_keys(config: &BatchConfig) -> Vec<(Layout, usize)> {
+    config
+        .layouts
+        .iter()
+        .flat_map(|&l| (0..config.runs).map(move |i| (l, i)))
+        .collect()
+}
+
+/// Runs (or reads back) the cleaning runs `keys` of the usage contrast in `cleaning/`.
+fn cleaning_runs(
+    config: &BatchConfig,
+    cleaning: CleaningParams,
+    keys: &[(Layout, usize)],
+    bar: &indicatif::ProgressBar,
+) -> Result<Finished<CleaningSummary>, CliError> {
+    let store = RunStore::open(config.out_dir.join("cleaning"))?;
+    let runs = CleaningRuns { config, cleaning };
+    batch::run(&runs, &store, keys, config.jobs, |p| {
+        bar.set_position(p.done as u64)
+    })
 }

@@ -4,11 +4,12 @@ use std::path::PathBuf;
 
 use clap::Args;
 use domain_cleaning::experiment::{Scenario, run_cleaning_traced};
-use domain_cleaning::protocol::{Arm, ProtocolConfig, reproduce};
+use domain_cleaning::protocol::{Arm, ProtocolConfig, reproduce, reproduce_share};
 use hh_swarm::robot::behaviours::Repository;
 
 use super::output::prepare_out;
 use super::replays::{self, Replay};
+use super::shard::{self, ShardArgs};
 use super::{CliError, progress};
 
 #[derive(Debug, Args)]
@@ -58,44 +59,75 @@ pub struct ReproduceArgs {
     #[arg(long, value_name = "LIST")]
     behaviours: Option<String>,
     /// Keep replays of the first N roulette-wheel (learning) runs on each layout: traces/ holds
-    /// their trace.jsonl and replay.html, and REPORT.md links them.
+    /// their trace.jsonl and replay.html, and REPORT.md links them (made with the report, so
+    /// not by a --shard).
     #[arg(long, value_name = "N", default_value_t = 0)]
     trace_runs: u32,
+    #[command(flatten)]
+    shard: ShardArgs,
+}
+
+impl ReproduceArgs {
+    /// The batch these flags ask for, checked in full (bad input names its flag); nothing is
+    /// written.
+    pub(super) fn config(&self) -> Result<ProtocolConfig, CliError> {
+        let mut template = match &self.scenario {
+            Some(path) => super::run::read_scenario(path)?,
+            None => Scenario::default(),
+        };
+        if let Some(list) = &self.behaviours {
+            template.swarm.repository = Repository::parse_list(list)
+                .map_err(|e| CliError::Input(format!("--behaviours: {e}")))?;
+        }
+        if template.facade.is_some() || template.layout.is_some() {
+            return Err(CliError::Input(
+            "reproduce runs the paper's four layouts: remove `layout` and [facade] from the scenario".into(),
+        ));
+        }
+        if template.placement.is_some() {
+            return Err(CliError::Input(
+            "reproduce starts every run as Sect. 5 does, on the largest surface: remove `placement` from the scenario".into(),
+        ));
+        }
+        let config = ProtocolConfig {
+            runs_scale: self.runs_scale,
+            robots: self.robots.unwrap_or(template.robots),
+            iterations: self.iterations.unwrap_or(template.swarm.iterations),
+            seed: self.seed,
+            jobs: self.jobs,
+            out_dir: self.out.clone(),
+            swarm: template.swarm,
+            cleaning: template.cleaning,
+            scenario: self.scenario.as_ref().map(|p| p.display().to_string()),
+            ..ProtocolConfig::default()
+        };
+        config.validate().map_err(CliError::input)?;
+        Ok(config)
+    }
+
+    /// `--shard`, which `slurm reproduce` sets per array task itself.
+    pub(super) fn shard(&self) -> Option<hh_experiment::shard::Shard> {
+        self.shard.shard
+    }
 }
 
 pub fn execute(args: ReproduceArgs) -> Result<(), CliError> {
-    let mut template = match &args.scenario {
-        Some(path) => super::run::read_scenario(path)?,
-        None => Scenario::default(),
-    };
-    if let Some(list) = &args.behaviours {
-        template.swarm.repository = Repository::parse_list(list)
-            .map_err(|e| CliError::Input(format!("--behaviours: {e}")))?;
-    }
-    if template.facade.is_some() || template.layout.is_some() {
-        return Err(CliError::Input(
-            "reproduce runs the paper's four layouts: remove `layout` and [facade] from the scenario".into(),
-        ));
-    }
-    if template.placement.is_some() {
-        return Err(CliError::Input(
-            "reproduce starts every run as Sect. 5 does, on the largest surface: remove `placement` from the scenario".into(),
-        ));
-    }
-    let config = ProtocolConfig {
-        runs_scale: args.runs_scale,
-        robots: args.robots.unwrap_or(template.robots),
-        iterations: args.iterations.unwrap_or(template.swarm.iterations),
-        seed: args.seed,
-        jobs: args.jobs,
-        out_dir: args.out,
-        swarm: template.swarm,
-        cleaning: template.cleaning,
-        scenario: args.scenario.as_ref().map(|p| p.display().to_string()),
-        ..ProtocolConfig::default()
-    };
-    config.validate().map_err(CliError::input)?;
+    let config = args.config()?;
     prepare_out(&config.out_dir)?;
+    if let Some(shard) = args.shard.shard {
+        let bar = progress::bar(0, &format!("reproducing Sect. 5, shard {shard}"), "runs");
+        let share = reproduce_share(&config, shard, |p| {
+            bar.set_length(p.total as u64);
+            bar.set_position(p.done as u64);
+        })
+        .map_err(|e| CliError::Failed(e.to_string()))?;
+        bar.finish_and_clear();
+        println!(
+            "{}",
+            shard::done_line(shard, share.runs.len(), share.resumed, &config.out_dir)
+        );
+        return Ok(());
+    }
     let bar = progress::bar(config.keys().len() as u64, "reproducing Sect. 5", "runs");
     let outcome = reproduce(&config, |p| {
         bar.set_position(p.done as u64);

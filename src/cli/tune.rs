@@ -28,7 +28,10 @@ Instances: the four layouts on training seeds 9000000000 + i (i < --instances-pe
 disjoint from every seed run, reproduce and rendezvous use. The cost of one experiment is \
 minus the total area cleaned (unit areas).
 
-Needs R and its irace package (Debian/Ubuntu: apt-get install r-cran-irace).
+Needs R and its irace package (Debian/Ubuntu: apt-get install r-cran-irace); --slurm also \
+needs sbatch and squeue (apt-get install slurm-wlm, or a cluster's login node) and writes \
+slurm-target-runner and target-evaluator beside target-runner, and each experiment's job \
+output under evaluations/. See docs/cluster.md.
 
 Writes into --out: parameters.txt, instances.txt, configurations.txt, scenario.txt and \
 target-runner (irace's inputs; the runner calls `swarm-hh tune eval`); irace.Rdata and irace.log \
@@ -73,6 +76,15 @@ pub struct TuneArgs {
     /// Experiments irace runs at once.
     #[arg(long, allow_negative_numbers = true, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..))]
     parallel: u32,
+    /// Every experiment a Slurm job: irace runs in its batch mode for Slurm (batchmode =
+    /// "slurm"). The target runner submits `tune eval` with sbatch and prints the job id, irace
+    /// waits for the jobs (squeue) and reads each cost with the target evaluator; --parallel
+    /// is then the jobs submitted at once (raise it: irace submits a race step's experiments
+    /// in chunks of --parallel). Run it where sbatch works, with --out on the file system the
+    /// nodes share; sbatch takes the partition and time limit from SBATCH_PARTITION and
+    /// SBATCH_TIMELIMIT. Results are those of a local race.
+    #[arg(long)]
+    slurm: bool,
     /// irace's seed.
     #[arg(long, allow_negative_numbers = true, value_name = "SEED", default_value_t = 1, value_parser = clap::value_parser!(u64).range(0..=i64::from(i32::MAX) as u64))]
     seed: u64,
@@ -168,8 +180,9 @@ fn execute_tune(args: TuneArgs) -> Result<(), CliError> {
             seed: args.seed,
         },
         parallel: args.parallel,
+        slurm: args.slurm,
         out: args.out.clone(),
-        command: command_line(),
+        command: crate::shell::command_line(),
         binary,
     };
     tune.check().map_err(cli_error)?;
@@ -202,28 +215,4 @@ fn cli_error(e: TuneError) -> CliError {
     } else {
         CliError::Failed(e.to_string())
     }
-}
-
-/// This process's command line, shell-quoted where needed.
-fn command_line() -> String {
-    let quote = |a: String| {
-        if a.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_./=:".contains(c))
-        {
-            a
-        } else {
-            format!("'{}'", a.replace('\'', r"'\''"))
-        }
-    };
-    let mut args = std::env::args().map(quote);
-    let program = args.next().map(|p| {
-        PathBuf::from(&p)
-            .file_name()
-            .map_or(p.clone(), |n| n.to_string_lossy().into_owned())
-    });
-    program
-        .into_iter()
-        .chain(args)
-        .collect::<Vec<_>>()
-        .join(" ")
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use super::instances::Instance;
 use super::space::{Configuration, Domain, SPACE};
+use crate::shell::quote;
 
 /// File names inside the output folder.
 pub const PARAMETERS: &str = "parameters.txt";
@@ -13,6 +14,13 @@ pub const INSTANCES: &str = "instances.txt";
 pub const CONFIGURATIONS: &str = "configurations.txt";
 pub const SCENARIO: &str = "scenario.txt";
 pub const TARGET_RUNNER: &str = "target-runner";
+/// With `--slurm`: the target runner irace calls in its batch mode for Slurm, which submits
+/// [`TARGET_RUNNER`] as a job, and the evaluator that reads the job's cost.
+pub const SLURM_TARGET_RUNNER: &str = "slurm-target-runner";
+pub const TARGET_EVALUATOR: &str = "target-evaluator";
+/// With `--slurm`: the folder of the experiments' job output (`<config>-<instance>-<seed>.out`
+/// and `.err`).
+pub const EVALUATIONS_DIR: &str = "evaluations";
 /// irace's own results (R data), written as it races; also its recovery state.
 pub const LOG_FILE: &str = "irace.Rdata";
 
@@ -73,8 +81,11 @@ pub fn configurations_file(configurations: &[Configuration]) -> String {
 pub struct RaceSettings {
     /// irace's maxExperiments.
     pub budget: u32,
+    /// Experiments at once: processes, or with `slurm` the jobs submitted at once.
     pub parallel: u32,
     pub seed: u64,
+    /// Every experiment a Slurm job (irace's `batchmode = "slurm"`).
+    pub slurm: bool,
 }
 
 /// irace's scenario file; paths are relative to the output folder, where irace runs.
@@ -85,7 +96,7 @@ pub fn scenario_file(settings: &RaceSettings, command: &str) -> String {
          trainInstancesDir = \"\"\n\
          trainInstancesFile = \"{INSTANCES}\"\n\
          configurationsFile = \"{CONFIGURATIONS}\"\n\
-         targetRunner = \"./{TARGET_RUNNER}\"\n\
+         {runner}\
          execDir = \".\"\n\
          logFile = \"{LOG_FILE}\"\n\
          maxExperiments = {}\n\
@@ -94,15 +105,28 @@ pub fn scenario_file(settings: &RaceSettings, command: &str) -> String {
          parallel = {}\n\
          seed = {}\n\
          digits = 4\n",
-        settings.budget, settings.parallel, settings.seed
+        settings.budget,
+        settings.parallel,
+        settings.seed,
+        runner = if settings.slurm {
+            format!(
+                "## Every experiment a Slurm job: the runner submits it and prints its job id, irace\n\
+                 ## waits for the job (squeue) and reads its cost with the evaluator.\n\
+                 batchmode = \"slurm\"\n\
+                 targetRunner = \"./{SLURM_TARGET_RUNNER}\"\n\
+                 targetEvaluator = \"./{TARGET_EVALUATOR}\"\n"
+            )
+        } else {
+            format!("targetRunner = \"./{TARGET_RUNNER}\"\n")
+        },
     )
 }
 
 /// The target runner: a shell script that hands irace's arguments to `swarm-hh tune eval`
 /// with the race's fixed settings (robots, intervals).
 pub fn target_runner(binary: &Path, fixed_args: &[String]) -> String {
-    let mut words = vec![shell_quote(&binary.to_string_lossy()), "tune eval".into()];
-    words.extend(fixed_args.iter().map(|a| shell_quote(a)));
+    let mut words = vec![quote(&binary.to_string_lossy()), "tune eval".into()];
+    words.extend(fixed_args.iter().map(|a| quote(a)));
     format!(
         "#!/bin/sh\n\
          # irace's target runner, written by `swarm-hh tune`. irace calls it as\n\
@@ -113,9 +137,41 @@ pub fn target_runner(binary: &Path, fixed_args: &[String]) -> String {
     )
 }
 
-/// `s` in single quotes, safe for sh.
-fn shell_quote(s: &str) -> String {
-    format!("'{}'", s.replace('\'', r"'\''"))
+/// irace's target runner in batch mode for Slurm: submits [`TARGET_RUNNER`] with irace's
+/// arguments as a job whose output goes to [`EVALUATIONS_DIR`], and prints only the job id.
+/// sbatch takes the partition, time limit and account from its environment
+/// (`SBATCH_PARTITION`, `SBATCH_TIMELIMIT`, `SBATCH_ACCOUNT`).
+pub fn slurm_target_runner() -> String {
+    format!(
+        "#!/bin/sh\n\
+         # irace's target runner in its batch mode for Slurm, written by `swarm-hh tune --slurm`.\n\
+         # irace calls it as\n\
+         #   {SLURM_TARGET_RUNNER} CONFIG_ID INSTANCE_ID SEED INSTANCE PARAMS...\n\
+         # It submits the experiment ({TARGET_RUNNER}) as a job and prints only its job id.\n\
+         mkdir -p {EVALUATIONS_DIR} || exit 1\n\
+         out=\"{EVALUATIONS_DIR}/$1-$2-$3\"\n\
+         job=$(sbatch --parsable --job-name=swarm-hh-tune --output=\"$out.out\" --error=\"$out.err\" \\\n\
+         \x20   ./{TARGET_RUNNER} \"$@\") || exit 1\n\
+         echo \"${{job%%;*}}\"\n"
+    )
+}
+
+/// irace's target evaluator in batch mode: prints the cost the experiment's job printed last,
+/// or fails with the job's last error line.
+pub fn target_evaluator() -> String {
+    format!(
+        "#!/bin/sh\n\
+         # irace's target evaluator, written by `swarm-hh tune --slurm`. irace calls it as\n\
+         #   {TARGET_EVALUATOR} CONFIG_ID INSTANCE_ID SEED INSTANCE NUM_CONFIGS ALL_CONFIG_IDS\n\
+         # once the experiment's job has left the queue, and reads the cost from its last line.\n\
+         out=\"{EVALUATIONS_DIR}/$1-$2-$3\"\n\
+         cost=$(tail -n 1 \"$out.out\" 2>/dev/null)\n\
+         if [ -z \"$cost\" ]; then\n\
+         \x20   echo \"configuration $1 on instance $2: the job left no cost in $out.out: $(tail -n 1 \"$out.err\" 2>/dev/null)\" >&2\n\
+         \x20   exit 1\n\
+         fi\n\
+         echo \"$cost\"\n"
+    )
 }
 
 #[cfg(test)]
@@ -227,6 +283,89 @@ pub(crate) mod tests {
         #[test]
         fn parameter_file_switches_round_trip(config in any_configuration()) {
             prop_assert_eq!(Configuration::from_args(&irace_args(&config)), Ok(config));
+        }
+    }
+
+    /// Runs `script` (text) as `name` in `dir` with `args`, a fake `sbatch` first on PATH.
+    fn run_script(dir: &Path, name: &str, script: &str, args: &[&str]) -> std::process::Output {
+        let path = dir.join(name);
+        std::fs::write(&path, script).unwrap();
+        crate::shell::make_executable(&path).unwrap();
+        let path_var = format!(
+            "{}:{}",
+            dir.display(),
+            std::env::var("PATH").unwrap_or_default()
+        );
+        std::process::Command::new(&path)
+            .args(args)
+            .current_dir(dir)
+            .env("PATH", path_var)
+            .output()
+            .unwrap()
+    }
+
+    #[test]
+    fn in_slurm_batch_mode_the_runner_prints_the_job_id_and_the_evaluator_the_cost() {
+        let dir = tempfile::tempdir().unwrap();
+        // sbatch as a cluster with several clusters answers --parsable: `id;cluster`. This one
+        // also records what it was asked to run.
+        let fake = "#!/bin/sh\necho \"$@\" > sbatch-args\necho '4242;main'\n";
+        run_script(dir.path(), "sbatch", fake, &[]);
+        let args = ["7", "3", "123", "gaps:9000000002", "--theta=0.5"];
+        let o = run_script(
+            dir.path(),
+            SLURM_TARGET_RUNNER,
+            &slurm_target_runner(),
+            &args,
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert_eq!(
+            String::from_utf8_lossy(&o.stdout),
+            "4242\n",
+            "only the job id"
+        );
+        let asked = std::fs::read_to_string(dir.path().join("sbatch-args")).unwrap();
+        assert!(
+            asked.contains("--output=evaluations/7-3-123.out")
+                && asked.ends_with("./target-runner 7 3 123 gaps:9000000002 --theta=0.5\n"),
+            "{asked}"
+        );
+        let evaluate =
+            |args: &[&str]| run_script(dir.path(), TARGET_EVALUATOR, &target_evaluator(), args);
+        let out = dir.path().join(EVALUATIONS_DIR);
+        std::fs::write(out.join("7-3-123.out"), "a progress line\n-12.5\n").unwrap();
+        let o = evaluate(&["7", "3", "123", "gaps:9000000002", "1", "7"]);
+        assert_eq!(String::from_utf8_lossy(&o.stdout), "-12.5\n");
+        std::fs::write(out.join("8-3-123.err"), "error: robots = 0 is invalid\n").unwrap();
+        let o = evaluate(&["8", "3", "123", "gaps:9000000002", "1", "8"]);
+        assert!(!o.status.success());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("no cost") && err.contains("robots = 0"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn only_a_slurm_race_names_the_batch_mode_and_the_evaluator() {
+        let mut settings = RaceSettings {
+            budget: 300,
+            parallel: 50,
+            seed: 1,
+            slurm: false,
+        };
+        let local = scenario_file(&settings, "swarm-hh tune");
+        assert!(local.contains("targetRunner = \"./target-runner\"\n"));
+        assert!(!local.contains("batchmode") && !local.contains("targetEvaluator"));
+        settings.slurm = true;
+        let slurm = scenario_file(&settings, "swarm-hh tune --slurm");
+        for line in [
+            "batchmode = \"slurm\"\n",
+            "targetRunner = \"./slurm-target-runner\"\n",
+            "targetEvaluator = \"./target-evaluator\"\n",
+            "parallel = 50\n",
+        ] {
+            assert!(slurm.contains(line), "{line}: {slurm}");
         }
     }
 

@@ -13,7 +13,7 @@ pub mod irace_files;
 pub mod results;
 pub mod space;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +41,10 @@ pub enum TuneError {
     OtherTuning { dir: PathBuf, fields: String },
     #[error("irace failed ({}): {message}", log.display())]
     Irace { log: PathBuf, message: String },
+    #[error(
+        "--slurm: sbatch and squeue (Slurm) are missing: run tune on the cluster's login node, or install Slurm (Debian/Ubuntu: `apt-get install slurm-wlm`)"
+    )]
+    SlurmMissing,
     #[error("Rscript failed: {0}")]
     Rscript(String),
     #[error("{}: {source}", path.display())]
@@ -66,7 +70,10 @@ impl TuneError {
     pub fn is_input(&self) -> bool {
         matches!(
             self,
-            TuneError::Input(_) | TuneError::IraceMissing | TuneError::OtherTuning { .. }
+            TuneError::Input(_)
+                | TuneError::IraceMissing
+                | TuneError::SlurmMissing
+                | TuneError::OtherTuning { .. }
         )
     }
 }
@@ -87,8 +94,10 @@ const SETTINGS_FILE: &str = "tune.json";
 /// One tuning job.
 pub struct Tune {
     pub settings: TuneSettings,
-    /// Experiments irace runs at once.
+    /// Experiments irace runs at once (with `slurm`: submits at once).
     pub parallel: u32,
+    /// Every experiment a Slurm job, in irace's batch mode for Slurm.
+    pub slurm: bool,
     pub out: PathBuf,
     /// The command line, for the scenario's header.
     pub command: String,
@@ -113,6 +122,9 @@ impl Tune {
             .prepare()
             .map_err(|e| TuneError::Input(e.to_string()))?;
         irace::check_installed()?;
+        if self.slurm && !slurm_installed() {
+            return Err(TuneError::SlurmMissing);
+        }
         let path = self.out.join(SETTINGS_FILE);
         let Ok(text) = std::fs::read_to_string(&path) else {
             return Ok(());
@@ -206,9 +218,10 @@ impl Tune {
             budget: self.settings.budget,
             parallel: self.parallel,
             seed: self.settings.seed,
+            slurm: self.slurm,
         };
         let instances = Instance::training(self.settings.instances_per_layout);
-        let files = [
+        let mut files = vec![
             (irace_files::PARAMETERS, irace_files::parameter_file()),
             (
                 irace_files::INSTANCES,
@@ -227,11 +240,41 @@ impl Tune {
                 irace_files::target_runner(&self.binary, &self.settings.fixed.args()),
             ),
         ];
+        let mut scripts = vec![irace_files::TARGET_RUNNER];
+        if self.slurm {
+            files.push((
+                irace_files::SLURM_TARGET_RUNNER,
+                irace_files::slurm_target_runner(),
+            ));
+            files.push((
+                irace_files::TARGET_EVALUATOR,
+                irace_files::target_evaluator(),
+            ));
+            scripts.extend([
+                irace_files::SLURM_TARGET_RUNNER,
+                irace_files::TARGET_EVALUATOR,
+            ]);
+        }
         for (name, text) in files {
             results::write(dir, name, text.as_bytes())?;
         }
-        make_executable(&dir.join(irace_files::TARGET_RUNNER))
+        for script in scripts {
+            let path = dir.join(script);
+            crate::shell::make_executable(&path)
+                .map_err(|source| TuneError::Io { path, source })?;
+        }
+        Ok(())
     }
+}
+
+/// Whether Slurm's sbatch and squeue run here (irace's batch mode needs both).
+fn slurm_installed() -> bool {
+    ["sbatch", "squeue"].into_iter().all(|tool| {
+        std::process::Command::new(tool)
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    })
 }
 
 /// Table 1 on the project's scenario: irace's first candidate.
@@ -239,14 +282,4 @@ pub(crate) fn table1_scenario() -> domain_cleaning::experiment::Scenario {
     let mut s = domain_cleaning::experiment::Scenario::default();
     s.swarm.agent = hh_core::AgentConfig::paper();
     s
-}
-
-fn make_executable(path: &Path) -> Result<(), TuneError> {
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755)).map_err(|source| {
-        TuneError::Io {
-            path: path.to_owned(),
-            source,
-        }
-    })
 }

@@ -2,8 +2,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use hh_experiment::batch::{self, Batch, MAX_THREADS, Progress};
+use hh_experiment::batch::{self, Batch, Finished, MAX_THREADS, Progress};
 use hh_experiment::report::{write_csv, write_json, write_text};
+use hh_experiment::shard::Shard;
 use hh_experiment::store::{RunStore, Stored};
 use hh_swarm::robot::behaviours::BehaviourKind;
 use hh_swarm::run::SwarmConfig;
@@ -217,13 +218,9 @@ pub fn reproduce(
     config: &ProtocolConfig,
     on_progress: impl Fn(ProtocolProgress<'_>) + Sync,
 ) -> Result<ProtocolOutcome, ProtocolError> {
-    config.validate()?;
     let started = Instant::now();
     let out = &config.out_dir;
-    refuse_other_batch(config)?;
-    let store = RunStore::open(out.join("runs"))?;
-    write_json(&out.join("config.json"), config)?;
-
+    let store = open_batch(config)?;
     let keys = config.keys();
     let finished = batch::run(config, &store, &keys, config.jobs, on_progress)?;
     let reused = finished.resumed;
@@ -256,6 +253,31 @@ pub fn reproduce(
         wall_seconds: started.elapsed().as_secs_f64(),
         report: report_path,
     })
+}
+
+/// Runs (or resumes) `shard`'s share of the protocol's runs into `config.out_dir/runs/`, and
+/// nothing else: the report is made afterwards by [`reproduce`] on the same folder, once every
+/// share is in (it then runs nothing). Any number of shares may run at once on one folder, on
+/// one machine or on many sharing a file system. Returns the share's runs, in key order.
+pub fn reproduce_share(
+    config: &ProtocolConfig,
+    shard: Shard,
+    on_progress: impl Fn(ProtocolProgress<'_>) + Sync,
+) -> Result<Finished<ProtocolRun>, ProtocolError> {
+    let store = open_batch(config)?;
+    let keys = shard.select(&config.keys());
+    batch::run(config, &store, &keys, config.jobs, on_progress)
+}
+
+/// Takes `config.out_dir` for the batch, before any run: checks the configuration, refuses a
+/// folder of another batch, writes `config.json` (atomically: shares writing it at once write
+/// the same batch) and opens the run store `runs/`.
+fn open_batch(config: &ProtocolConfig) -> Result<RunStore, ProtocolError> {
+    config.validate()?;
+    refuse_other_batch(config)?;
+    let store = RunStore::open(config.out_dir.join("runs"))?;
+    write_json(&config.out_dir.join("config.json"), config)?;
+    Ok(store)
 }
 
 /// Refuses a folder whose `config.json` describes a batch with other runs (another seed, robots,

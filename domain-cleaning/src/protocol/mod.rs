@@ -10,6 +10,10 @@
 //! of the selector comparison, and the protocol's 2,800 runs are 2,400 distinct ones.
 //! Run `i` of every arm in a layout shares one seed (the same facade, the same start, the same
 //! radio luck): a paired design, so the arms differ only by their selector.
+//!
+//! The batch may be split into shares ([`reproduce_share`], `reproduce --shard K/N`) that run
+//! anywhere at once into one folder; [`reproduce`] on the folder then makes the report from
+//! the stored runs, the same report, byte for byte, as one process makes.
 
 mod arm;
 mod batch;
@@ -17,6 +21,6 @@ mod error;
 mod record;
 
 pub use arm::{Arm, RunKey};
-pub use batch::{ProtocolConfig, ProtocolOutcome, ProtocolProgress, reproduce};
+pub use batch::{ProtocolConfig, ProtocolOutcome, ProtocolProgress, reproduce, reproduce_share};
 pub use error::ProtocolError;
 pub use record::{ProtocolRun, STORE_FORMAT, decision_accepted};

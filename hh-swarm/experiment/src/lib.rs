@@ -9,6 +9,8 @@
 //! - [`seeds`]: how a run's seed derives from its batch's seed;
 //! - [`batch`]: the one parallel batch runner, after mahf's experiments: runs go on a local rayon
 //!   pool, each is stored as it finishes, and runs already stored are read back;
+//! - [`shard`]: a process's share `K/N` of a batch, so that many processes on many machines (a
+//!   Slurm job array) run one batch into one store;
 //! - [`report`]: the report kit: the plots' embedded font and atomic PNG rendering, JSON, text
 //!   and CSV files, and the two-sided Mann–Whitney U test.
 //!
@@ -19,6 +21,7 @@ pub mod batch;
 mod error;
 pub mod report;
 pub mod seeds;
+pub mod shard;
 pub mod store;
 
 pub use error::ExperimentError;
