@@ -2,6 +2,7 @@
 //! swarm to rendezvous.
 
 mod cli;
+mod sbatch;
 mod shell;
 mod tune;
 mod view;

@@ -514,3 +514,79 @@ fn a_slurm_job_array_and_its_report_job_give_the_local_reproduce_json() {
         std::fs::remove_dir_all(d).unwrap();
     }
 }
+
+/// Table 1 as irace passes it to the target runner.
+const TABLE_1: [&str; 13] = [
+    "--theta=0.29",
+    "--alpha=0.99",
+    "--beta=0.01",
+    "--gamma=0.9",
+    "--reward_scale=running-max",
+    "--selector=roulette",
+    "--delta=0.5",
+    "--max_rounds=5",
+    "--s_x=0.5",
+    "--s_z=0.5",
+    "--k_rise=1",
+    "--k_omega=10",
+    "--r_avoid=0.46",
+];
+
+#[test]
+#[ignore = "needs a running Slurm and R + irace: ./scripts/test.sh installs them and starts a one-node Slurm"]
+fn tune_slurm_makes_an_experiment_a_job_whose_cost_the_evaluator_reads() {
+    require_slurm();
+    let out = fresh_dir("tune-slurm");
+    let fixed = ["--robots", "2", "--iterations", "2", "--interval-s", "3"];
+    // A whole race waits minutes for job turnaround (docs/cluster.md), so this meets irace's
+    // contract one experiment at a time: irace refuses a budget of 10 for this space, after
+    // `tune --slurm` has written the files a race on Slurm runs with.
+    let mut args = vec![
+        "tune",
+        "--slurm",
+        "--budget",
+        "10",
+        "--instances-per-layout",
+        "2",
+    ];
+    args.extend(fixed);
+    args.extend(["--out", out.to_str().unwrap()]);
+    let o = swarm_hh(&args);
+    assert!(
+        text(&o.stderr).contains("Insufficient budget"),
+        "{}",
+        text(&o.stderr)
+    );
+    let scenario = std::fs::read_to_string(out.join("scenario.txt")).unwrap();
+    assert!(scenario.contains("batchmode = \"slurm\"\n"), "{scenario}");
+    // As irace runs an experiment in batch mode: the runner prints only the job's id ...
+    let experiment = ["4", "2", "77", "gaps:9000000001"];
+    let submitted = Command::new(out.join("slurm-target-runner"))
+        .args(experiment)
+        .args(TABLE_1)
+        .current_dir(&out)
+        .output()
+        .unwrap();
+    let job = ok(submitted).trim().to_owned();
+    assert!(
+        job.bytes().all(|b| b.is_ascii_digit()) && !job.is_empty(),
+        "{job:?}"
+    );
+    // ... irace waits for the job to leave the queue, and the evaluator reads its cost.
+    wait_for_job(&job, Duration::from_secs(120));
+    let evaluated = Command::new(out.join("target-evaluator"))
+        .args(experiment)
+        .args(["1", "4"])
+        .current_dir(&out)
+        .output()
+        .unwrap();
+    let cost = ok(evaluated);
+    let mut local = vec!["tune", "eval"];
+    local.extend(fixed);
+    local.extend(experiment);
+    local.extend(TABLE_1);
+    let expected = ok(swarm_hh(&local));
+    assert_eq!(cost.trim(), expected.lines().last().unwrap().trim());
+    assert!(cost.trim().parse::<f64>().unwrap() < 0.0, "{cost}");
+    std::fs::remove_dir_all(&out).unwrap();
+}

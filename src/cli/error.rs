@@ -46,11 +46,25 @@ impl CliError {
     }
 
     /// A command-line parsing error as bad input: clap's first line (which names the flag and
-    /// the value), without its `error:` prefix, tips and usage.
+    /// the value), without its `error:` prefix, tips and usage. A first line ending in `:`
+    /// (`the following required arguments were not provided:`) takes the indented lines that
+    /// list what it means.
     pub fn usage(e: &clap::Error) -> Self {
-        let text = e.to_string();
-        let first = text.lines().next().unwrap_or_default();
-        CliError::Input(first.strip_prefix("error: ").unwrap_or(first).to_owned())
+        Self::usage_text(&e.to_string())
+    }
+
+    fn usage_text(text: &str) -> Self {
+        let mut lines = text.lines();
+        let first = lines.next().unwrap_or_default();
+        let mut line = first.strip_prefix("error: ").unwrap_or(first).to_owned();
+        if line.ends_with(':') {
+            let listed: Vec<&str> = lines
+                .take_while(|l| l.starts_with(' '))
+                .map(str::trim)
+                .collect();
+            line = format!("{} {}", line, listed.join(", "));
+        }
+        CliError::Input(line)
     }
 
     /// The message as one printable line of at most [`MAX_MESSAGE_CHARS`] characters: line
@@ -78,6 +92,20 @@ impl CliError {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_missing_argument_is_named_on_the_one_line() {
+        let clap = "error: the following required arguments were not provided:\n  --array <N>\n  --x <X>\n\nUsage: swarm-hh slurm reproduce --array <N>\n";
+        assert_eq!(
+            CliError::usage_text(clap).to_string(),
+            "the following required arguments were not provided: --array <N>, --x <X>"
+        );
+        let clap = "error: invalid value 'a/b' for '--shard <K/N>': expected K/N\n\nFor more information, try '--help'.\n";
+        assert_eq!(
+            CliError::usage_text(clap).to_string(),
+            "invalid value 'a/b' for '--shard <K/N>': expected K/N"
+        );
+    }
 
     #[test]
     fn a_message_is_one_line_with_control_characters_escaped_and_cut_when_long() {

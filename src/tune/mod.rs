@@ -41,10 +41,8 @@ pub enum TuneError {
     OtherTuning { dir: PathBuf, fields: String },
     #[error("irace failed ({}): {message}", log.display())]
     Irace { log: PathBuf, message: String },
-    #[error(
-        "--slurm: sbatch and squeue (Slurm) are missing: run tune on the cluster's login node, or install Slurm (Debian/Ubuntu: `apt-get install slurm-wlm`)"
-    )]
-    SlurmMissing,
+    #[error("--slurm: {0}")]
+    Slurm(String),
     #[error("Rscript failed: {0}")]
     Rscript(String),
     #[error("{}: {source}", path.display())]
@@ -72,7 +70,7 @@ impl TuneError {
             self,
             TuneError::Input(_)
                 | TuneError::IraceMissing
-                | TuneError::SlurmMissing
+                | TuneError::Slurm(_)
                 | TuneError::OtherTuning { .. }
         )
     }
@@ -122,8 +120,8 @@ impl Tune {
             .prepare()
             .map_err(|e| TuneError::Input(e.to_string()))?;
         irace::check_installed()?;
-        if self.slurm && !slurm_installed() {
-            return Err(TuneError::SlurmMissing);
+        if self.slurm {
+            crate::sbatch::check(&["sbatch", "squeue"]).map_err(TuneError::Slurm)?;
         }
         let path = self.out.join(SETTINGS_FILE);
         let Ok(text) = std::fs::read_to_string(&path) else {
@@ -265,16 +263,6 @@ impl Tune {
         }
         Ok(())
     }
-}
-
-/// Whether Slurm's sbatch and squeue run here (irace's batch mode needs both).
-fn slurm_installed() -> bool {
-    ["sbatch", "squeue"].into_iter().all(|tool| {
-        std::process::Command::new(tool)
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success())
-    })
 }
 
 /// Table 1 on the project's scenario: irace's first candidate.

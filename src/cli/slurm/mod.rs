@@ -20,10 +20,14 @@ use hh_experiment::store::write_atomic;
 use job::JobArgs;
 use scripts::{Plan, SLURM_DIR, SUBMIT_SCRIPT};
 
-/// How to get sbatch, for the error that says it is missing.
-const SBATCH_HINT: &str = "run this on the cluster's login node, or install Slurm (Debian/Ubuntu: `apt-get install slurm-wlm`)";
-
 #[derive(Debug, Args)]
+#[command(
+    after_help = "Writes into <out>/slurm/: array.sh (the job array), report.sh (the \
+report job), submit.sh (submits the two, the report with --dependency=afterok on the array); \
+the jobs' logs go there too, task-<array job>_<K>.log and report-<job>.log. Every node must see \
+the binary and --out at the same paths (a shared file system). Rerunning the array resumes: \
+each task runs only what its share still misses. See docs/cluster.md."
+)]
 pub struct SlurmArgs {
     #[command(subcommand)]
     command: SlurmCommand,
@@ -65,7 +69,7 @@ pub fn execute(args: SlurmArgs) -> Result<(), CliError> {
         ));
     }
     if job.submit {
-        check_sbatch()?;
+        crate::sbatch::check(&["sbatch"]).map_err(|e| CliError::Input(format!("--submit: {e}")))?;
     }
     prepare_out(&out)?;
     let plan = plan(command, job, &out)?;
@@ -123,21 +127,6 @@ fn command_words() -> Result<Vec<String>, CliError> {
             })
         })
         .collect()
-}
-
-/// Fails, as bad input, unless `sbatch` runs.
-fn check_sbatch() -> Result<(), CliError> {
-    let runs = Command::new("sbatch")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if runs {
-        Ok(())
-    } else {
-        Err(CliError::Input(format!(
-            "--submit: sbatch (Slurm) is missing: {SBATCH_HINT}"
-        )))
-    }
 }
 
 /// Runs `submit.sh`; what it printed (the two job ids), or sbatch's complaint.
