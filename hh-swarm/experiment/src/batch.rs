@@ -3,7 +3,8 @@
 //! store already holds (the batch decides whether a stored run is its own), runs the rest in
 //! parallel on a local rayon pool, stores each as soon as it finishes, and returns every run in
 //! key order. A killed batch started again resumes with nothing lost or duplicated, and results
-//! never depend on the thread count: each run is a pure function of its key.
+//! never depend on the thread count: each run is a pure function of its key. A share of a
+//! batch ([`Shard`](crate::shard::Shard)) is the same runner over the share's keys.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
