@@ -31,11 +31,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_missing_tool_says_how_to_install_it() {
-        let err = check(&["sh", "swarm-hh-no-such-tool"]).unwrap_err();
+    fn a_missing_tool_says_how_to_install_it_and_a_failing_one_what_it_said() {
+        // coreutils' `true` and `false` stand in for a client that reaches a cluster and one
+        // that does not.
+        assert_eq!(check(&["true"]), Ok(()));
+        let err = check(&["true", "swarm-hh-no-such-tool"]).unwrap_err();
         assert!(
             err.starts_with("swarm-hh-no-such-tool (Slurm) is missing")
                 && err.contains("apt-get install slurm-wlm"),
+            "{err}"
+        );
+        let err = check(&["false"]).unwrap_err();
+        assert!(
+            err.starts_with("false is installed but finds no Slurm cluster"),
             "{err}"
         );
     }
