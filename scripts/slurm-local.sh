@@ -51,7 +51,7 @@ NodeName=$host CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
     # munged: the package made its key; start it unless one already runs (then it is not ours).
-    if ! pgrep -x munged >/dev/null; then
+    if ! { [ -f /run/munge/munged.pid ] && kill -0 "$(cat /run/munge/munged.pid)" 2>/dev/null; }; then
         install -d -o munge -g munge -m 0755 /run/munge
         if [ "$(id -u)" -eq 0 ]; then
             runuser -u munge -- munged

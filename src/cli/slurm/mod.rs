@@ -20,14 +20,14 @@ use hh_experiment::store::write_atomic;
 use job::JobArgs;
 use scripts::{Plan, SLURM_DIR, SUBMIT_SCRIPT};
 
-#[derive(Debug, Args)]
-#[command(
-    after_help = "Writes into <out>/slurm/: array.sh (the job array), report.sh (the \
+/// What `slurm reproduce --help` and `slurm rendezvous --help` add below the flags.
+const AFTER_HELP: &str = "Writes into <out>/slurm/: array.sh (the job array), report.sh (the \
 report job), submit.sh (submits the two, the report with --dependency=afterok on the array); \
 the jobs' logs go there too, task-<array job>_<K>.log and report-<job>.log. Every node must see \
 the binary and --out at the same paths (a shared file system). Rerunning the array resumes: \
-each task runs only what its share still misses. See docs/cluster.md."
-)]
+each task runs only what its share still misses. See docs/cluster.md.";
+
+#[derive(Debug, Args)]
 pub struct SlurmArgs {
     #[command(subcommand)]
     command: SlurmCommand,
@@ -37,6 +37,7 @@ pub struct SlurmArgs {
 enum SlurmCommand {
     /// `reproduce` as a job array (task K runs --shard K/N) and a report job after it; takes
     /// every flag of `reproduce` but --shard.
+    #[command(after_help = AFTER_HELP)]
     Reproduce {
         #[command(flatten)]
         job: JobArgs,
@@ -45,6 +46,7 @@ enum SlurmCommand {
     },
     /// `rendezvous --runs N` as a job array (task K runs --shard K/N) and a report job after
     /// it; takes every flag of `rendezvous` but --shard and --trace.
+    #[command(after_help = AFTER_HELP)]
     Rendezvous {
         #[command(flatten)]
         job: JobArgs,
