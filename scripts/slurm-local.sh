@@ -29,10 +29,15 @@ start() {
     cpus=$(nproc)
     # A bit under the machine's total, in MiB, as slurmd measures it.
     mem=$(( $(awk '/^MemTotal:/ { print $2 }' /proc/meminfo) / 1024 * 9 / 10 ))
+    # Ports of their own, away from a Slurm this machine may run (6817, 6818) and from another
+    # one-node Slurm started by this script.
+    local port=$(( 20000 + ($$ % 10000) * 2 ))
     mkdir -p "$dir/state" "$dir/spool"
     cat >"$conf" <<EOF
 ClusterName=local
 SlurmctldHost=$host
+SlurmctldPort=$port
+SlurmdPort=$(( port + 1 ))
 SlurmUser=root
 SlurmdUser=root
 StateSaveLocation=$dir/state
