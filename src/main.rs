@@ -2,6 +2,8 @@
 //! swarm to rendezvous.
 
 mod cli;
+mod sbatch;
+mod shell;
 mod tune;
 mod view;
 

@@ -13,7 +13,7 @@ pub mod irace_files;
 pub mod results;
 pub mod space;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +41,8 @@ pub enum TuneError {
     OtherTuning { dir: PathBuf, fields: String },
     #[error("irace failed ({}): {message}", log.display())]
     Irace { log: PathBuf, message: String },
+    #[error("--slurm: {0}")]
+    Slurm(String),
     #[error("Rscript failed: {0}")]
     Rscript(String),
     #[error("{}: {source}", path.display())]
@@ -66,7 +68,10 @@ impl TuneError {
     pub fn is_input(&self) -> bool {
         matches!(
             self,
-            TuneError::Input(_) | TuneError::IraceMissing | TuneError::OtherTuning { .. }
+            TuneError::Input(_)
+                | TuneError::IraceMissing
+                | TuneError::Slurm(_)
+                | TuneError::OtherTuning { .. }
         )
     }
 }
@@ -87,8 +92,10 @@ const SETTINGS_FILE: &str = "tune.json";
 /// One tuning job.
 pub struct Tune {
     pub settings: TuneSettings,
-    /// Experiments irace runs at once.
+    /// Experiments irace runs at once (with `slurm`: submits at once).
     pub parallel: u32,
+    /// Every experiment a Slurm job, in irace's batch mode for Slurm.
+    pub slurm: bool,
     pub out: PathBuf,
     /// The command line, for the scenario's header.
     pub command: String,
@@ -113,6 +120,9 @@ impl Tune {
             .prepare()
             .map_err(|e| TuneError::Input(e.to_string()))?;
         irace::check_installed()?;
+        if self.slurm {
+            crate::sbatch::check(&["sbatch", "squeue"]).map_err(TuneError::Slurm)?;
+        }
         let path = self.out.join(SETTINGS_FILE);
         let Ok(text) = std::fs::read_to_string(&path) else {
             return Ok(());
@@ -206,9 +216,10 @@ impl Tune {
             budget: self.settings.budget,
             parallel: self.parallel,
             seed: self.settings.seed,
+            slurm: self.slurm,
         };
         let instances = Instance::training(self.settings.instances_per_layout);
-        let files = [
+        let mut files = vec![
             (irace_files::PARAMETERS, irace_files::parameter_file()),
             (
                 irace_files::INSTANCES,
@@ -227,10 +238,30 @@ impl Tune {
                 irace_files::target_runner(&self.binary, &self.settings.fixed.args()),
             ),
         ];
+        let mut scripts = vec![irace_files::TARGET_RUNNER];
+        if self.slurm {
+            files.push((
+                irace_files::SLURM_TARGET_RUNNER,
+                irace_files::slurm_target_runner(),
+            ));
+            files.push((
+                irace_files::TARGET_EVALUATOR,
+                irace_files::target_evaluator(),
+            ));
+            scripts.extend([
+                irace_files::SLURM_TARGET_RUNNER,
+                irace_files::TARGET_EVALUATOR,
+            ]);
+        }
         for (name, text) in files {
             results::write(dir, name, text.as_bytes())?;
         }
-        make_executable(&dir.join(irace_files::TARGET_RUNNER))
+        for script in scripts {
+            let path = dir.join(script);
+            crate::shell::make_executable(&path)
+                .map_err(|source| TuneError::Io { path, source })?;
+        }
+        Ok(())
     }
 }
 
@@ -239,14 +270,4 @@ pub(crate) fn table1_scenario() -> domain_cleaning::experiment::Scenario {
     let mut s = domain_cleaning::experiment::Scenario::default();
     s.swarm.agent = hh_core::AgentConfig::paper();
     s
-}
-
-fn make_executable(path: &Path) -> Result<(), TuneError> {
-    use std::os::unix::fs::PermissionsExt;
-    std::fs::set_permissions(path, std::fs::Permissions::from_mode(0o755)).map_err(|source| {
-        TuneError::Io {
-            path: path.to_owned(),
-            source,
-        }
-    })
 }
