@@ -85,12 +85,15 @@ use hh_core::Heuristic;
 pub struct BridgingParams {
     /// Speed of the chain, m/s (default 0.3).
     pub speed_mps: f64,
-    /// Fewest robots a chain sets off with (default 4). With the simulation's default of holding
-    /// robots up to 2 links from a fully supported one, the robot two links behind a member over
-    /// a gap must stand wholly on the surface until that member stands again: with links 0.64 m
-    /// apart that is gaps up to 2 × 0.64 − 0.3 − 0.05 (the probes' look-ahead) − 0.02 ≈ 0.91 m,
-    /// for any chain of at least 4 (the two robots ahead of the holder and the holder; 3 lose
-    /// the middle one once the head is across). A shorter chain disbands at the time-out.
+    /// Fewest robots a chain sets off with (default 3). With the simulation's default of holding
+    /// robots up to 2 links from a fully supported one, a chain of 4 or more holds its members
+    /// over gaps up to 2 × 0.64 − 0.3 − 0.05 (the probes' look-ahead) − 0.02 ≈ 0.91 m: the robot
+    /// three links behind the head stands wholly on the surface until the head, half on the far
+    /// side, stands on its own. A chain of 3 has no such robot: its head goes no further than
+    /// the hold's reach until it stands wholly on the far side, so it crosses gaps up to about
+    /// 0.58 m and turns back from wider ones (see `Crossing::beyond_hold`). A leader at an edge
+    /// waits `extra_member_wait_s` for one more member. A shorter chain disbands at the
+    /// time-out.
     pub min_chain_length: usize,
     /// When members reverse (default: the shared defaults but `follow_fraction` 0.75 and
     /// `refractory_s` 0.5, see `Default`).
@@ -108,7 +111,8 @@ pub struct BridgingParams {
     /// 30 s: the leader's search and the docking share it).
     pub disband_after_s: f64,
     /// How long a leader at an edge with a chain `min_chain_length` long waits for one more
-    /// member, seconds (default 5 s).
+    /// member, seconds (default 15 s: a chain of 3 turns back from gaps over about 0.58 m, one
+    /// of 4 crosses them, and a fourth robot still on its way takes a few seconds to dock).
     pub extra_member_wait_s: f64,
 }
 
@@ -116,7 +120,7 @@ impl Default for BridgingParams {
     fn default() -> Self {
         Self {
             speed_mps: 0.3,
-            min_chain_length: 4,
+            min_chain_length: 3,
             // A member that reverses alone (a barrier, a gap too wide) slows a chain of n to
             // (n − 2)/n of its speed: at 0.75 the others follow it in chains of up to 7, and
             // within half a second of their own last reversal (the chain creeps on meanwhile,
@@ -130,7 +134,7 @@ impl Default for BridgingParams {
             scout: ScoutParams::default(),
             episode_s: 40.0,
             disband_after_s: 30.0,
-            extra_member_wait_s: 5.0,
+            extra_member_wait_s: 15.0,
         }
     }
 }
@@ -223,10 +227,21 @@ impl Crossing {
     /// ahead, over whatever lies beyond, unseen. Returns the way not to go on.
     ///
     /// A member whose support has begun to rise again has the far side under it, and goes on
-    /// (on the widest gaps the head is that deep in before it stands again). But one whose
-    /// support rose and then stopped rising for [`LANDING_M`] short of full has no surface to
-    /// land on — the far side ends beside the chain, at a corner — and goes no further either.
-    fn beyond_hold(&self, sensors: &Sensors, hold_reach_m: f64) -> Option<Vector2<f64>> {
+    /// (on the widest gaps the head is that deep in before it stands again) — if
+    /// `carried_on_rise`: in a chain of more than [`RISE_CARRIES_FROM`], the robot three links
+    /// behind still holds the two between while the head, half on the far side, stands on its
+    /// own. In a chain of three the robot two links behind leaves the surface just then, and
+    /// the head goes no further until it stands wholly on the far side: a chain of three
+    /// crosses gaps up to 2 × spacing − hold margin − 2 × radius ≈ 0.58 m and turns back from
+    /// wider ones. But one whose support rose and then stopped rising for [`LANDING_M`] short
+    /// of full has no surface to land on — the far side ends beside the chain, at a corner —
+    /// and goes no further either.
+    fn beyond_hold(
+        &self,
+        sensors: &Sensors,
+        hold_reach_m: f64,
+        carried_on_rise: bool,
+    ) -> Option<Vector2<f64>> {
         let position = sensors.pose.position;
         match *self {
             Self::OverGap {
@@ -234,9 +249,12 @@ impl Crossing {
                 from,
                 support,
             } => {
-                let too_deep = sensors.support < HANGING_SUPPORT
-                    && !support.rising()
-                    && (position - from).dot(&entering) >= hold_reach_m;
+                let hangs = if carried_on_rise {
+                    sensors.support < HANGING_SUPPORT && !support.rising()
+                } else {
+                    sensors.support < FULL_SUPPORT
+                };
+                let too_deep = hangs && (position - from).dot(&entering) >= hold_reach_m;
                 let no_landing = support.rising()
                     && sensors.support < FULL_SUPPORT
                     && (position - support.peak_at).dot(&entering) >= LANDING_M;
@@ -297,10 +315,11 @@ impl Crossing {
 enum Phase {
     Forming,
     /// The chain drives along `axis_heading` (the leader's heading when it set off, radians),
-    /// since `since_s`.
+    /// since `since_s`, `members` robots long when it set off.
     Moving {
         axis_heading: f64,
         since_s: f64,
+        members: usize,
     },
     /// Crossed and let go (or never joined): a free robot until the next `begin`.
     Free,
@@ -440,6 +459,10 @@ const PASSING_CLEARANCE_M: f64 = 0.02;
 /// A partner this far past a member's line at most is across that member's gap, metres.
 const ACROSS_FOR_M: f64 = 1.0;
 
+/// In a chain longer than this, a member over a gap whose support rises goes on past the hold's
+/// reach (see `Crossing::beyond_hold`).
+const RISE_CARRIES_FROM: usize = 3;
+
 /// Support gained since its lowest over a gap by which a member has the far side under it.
 const RISE: f64 = 0.05;
 
@@ -547,7 +570,7 @@ impl Bridging {
 
     /// A chain member on the move: drive the chain, track the crossing, release partners that
     /// are across.
-    fn cross(&mut self, io: &mut BehaviourIo<'_>, axis_heading: f64) {
+    fn cross(&mut self, io: &mut BehaviourIo<'_>, axis_heading: f64, members: usize) {
         let sensors = io.sensors;
         self.crossing.update(sensors);
         let now_s = sensors.time_s;
@@ -601,18 +624,21 @@ impl Bridging {
             })
             .map(|n| n.id);
         let spacing_m = 2.0 * self.body_radius_m + self.docking.slot_gap_m;
-        let hold_reach_m = HOLD_LINKS * spacing_m - HOLD_MARGIN_M;
-        // Support ebbing while the probes see no gap ahead: an edge beside the member, not
-        // ahead (the chain drifts along it); going on would take it over the edge sideways, and
-        // going back drifts it away.
-        let travel = sensors.pose.forward() * sensors.speed_mps.signum();
+        // The hold reaches two links back, or as far as the chain goes.
+        let hold_links = HOLD_LINKS.min(members.saturating_sub(1) as f64);
+        let hold_reach_m = hold_links * spacing_m - HOLD_MARGIN_M;
+        // Support ebbing while driving forwards and the probes see no gap ahead: an edge beside
+        // the member, not ahead (the chain drifts along it); going on would take it over the
+        // edge sideways, and going back drifts it away. Backing, the probes look away from the
+        // way it goes, and say nothing of where the loss comes from: a chain backing off a gap
+        // it found no landing across loses support just so.
         let ebbing = sensors.support < self.last_support - 1e-6;
         self.last_support = sensors.support;
         let alongside = (ebbing
             && sensors.support > ALONGSIDE_SUPPORT
             && !sensors.cliff.any()
-            && sensors.speed_mps.abs() > 0.05)
-            .then_some(travel);
+            && sensors.speed_mps > 0.05)
+            .then(|| sensors.pose.forward());
         // Across, holding a partner still over the gap: never back (backing takes the partner
         // back over the gap, and this member off the surface that holds it); blocked ahead too,
         // by a robot say, it stands and brakes.
@@ -631,7 +657,8 @@ impl Bridging {
         let mut unsafe_towards = [Vector2::zeros(); 6];
         let mut ways = 0;
         for way in [
-            self.crossing.beyond_hold(sensors, hold_reach_m),
+            self.crossing
+                .beyond_hold(sensors, hold_reach_m, members > RISE_CARRIES_FROM),
             alongside,
             holding_back,
             last_hold,
@@ -765,6 +792,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
             self.phase = Phase::Moving {
                 axis_heading: survey.shape.heading,
                 since_s: sensors.time_s,
+                members: survey.gripped,
             };
             self.shuttle = Shuttle::start(sensors.time_s);
         }
@@ -777,7 +805,14 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                 self.set_free(sensors, rng);
                 self.drive_on(io, rng);
             }
-            (Phase::Moving { axis_heading, .. }, _) if docked => self.cross(io, axis_heading),
+            (
+                Phase::Moving {
+                    axis_heading,
+                    members,
+                    ..
+                },
+                _,
+            ) if docked => self.cross(io, axis_heading, members),
             // Too short to bridge safely: let go and drive on alone.
             (_, Role::Anchor | Role::Member) if timed_out => {
                 self.set_free(sensors, rng);
@@ -854,16 +889,26 @@ mod tests {
         let mut crossing = Crossing::Before;
         crossing.update(&at(3.2, 0.99, 0.3));
         crossing.update(&at(3.8, 0.0, 0.3));
-        assert_eq!(crossing.beyond_hold(&at(3.8, 0.0, 0.3), reach), None);
+        assert_eq!(crossing.beyond_hold(&at(3.8, 0.0, 0.3), reach, true), None);
         // 1.15 m in and still hanging: the robot two links behind is about to leave the surface.
         let deep = at(4.35, 0.0, 0.3);
         crossing.update(&deep);
         assert_eq!(
-            crossing.beyond_hold(&deep, reach),
+            crossing.beyond_hold(&deep, reach, true),
             Some(Vector2::new(1.0, 0.0))
         );
         // As far in, but reaching the far side: held by the robots ahead soon enough.
-        assert_eq!(crossing.beyond_hold(&at(4.35, 0.7, 0.3), reach), None);
+        assert_eq!(crossing.beyond_hold(&at(4.35, 0.7, 0.3), reach, true), None);
+        // Not in a chain of three: the robot two links back is leaving the surface, and the
+        // head goes no further until it stands wholly on the far side.
+        let rising = at(4.35, 0.7, 0.3);
+        crossing.update(&rising);
+        assert_eq!(
+            crossing.beyond_hold(&rising, reach, false),
+            Some(Vector2::new(1.0, 0.0))
+        );
+        let across = at(4.4, 1.0, 0.3);
+        assert_eq!(crossing.beyond_hold(&across, reach, false), None);
     }
 
     #[test]
@@ -889,6 +934,7 @@ mod tests {
         member.phase = Phase::Moving {
             axis_heading: 0.0,
             since_s: 0.0,
+            members: 4,
         };
         member.shuttle = Shuttle::start(-10.0);
         member.last_support = 0.98;
@@ -907,7 +953,7 @@ mod tests {
             sensors: &sensors,
             motion: &mut motion,
         };
-        member.cross(&mut io, 0.0);
+        member.cross(&mut io, 0.0, 4);
         assert!(motion.linear_mps <= 0.0, "{motion:?}");
         assert_eq!(motion.gripper, GripperCommand::Hold);
     }

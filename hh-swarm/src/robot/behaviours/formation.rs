@@ -13,7 +13,10 @@
 //!   one slot. Unclaimed robots queue `queue_distance_m` from the nearest free slot.
 //! - **Gripping**: the claimant drives to its slot, entering along the axis from outside (on the
 //!   final approach the member it docks to is exempt from its avoidance), turns on the spot to
-//!   the slot's heading, and docks to the end member once within the gripper's range.
+//!   the slot's heading, and docks to the end member once within the gripper's range —
+//!   standing wholly on a surface (a slot over an edge is not taken). Only the slot beyond an
+//!   unbroken run of gripping occupants is claimed: an occupant still turning to its heading
+//!   would be gripped askew.
 //! - **Complete**: the structure is complete, for a robot in it, when every robot it sees sits
 //!   in a slot where it grips (in range, on the axis, facing the slot's way): by the same test
 //!   the joiner applies to itself, so "complete" means "docked or docking this tick".
@@ -31,7 +34,7 @@ use super::BehaviourIo;
 use super::steering::{Driver, Steering};
 use crate::robot::avoidance::{Exemptions, Twist};
 use crate::sim::angle::wrap_angle;
-use crate::sim::controller::{GripperCommand, RobotId, Sensors};
+use crate::sim::controller::{FULL_SUPPORT, GripperCommand, RobotId, Sensors};
 
 /// How structures are formed (shared by sweeping and bridging).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -156,6 +159,10 @@ struct End {
     outward: Vector2<f64>,
     /// The member the slot's occupant will dock to.
     member: Body,
+    /// Whether every occupant from the anchor out to this end grips: only then may a robot
+    /// claim the slot. An occupant still turning to its slot's heading would be gripped askew,
+    /// and the rigid link would keep it so.
+    claimable: bool,
 }
 
 impl End {
@@ -240,6 +247,7 @@ impl Formation {
                     centre,
                     outward,
                     member: last,
+                    claimable: unbroken,
                 };
                 let occupant = bodies()
                     .filter(|b| !self.occupants.contains(&b.id))
@@ -279,7 +287,15 @@ impl Formation {
         } else if docked {
             Role::Member
         } else if let Some(slot) = arrived {
-            slot.join()
+            // In its slot: it grips once the member before it does; until then it stands there.
+            if slot.claimable {
+                slot.join()
+            } else {
+                Role::Wait {
+                    slot_offset: slot.centre,
+                    outward: Vector2::zeros(),
+                }
+            }
         } else {
             claim(id, sensors, occupants, ends).unwrap_or(Role::Wait {
                 slot_offset: anchor.offset,
@@ -311,9 +327,10 @@ fn bodies(id: RobotId, sensors: &Sensors) -> impl Iterator<Item = Body> + '_ {
         }])
 }
 
-/// The claims on the free ends: each goes to the free robot nearest to it (ties to the lower
-/// id), the end with the nearest candidate first, and a robot claims at most one end. Robot
-/// `id` joins at the end it claims, or waits near the nearest end; `None` if there is no end.
+/// The claims on the free ends: each claimable end goes to the free robot nearest to it (ties
+/// to the lower id), the end with the nearest candidate first, and a robot claims at most one
+/// end. Robot `id` joins at the end it claims, or waits near the nearest end; `None` if there is
+/// no end.
 fn claim(
     id: RobotId,
     sensors: &Sensors,
@@ -335,7 +352,7 @@ fn claim(
         ends.swap(0, 1);
     }
     let mut taken = None;
-    for end in ends.iter().flatten() {
+    for end in ends.iter().flatten().filter(|e| e.claimable) {
         match nearest_free(end, taken) {
             Some((_, claimant)) if claimant == id => return Some(end.join()),
             Some((_, claimant)) => taken = Some(claimant),
@@ -406,6 +423,12 @@ pub fn join_command(
             if params.in_grip(&spot, Vector2::zeros(), body_radius_m) {
                 return match steering.turn_to(pose, heading, params.grip_heading_rad) {
                     Some(turn) => (turn, GripperCommand::Hold, Some(end)),
+                    // A slot over an edge — beside a chain grown along one, beyond the end of a
+                    // shallow surface — is not taken: a member there would hang from the start,
+                    // and its structure would drop it at the first step its holder takes.
+                    None if sensors.support < FULL_SUPPORT => {
+                        (Twist::STOP, GripperCommand::Hold, None)
+                    }
                     None => (Twist::STOP, GripperCommand::Dock(end), Some(end)),
                 };
             }
@@ -481,13 +504,17 @@ pub struct Approach<'a> {
     /// The structure's members ([`Formation::occupants`]): in contact they are read by the IR
     /// ring alone (see [`Exemptions::joining`]).
     pub structure: &'a [RobotId],
-    /// Whether the structure stands still: unless it does, the robot neither grips nor exempts
-    /// the member it docks to, and follows its slot without pushing a structure on the move.
+    /// Whether the structure stands still. Unless it does, a claimant neither grips nor closes
+    /// in: it stands off [`STAND_OFF_M`] outside its slot on the axis, where neither a leader
+    /// still turning or searching nor a chain backing off a gap meets it, and it reads the
+    /// structure's members exactly (by the coarse IR ring alone, they would be shoved — over
+    /// the edge the leader found).
     pub may_grip: bool,
 }
 
 /// [`join_command`] through the avoidance (exempting the member it docks to on the final
-/// approach, when [`Approach::may_grip`]), written to `io.motion`.
+/// approach), written to `io.motion`; a claimant on a structure that does not stand still
+/// stands off instead (see [`Approach::may_grip`]).
 pub fn drive_to_slot(
     driver: &mut Driver,
     io: &mut BehaviourIo<'_>,
@@ -496,22 +523,33 @@ pub fn drive_to_slot(
     approach: Approach<'_>,
     rng: &mut dyn Rng,
 ) {
-    let (twist, gripper, docking_target) = join_command(
-        params,
-        &driver.steering,
-        io.sensors,
-        body_radius_m,
-        approach.role,
-    );
-    let (gripper, docking_target) = match gripper {
-        _ if approach.may_grip => (gripper, docking_target),
-        GripperCommand::Dock(_) => (GripperCommand::Hold, None),
-        _ => (gripper, None),
-    };
-    let exemptions = Exemptions {
-        docking_target,
-        ignore_gaps: false,
-        joining: approach.structure,
+    let sensors = io.sensors;
+    let (twist, gripper, exemptions) = match *approach.role {
+        Role::Join {
+            slot_offset,
+            outward,
+            ..
+        } if !approach.may_grip => {
+            let stand_off = slot_offset + outward * STAND_OFF_M;
+            let twist = if stand_off.norm() > QUEUE_ARRIVED_M {
+                driver
+                    .steering
+                    .steer_towards(&sensors.pose, stand_off, ARRIVE_M)
+            } else {
+                Twist::STOP
+            };
+            (twist, GripperCommand::Hold, Exemptions::default())
+        }
+        ref role => {
+            let (twist, gripper, docking_target) =
+                join_command(params, &driver.steering, sensors, body_radius_m, role);
+            let exemptions = Exemptions {
+                docking_target,
+                ignore_gaps: false,
+                joining: approach.structure,
+            };
+            (twist, gripper, exemptions)
+        }
     };
     driver.drive(io, twist, gripper, exemptions, rng);
 }
@@ -553,6 +591,11 @@ const GRIP_MARGIN_M: f64 = 0.02;
 const CREEP_ARRIVE_M: f64 = 0.1;
 /// A joining robot further out slows linearly within this distance of where it heads, metres.
 const ARRIVE_M: f64 = 0.3;
+
+/// How far outside its slot, on the axis, a claimant stands off while the structure moves,
+/// metres: beyond the reach of a chain's reversal (`ShuttleParams::reverse_distance_m`), a
+/// few seconds' drive from the slot.
+const STAND_OFF_M: f64 = 0.5;
 
 /// A waiting robot this close to its place in the queue, metres, stands.
 const QUEUE_ARRIVED_M: f64 = 0.15;
@@ -636,6 +679,55 @@ mod tests {
     }
 
     #[test]
+    fn nobody_claims_the_slot_beyond_an_occupant_that_does_not_grip_yet() {
+        // Robot 5 sits in slot 2, beyond slot 1, which robot 2 occupies still turning to its
+        // heading (π): gripping robot 2 now would fix it askew, so robot 5 stands where it is.
+        let anchor = neighbour(0, Vector2::new(0.0, -1.33), 0.0);
+        let turning = neighbour(2, Vector2::new(0.0, -0.69), 1.0);
+        let sensors = Sensors {
+            neighbours: vec![anchor, turning],
+            ..Sensors::default()
+        };
+        match survey_as(5, &sensors).role {
+            Role::Wait {
+                slot_offset,
+                outward,
+            } => assert!(slot_offset.norm() < 0.1 && outward == Vector2::zeros()),
+            other => panic!("expected robot 5 to stand in its slot, got {other:?}"),
+        }
+        // Further off, it claims the anchor's other end (slot −1), not the slot beyond robot 2.
+        let aside = Sensors {
+            neighbours: vec![
+                neighbour(0, Vector2::new(-1.0, -1.33), 0.0),
+                neighbour(2, Vector2::new(-1.0, -0.69), 1.0),
+            ],
+            ..Sensors::default()
+        };
+        assert!(matches!(
+            survey_as(5, &aside).role,
+            Role::Join {
+                end: RobotId(0),
+                slot: -1,
+                ..
+            }
+        ));
+        // Once robot 2 faces its slot's way, the slot beyond it is robot 5's.
+        let facing = neighbour(2, Vector2::new(0.0, -0.69), PI);
+        let sensors = Sensors {
+            neighbours: vec![anchor, facing],
+            ..Sensors::default()
+        };
+        assert!(matches!(
+            survey_as(5, &sensors).role,
+            Role::Join {
+                end: RobotId(2),
+                slot: 2,
+                ..
+            }
+        ));
+    }
+
+    #[test]
     fn slots_are_found_by_walking_out_from_the_anchor() {
         let spacing = 0.61;
         // Robot 2 sees anchor 0 below it and robot 1 above it; it is docked: member; complete.
@@ -667,6 +759,7 @@ mod tests {
         let mut sensors = Sensors {
             pose: crate::sim::controller::Pose::new(0.0, 0.61, FRAC_PI_2),
             neighbours: vec![neighbour(0, Vector2::new(0.0, -0.615), 0.0)],
+            support: 1.0,
             ..Sensors::default()
         };
         let survey = survey_as(3, &sensors);
@@ -679,5 +772,9 @@ mod tests {
             (stop, grip),
             (Twist::STOP, GripperCommand::Dock(RobotId(0)))
         );
+        // Not over an edge: there it would hang from the start.
+        sensors.support = 0.97;
+        let (stop, grip, _) = join_command(&params, &steering, &sensors, 0.3, &survey.role);
+        assert_eq!((stop, grip), (Twist::STOP, GripperCommand::Hold));
     }
 }
