@@ -5,7 +5,7 @@ use hh_swarm::run::trace::{
     RunLabel, TraceError, TraceHeader, TraceLine, TraceMetric, TraceWriter, check_trace,
 };
 use hh_swarm::sim::body::RobotParams;
-use hh_swarm::sim::controller::{Actuators, Controller, Envelope, Pose, RobotId, Sensors};
+use hh_swarm::sim::controller::{Actuators, Controller, Inbox, Pose, RobotId, Sensors};
 use hh_swarm::sim::facade::{Barriers, Facade, FacadeSpec, Layout, Placement, Rect, place_robots};
 use hh_swarm::sim::{SimConfig, Simulation};
 use nalgebra::Point2;
@@ -124,7 +124,7 @@ impl Controller for Straight {
         &mut self,
         _: &Sensors,
         _: &(),
-        _: &[Envelope<()>],
+        _: Inbox<'_, ()>,
         actuators: &mut Actuators<()>,
     ) {
         actuators.set_velocity(0.5, 0.0);

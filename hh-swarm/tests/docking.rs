@@ -200,7 +200,7 @@ fn docked_chain_of_five_keeps_its_shape_while_turning() {
 
 #[test]
 fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
-    use hh_swarm::sim::controller::{Actuators, Controller, Envelope, GripperCommand, Sensors};
+    use hh_swarm::sim::controller::{Actuators, Controller, GripperCommand, Inbox, Sensors};
     /// Robot 1 pins to robot 0 at once; robot 0 then drives ahead while turning left.
     #[derive(Clone, Debug, Default)]
     struct PinScript(u32);
@@ -210,7 +210,7 @@ fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
         fn init(&mut self, id: RobotId, _seed: u64) {
             self.0 = id.0;
         }
-        fn control_step(&mut self, s: &Sensors, _: &(), _: &[Envelope<()>], a: &mut Actuators<()>) {
+        fn control_step(&mut self, s: &Sensors, _: &(), _: Inbox<'_, ()>, a: &mut Actuators<()>) {
             if self.0 == 1 && s.tick == 0 {
                 a.gripper = GripperCommand::Pin(RobotId(0));
             }

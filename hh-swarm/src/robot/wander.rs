@@ -9,7 +9,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::robot::avoidance::{Avoidance, Exemptions, Reaction, SpeedLimits, Twist};
-use crate::sim::controller::{Actuators, Controller, Envelope, RobotId, Sensors};
+use crate::sim::controller::{Actuators, Controller, Inbox, RobotId, Sensors};
 
 /// Wander-and-avoid; its radio carries nothing.
 #[derive(Clone, Debug)]
@@ -50,7 +50,7 @@ impl Controller for WanderAvoid {
         &mut self,
         sensors: &Sensors,
         _domain: &(),
-        _inbox: &[Envelope<()>],
+        _inbox: Inbox<'_, ()>,
         actuators: &mut Actuators<()>,
     ) {
         if sensors.tick >= self.next_change_tick {

@@ -94,8 +94,8 @@ impl SwarmConfig {
         }
     }
 
-    /// What every robot's software is configured with.
-    pub fn robot_settings(&self) -> RobotSettings {
+    /// What every robot's software in a swarm of `robots` is configured with.
+    pub fn robot_settings(&self, robots: usize) -> RobotSettings {
         RobotSettings {
             agent: self.effective_agent(),
             vote: self.vote,
@@ -106,6 +106,7 @@ impl SwarmConfig {
             interval_s: self.interval_s,
             ticks_per_interval: self.ticks_per_interval(),
             beacon_period_ticks: self.beacon_period_ticks,
+            swarm_size: robots,
         }
     }
 

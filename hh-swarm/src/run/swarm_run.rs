@@ -61,7 +61,9 @@ impl<O: SwarmObjective> SwarmRun<O> {
         config.validate()?;
         let robots = starts
             .iter()
-            .map(|_| HyperHeuristicRobot::new(config.robot_settings(), objective.clone()))
+            .map(|_| {
+                HyperHeuristicRobot::new(config.robot_settings(starts.len()), objective.clone())
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let sim = Simulation::new(
             facade,

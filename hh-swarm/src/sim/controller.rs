@@ -168,6 +168,85 @@ pub struct Envelope<M> {
     pub payload: M,
 }
 
+/// The messages a robot received at the end of the last tick, in send order: indices into
+/// that tick's one message log, so a broadcast is stored once however many robots hear it.
+#[derive(Debug)]
+pub struct Inbox<'a, M> {
+    log: &'a [Envelope<M>],
+    indices: &'a [u32],
+}
+
+// Derived `Clone`/`Copy` would ask `M: Clone`; an inbox is two slices whatever `M` is.
+impl<M> Clone for Inbox<'_, M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<M> Copy for Inbox<'_, M> {}
+
+impl<'a, M> Inbox<'a, M> {
+    /// The messages `log[k]` for each `k` in `indices`, in that order (indices must be in
+    /// `log`'s bounds).
+    pub fn new(log: &'a [Envelope<M>], indices: &'a [u32]) -> Self {
+        Self { log, indices }
+    }
+
+    /// An inbox with no messages.
+    pub fn empty() -> Self {
+        Self {
+            log: &[],
+            indices: &[],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.indices.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.indices.is_empty()
+    }
+
+    /// The messages in send order.
+    pub fn iter(&self) -> InboxIter<'a, M> {
+        InboxIter {
+            log: self.log,
+            indices: self.indices.iter(),
+        }
+    }
+}
+
+impl<'a, M> IntoIterator for Inbox<'a, M> {
+    type Item = &'a Envelope<M>;
+    type IntoIter = InboxIter<'a, M>;
+
+    fn into_iter(self) -> InboxIter<'a, M> {
+        self.iter()
+    }
+}
+
+/// The messages of an [`Inbox`], in send order.
+#[derive(Debug)]
+pub struct InboxIter<'a, M> {
+    log: &'a [Envelope<M>],
+    indices: std::slice::Iter<'a, u32>,
+}
+
+impl<'a, M> Iterator for InboxIter<'a, M> {
+    type Item = &'a Envelope<M>;
+
+    fn next(&mut self) -> Option<&'a Envelope<M>> {
+        self.indices.next().map(|&k| &self.log[k as usize])
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.indices.size_hint()
+    }
+}
+
+impl<M> ExactSizeIterator for InboxIter<'_, M> {}
+
 /// What a gripper should do this tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum GripperCommand {
@@ -254,7 +333,7 @@ pub trait Controller {
         &mut self,
         sensors: &Sensors,
         domain: &Self::DomainReading,
-        inbox: &[Envelope<Self::Message>],
+        inbox: Inbox<'_, Self::Message>,
         actuators: &mut Actuators<Self::Message>,
     );
 

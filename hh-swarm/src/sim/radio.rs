@@ -6,9 +6,9 @@
 //! are drawn per recipient from the radio's own seeded RNG, so runs are deterministic. A message
 //! whose recipient has fallen by delivery time is counted as undeliverable.
 //!
-//! With no latency (the default) each copy goes straight into its recipient's inbox for the next
-//! tick, in send order, so a broadcast costs one push per recipient and nothing else; with a
-//! latency, copies wait in a queue ordered by due tick.
+//! A message is stored once, however many robots hear it: the messages due at one tick form one
+//! log, and each robot's [`Inbox`] is the list of indices of the messages it receives, in send
+//! order. A broadcast to N robots costs N indices (4 bytes each), not N copies.
 
 use std::collections::VecDeque;
 
@@ -18,7 +18,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::sim::controller::{Envelope, RobotId};
+use crate::sim::controller::{Envelope, Inbox, RobotId};
 use crate::sim::range::{OutOfRange, Range};
 
 /// Radio parameters.
@@ -73,35 +73,72 @@ pub struct RadioStats {
     pub undeliverable: u64,
 }
 
-struct Pending<M> {
+/// The messages sent in one tick, due at one tick.
+struct Batch<M> {
     due_tick: u64,
-    recipient: u32,
-    envelope: Envelope<M>,
+    /// Each message once, in send order.
+    messages: Vec<Envelope<M>>,
+    /// One `(recipient, index into messages)` per copy that reached its recipient, in send
+    /// order.
+    copies: Vec<(u32, u32)>,
 }
 
-/// The medium: a queue of copies in flight and one inbox per robot.
+impl<M> Batch<M> {
+    /// The batch of messages due at `due_tick`: the last one in flight if it is due then (this
+    /// tick's first send opened it), else a new one (a spare if there is one).
+    fn open<'a>(
+        in_flight: &'a mut VecDeque<Batch<M>>,
+        spare: &mut Vec<Batch<M>>,
+        due_tick: u64,
+    ) -> &'a mut Batch<M> {
+        if in_flight.back().is_none_or(|b| b.due_tick != due_tick) {
+            let mut batch = spare.pop().unwrap_or(Batch {
+                due_tick,
+                messages: Vec::new(),
+                copies: Vec::new(),
+            });
+            batch.due_tick = due_tick;
+            in_flight.push_back(batch);
+        }
+        in_flight
+            .back_mut()
+            .expect("a batch was just opened if none was")
+    }
+}
+
+/// The medium: the batches in flight and the last delivery's log and inboxes.
 pub struct Radio<M> {
     config: RadioConfig,
     rng: ChaCha8Rng,
-    /// Copies due after a latency, in due-tick order (used when `latency_ticks > 0`).
-    in_flight: VecDeque<Pending<M>>,
-    /// With no latency: each robot's copies for the next delivery, in send order. Swapped with
-    /// `inboxes` at delivery, so both keep their capacity from tick to tick.
-    next: Vec<Vec<Envelope<M>>>,
-    inboxes: Vec<Vec<Envelope<M>>>,
+    robots: usize,
+    /// Batches not yet delivered, in due-tick order (this tick's sends go to the last).
+    in_flight: VecDeque<Batch<M>>,
+    /// Emptied batches, kept for their capacity.
+    spare: Vec<Batch<M>>,
+    /// The messages delivered at the end of the last tick.
+    log: Vec<Envelope<M>>,
+    /// The copies of the last delivery whose recipients are alive, before the sort by recipient.
+    due: Vec<(u32, u32)>,
+    /// Robot `r`'s inbox is `log[order[k]]` for `k` in `starts[r]..starts[r + 1]`.
+    starts: Vec<u32>,
+    order: Vec<u32>,
     stats: RadioStats,
 }
 
-impl<M: Clone> Radio<M> {
+impl<M> Radio<M> {
     /// A radio for `robots` robots, drawing losses from an RNG seeded with `seed`.
     pub fn new(config: RadioConfig, robots: usize, seed: u64) -> Result<Self, RadioConfigError> {
         config.validate()?;
         Ok(Self {
             config,
             rng: ChaCha8Rng::seed_from_u64(seed),
+            robots,
             in_flight: VecDeque::new(),
-            next: (0..robots).map(|_| Vec::new()).collect(),
-            inboxes: (0..robots).map(|_| Vec::new()).collect(),
+            spare: Vec::new(),
+            log: Vec::new(),
+            due: Vec::new(),
+            starts: vec![0; robots + 1],
+            order: Vec::new(),
             stats: RadioStats::default(),
         })
     }
@@ -114,9 +151,14 @@ impl<M: Clone> Radio<M> {
         self.stats
     }
 
-    /// Messages delivered to `id` at the end of the last tick.
-    pub fn inbox(&self, id: RobotId) -> &[Envelope<M>] {
-        self.inboxes.get(id.index()).map_or(&[], |v| v.as_slice())
+    /// Messages delivered to `id` at the end of the last tick, in send order.
+    pub fn inbox(&self, id: RobotId) -> Inbox<'_, M> {
+        let r = id.index();
+        if r >= self.robots {
+            return Inbox::new(&self.log, &[]);
+        }
+        let (from, to) = (self.starts[r] as usize, self.starts[r + 1] as usize);
+        Inbox::new(&self.log, &self.order[from..to])
     }
 
     /// Sends `payload` from `from` to `to` (`None`: everyone else in range). `position(i)` is
@@ -134,73 +176,91 @@ impl<M: Clone> Radio<M> {
         let Some(origin) = position(from.index()) else {
             return;
         };
-        let range2 = self.config.range_m * self.config.range_m;
-        let envelope = Envelope {
-            from,
-            to,
-            sent_tick: tick,
-            payload,
+        let recipients = match to {
+            Some(id) if id.index() < robots && id != from => id.index()..id.index() + 1,
+            Some(_) => {
+                self.stats.undeliverable += 1;
+                return;
+            }
+            None => 0..robots,
         };
+        let range2 = self.config.range_m * self.config.range_m;
+        let loss = self.config.loss_probability;
         let due_tick = tick + self.config.latency_ticks;
-        let deliver = |radio: &mut Self, recipient: usize| {
+        let batch = Batch::open(&mut self.in_flight, &mut self.spare, due_tick);
+        let index = batch.messages.len() as u32;
+        let copies = batch.copies.len();
+        for recipient in recipients.filter(|&r| r != from.index()) {
             let in_range =
                 position(recipient).is_some_and(|p| (p - origin).norm_squared() <= range2);
             if !in_range {
-                radio.stats.undeliverable += 1;
-            } else if radio.config.loss_probability > 0.0
-                && radio.rng.random_bool(radio.config.loss_probability)
-            {
-                radio.stats.lost += 1;
-            } else if radio.config.latency_ticks == 0 {
-                radio.next[recipient].push(envelope.clone());
+                self.stats.undeliverable += 1;
+            } else if loss > 0.0 && self.rng.random_bool(loss) {
+                self.stats.lost += 1;
             } else {
-                radio.in_flight.push_back(Pending {
-                    due_tick,
-                    recipient: recipient as u32,
-                    envelope: envelope.clone(),
-                });
+                batch.copies.push((recipient as u32, index));
             }
-        };
-        match to {
-            Some(id) if id.index() < robots && id != from => deliver(self, id.index()),
-            Some(_) => self.stats.undeliverable += 1,
-            None => {
-                for recipient in (0..robots).filter(|&r| r != from.index()) {
-                    deliver(self, recipient);
-                }
-            }
+        }
+        if batch.copies.len() > copies {
+            batch.messages.push(Envelope {
+                from,
+                to,
+                sent_tick: tick,
+                payload,
+            });
         }
     }
 
-    /// End of tick `tick`: empties every inbox, then moves the copies due by now into them
-    /// (dropping those whose recipient is gone, per `alive`). Called once a tick, after that
-    /// tick's sends.
+    /// End of tick `tick`: empties every inbox, then moves the messages due by now into them
+    /// (dropping the copies whose recipient is gone, per `alive`). Called once a tick, after
+    /// that tick's sends.
     pub fn deliver(&mut self, tick: u64, alive: impl Fn(usize) -> bool) {
-        for (r, (inbox, next)) in self.inboxes.iter_mut().zip(&mut self.next).enumerate() {
-            inbox.clear();
-            if next.is_empty() {
-                continue;
-            }
-            if alive(r) {
-                self.stats.delivered += next.len() as u64;
-                std::mem::swap(inbox, next);
-            } else {
-                self.stats.undeliverable += next.len() as u64;
-                next.clear();
-            }
-        }
-        while self.in_flight.front().is_some_and(|p| p.due_tick <= tick) {
-            let Some(p) = self.in_flight.pop_front() else {
+        let had_mail = !self.order.is_empty();
+        self.log.clear();
+        self.due.clear();
+        while self.in_flight.front().is_some_and(|b| b.due_tick <= tick) {
+            let Some(mut batch) = self.in_flight.pop_front() else {
                 break;
             };
-            let r = p.recipient as usize;
-            if alive(r) {
-                self.inboxes[r].push(p.envelope);
-                self.stats.delivered += 1;
-            } else {
-                self.stats.undeliverable += 1;
+            let offset = self.log.len() as u32;
+            for &(r, m) in &batch.copies {
+                if alive(r as usize) {
+                    self.due.push((r, m + offset));
+                } else {
+                    self.stats.undeliverable += 1;
+                }
             }
+            self.log.append(&mut batch.messages);
+            batch.copies.clear();
+            self.spare.push(batch);
         }
+        self.stats.delivered += self.due.len() as u64;
+        if had_mail || !self.due.is_empty() {
+            self.sort_by_recipient();
+        }
+    }
+
+    /// Lays `due` out as one run of message indices per recipient (a stable counting sort, so
+    /// each inbox keeps send order).
+    fn sort_by_recipient(&mut self) {
+        self.starts.fill(0);
+        for &(r, _) in &self.due {
+            self.starts[r as usize + 1] += 1;
+        }
+        for r in 0..self.robots {
+            self.starts[r + 1] += self.starts[r];
+        }
+        self.order.resize(self.due.len(), 0);
+        for &(r, m) in &self.due {
+            let slot = &mut self.starts[r as usize];
+            self.order[*slot as usize] = m;
+            *slot += 1;
+        }
+        // Each starts[r] now holds the end of robot r's run: shift up by one.
+        for r in (0..self.robots).rev() {
+            self.starts[r + 1] = self.starts[r];
+        }
+        self.starts[0] = 0;
     }
 }
 
@@ -224,7 +284,7 @@ mod tests {
         assert!(radio.inbox(RobotId(1)).is_empty());
         radio.deliver(5, |i| positions(i).is_some());
         assert_eq!(radio.inbox(RobotId(1)).len(), 1);
-        assert_eq!(radio.inbox(RobotId(1))[0].sent_tick, 5);
+        assert_eq!(radio.inbox(RobotId(1)).iter().next().unwrap().sent_tick, 5);
         assert!(radio.inbox(RobotId(2)).is_empty(), "300 m is out of range");
         assert!(radio.inbox(RobotId(0)).is_empty(), "no echo to the sender");
         assert_eq!(
@@ -244,6 +304,24 @@ mod tests {
     }
 
     #[test]
+    fn a_broadcast_is_stored_once_and_every_inbox_keeps_send_order() {
+        let near = |i: usize| Some(Point2::new(i as f64, 0.0));
+        let mut radio = Radio::new(RadioConfig::default(), 4, 1).unwrap();
+        radio.send(RobotId(0), None, 'a', 0, 4, near);
+        radio.send(RobotId(1), Some(RobotId(2)), 'b', 0, 4, near);
+        radio.send(RobotId(3), None, 'c', 0, 4, near);
+        radio.deliver(0, |_| true);
+        assert_eq!(radio.log.len(), 3, "one stored message per send");
+        let payloads =
+            |r: u32| -> String { radio.inbox(RobotId(r)).iter().map(|e| e.payload).collect() };
+        assert_eq!(payloads(0), "c");
+        assert_eq!(payloads(1), "ac");
+        assert_eq!(payloads(2), "abc");
+        assert_eq!(payloads(3), "a");
+        assert_eq!(radio.stats().delivered, 7);
+    }
+
+    #[test]
     fn unicast_with_latency_arrives_late() {
         let config = RadioConfig {
             latency_ticks: 3,
@@ -256,7 +334,7 @@ mod tests {
             assert!(radio.inbox(RobotId(0)).is_empty());
         }
         radio.deliver(3, |_| true);
-        assert_eq!(radio.inbox(RobotId(0))[0].payload, 7);
+        assert_eq!(radio.inbox(RobotId(0)).iter().next().unwrap().payload, 7);
     }
 
     #[test]

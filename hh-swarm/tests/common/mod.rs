@@ -3,7 +3,7 @@
 
 use hh_swarm::sim::body::RobotParams;
 use hh_swarm::sim::controller::{
-    Actuators, Controller, Envelope, GripperCommand, Pose, RobotId, Sensors,
+    Actuators, Controller, GripperCommand, Inbox, Pose, RobotId, Sensors,
 };
 use hh_swarm::sim::facade::{Facade, FacadeSpec, Obstacle, Rect};
 use hh_swarm::sim::{SimConfig, Simulation};
@@ -80,7 +80,7 @@ impl Controller for Scripted {
         &mut self,
         sensors: &Sensors,
         domain: &DomainTag,
-        inbox: &[Envelope<u32>],
+        inbox: Inbox<'_, u32>,
         actuators: &mut Actuators<u32>,
     ) {
         for e in inbox {

@@ -5,7 +5,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::{Behaviour, BehaviourIo, BehaviourKind, BehaviourParams, Motion};
-use crate::sim::controller::{Actuators, Controller, Envelope, RobotId, Sensors};
+use crate::sim::controller::{Actuators, Controller, Inbox, RobotId, Sensors};
 
 /// Runs one [`BehaviourKind`]: `begin` on the first control step, `apply` on every step.
 #[derive(Debug)]
@@ -51,7 +51,7 @@ impl Controller for FixedBehaviour {
         &mut self,
         sensors: &Sensors,
         _domain: &(),
-        _inbox: &[Envelope<()>],
+        _inbox: Inbox<'_, ()>,
         actuators: &mut Actuators<()>,
     ) {
         let mut motion = Motion::default();

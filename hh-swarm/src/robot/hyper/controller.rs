@@ -7,7 +7,7 @@ use crate::robot::behaviours::{
 };
 use crate::robot::hyper::{Beacon, IntervalEnd, SwarmMessage, SwarmObjective};
 use crate::robot::vote::{Commit, GroupDecision, VoteMessage, VoteParams};
-use crate::sim::controller::{Actuators, Controller, Envelope, RobotId, Sensors};
+use crate::sim::controller::{Actuators, Controller, Inbox, RobotId, Sensors};
 use crate::sim::derive_seed;
 
 /// What one robot made of one decision interval.
@@ -71,6 +71,8 @@ pub struct RobotSettings {
     pub ticks_per_interval: u64,
     /// Broadcast a position beacon every this many ticks (`None`: no beacons).
     pub beacon_period_ticks: Option<u32>,
+    /// Robots in the swarm (the vote's back-off window grows with it).
+    pub swarm_size: usize,
 }
 
 /// The state built in `init`, once the robot knows its id and seed.
@@ -159,8 +161,13 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
         self.identity = Some((id, seed));
         let agent = Agent::new(self.behaviours.len(), &self.settings.agent, seed)
             .expect("the agent configuration was validated when the robot was built");
-        let vote = GroupDecision::new(id, self.settings.vote, derive_seed(seed, 1))
-            .expect("the vote parameters were validated when the robot was built");
+        let vote = GroupDecision::new(
+            id,
+            self.settings.vote,
+            self.settings.swarm_size,
+            derive_seed(seed, 1),
+        )
+        .expect("the vote parameters were validated when the robot was built");
         let running = agent.current();
         self.brain = Some(Brain {
             id,
@@ -176,7 +183,7 @@ impl<O: SwarmObjective> Controller for HyperHeuristicRobot<O> {
         &mut self,
         sensors: &Sensors,
         reading: &O::Reading,
-        inbox: &[Envelope<SwarmMessage>],
+        inbox: Inbox<'_, SwarmMessage>,
         actuators: &mut Actuators<SwarmMessage>,
     ) {
         let Some(brain) = self.brain.as_mut() else {

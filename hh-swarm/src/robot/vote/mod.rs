@@ -61,7 +61,9 @@ pub enum VoteMessage {
 pub struct VoteParams {
     /// Group acceptance threshold δ, a fraction of the decisions received (Table 1: 0.5).
     pub delta: f64,
-    /// Back-offs are drawn uniformly from `0..backoff_window_ticks`.
+    /// Back-offs are drawn uniformly from `0..backoff_window_ticks` in a swarm of up to
+    /// [`BACKOFF_REFERENCE_ROBOTS`] robots; a larger swarm widens the window in proportion
+    /// ([`VoteParams::backoff_window`]), so that about as many robots come forward at once.
     pub backoff_window_ticks: u32,
     /// How long a proposer collects answers.
     pub answer_window_ticks: u32,
@@ -89,7 +91,25 @@ impl Default for VoteParams {
     }
 }
 
+/// The swarm size for which `backoff_window_ticks` is the window (the paper's layouts run 10
+/// robots).
+pub const BACKOFF_REFERENCE_ROBOTS: usize = 10;
+
 impl VoteParams {
+    /// The back-off window of a robot in a swarm of `robots`: `backoff_window_ticks` up to
+    /// [`BACKOFF_REFERENCE_ROBOTS`] robots, `⌈backoff_window_ticks × robots / 10⌉` beyond. The
+    /// first robots come forward after the least of the swarm's draws, all those whose draw is
+    /// that least together: with the window in proportion to the swarm, how long that takes and
+    /// how many they are stay what they are with 10 robots, where a fixed window would bring
+    /// about `robots / window` proposers at once, each broadcast heard by every robot — a vote
+    /// quadratic in the swarm.
+    pub fn backoff_window(&self, robots: usize) -> u32 {
+        let window = u64::from(self.backoff_window_ticks);
+        let reference = BACKOFF_REFERENCE_ROBOTS as u64;
+        let scaled = (window * robots as u64).div_ceil(reference);
+        u32::try_from(scaled.max(window)).unwrap_or(u32::MAX)
+    }
+
     /// Checks every field; the error names the first bad one.
     pub fn validate(&self) -> Result<GroupThreshold, ConfigError> {
         let rule = GroupThreshold::new(self.delta)?;

@@ -52,8 +52,11 @@ pub struct GroupDecision {
     round: u32,
     started: u64,
     phase: Phase,
+    /// The back-off window, ticks: [`VoteParams::backoff_window`] of the swarm's size.
+    backoff_window: u32,
     tally: Tally,
-    answered_by: Vec<RobotId>,
+    /// Which robots have answered the current proposal, a bit per robot id.
+    answered: Answered,
     /// The last candidate proposed or heard in this interval: the deadline fallback.
     last_candidate: Option<u8>,
     /// The committed choice of `interval`, once `Done`.
@@ -63,20 +66,27 @@ pub struct GroupDecision {
 }
 
 impl GroupDecision {
-    /// A robot's vote state; `seed` seeds its back-off draws.
-    pub fn new(id: RobotId, params: VoteParams, seed: u64) -> Result<Self, ConfigError> {
+    /// A robot's vote state in a swarm of `robots` (which sets the back-off window); `seed`
+    /// seeds its back-off draws.
+    pub fn new(
+        id: RobotId,
+        params: VoteParams,
+        robots: usize,
+        seed: u64,
+    ) -> Result<Self, ConfigError> {
         let rule = params.validate()?;
         Ok(Self {
             id,
             params,
             rule,
+            backoff_window: params.backoff_window(robots),
             rng: ChaCha8Rng::seed_from_u64(seed),
             interval: 0,
             round: 0,
             started: 0,
             phase: Phase::Done,
             tally: Tally::default(),
-            answered_by: Vec::new(),
+            answered: Answered::default(),
             last_candidate: None,
             committed: None,
             repeat: None,
@@ -143,8 +153,7 @@ impl GroupDecision {
                 round,
                 accept,
             } if interval == self.interval && round == self.round => {
-                if self.is_proposing() && !self.answered_by.contains(&from) {
-                    self.answered_by.push(from);
+                if self.is_proposing() && self.answered.first_from(from) {
                     self.tally.record(accept);
                 }
                 None
@@ -190,7 +199,7 @@ impl GroupDecision {
                 let candidate = heuristic_byte(agent.propose());
                 self.last_candidate = Some(candidate);
                 self.tally = Tally::default();
-                self.answered_by.clear();
+                self.answered.clear();
                 self.broadcast(
                     VoteMessage::Propose {
                         interval: self.interval,
@@ -301,7 +310,7 @@ impl GroupDecision {
 
     fn enter_round(&mut self, round: u32, now: u64) {
         self.round = round;
-        let backoff = self.rng.random_range(0..self.params.backoff_window_ticks);
+        let backoff = self.rng.random_range(0..self.backoff_window);
         self.phase = Phase::Backoff {
             until: now + 1 + u64::from(backoff),
         };
@@ -326,6 +335,30 @@ impl GroupDecision {
             fallback,
             ticks: now - self.started,
         }
+    }
+}
+
+/// A set of robot ids, a bit each: who has answered a proposal (a proposer in a swarm of N hears
+/// up to N − 1 answers, so a list searched per answer would make a round quadratic).
+#[derive(Clone, Debug, Default)]
+struct Answered {
+    words: Vec<u64>,
+}
+
+impl Answered {
+    fn clear(&mut self) {
+        self.words.fill(0);
+    }
+
+    /// Marks `id`; whether it was not marked before.
+    fn first_from(&mut self, id: RobotId) -> bool {
+        let (word, bit) = (id.index() / 64, 1u64 << (id.index() % 64));
+        if word >= self.words.len() {
+            self.words.resize(word + 1, 0);
+        }
+        let first = self.words[word] & bit == 0;
+        self.words[word] |= bit;
+        first
     }
 }
 

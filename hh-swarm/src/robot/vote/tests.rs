@@ -15,6 +15,8 @@ struct Bus {
     loss: f64,
     rng: ChaCha8Rng,
     sent: usize,
+    /// Every `(proposer, round)` that broadcast a proposal.
+    proposers: std::collections::BTreeSet<(RobotId, u32)>,
     /// Kill the first robot seen proposing, while its answers are still coming in.
     kill_first_proposer: bool,
 }
@@ -37,6 +39,7 @@ impl Bus {
                 let vote = GroupDecision::new(
                     RobotId(i as u32),
                     VoteParams::default(),
+                    n,
                     seed * 1000 + i as u64,
                 )
                 .unwrap();
@@ -51,6 +54,7 @@ impl Bus {
             loss,
             rng: ChaCha8Rng::seed_from_u64(seed),
             sent: 0,
+            proposers: Default::default(),
             kill_first_proposer: false,
         }
     }
@@ -91,6 +95,11 @@ impl Bus {
                 }
             }
             self.sent += outgoing.len();
+            for &(from, _, m) in &outgoing {
+                if let VoteMessage::Propose { round, .. } = m {
+                    self.proposers.insert((from, round));
+                }
+            }
             self.in_flight = outgoing;
         }
     }
@@ -130,6 +139,31 @@ fn without_faults_every_robot_commits_the_same_choice() {
                 .all(|c| c.ticks <= u64::from(VoteParams::default().deadline_ticks))
         );
     }
+}
+
+#[test]
+fn a_thousand_robots_come_forward_as_few_at_a_time_as_ten() {
+    let (mut rounds, mut proposers) = (0, 0);
+    for seed in 0..4 {
+        let mut bus = Bus::new(1000, AnySelector::Roulette, 0.0, seed);
+        bus.run(200);
+        assert_eq!(bus.agreement(), 1.0, "seed {seed}");
+        rounds += bus.live_commits().iter().map(|c| c.rounds).max().unwrap();
+        proposers += bus.proposers.len() as u32;
+    }
+    // A fixed 8-tick window would bring about 1000 / 8 proposers forward in each round.
+    let per_round = f64::from(proposers) / f64::from(rounds);
+    assert!(per_round < 4.0, "{per_round} proposers per round");
+}
+
+#[test]
+fn the_backoff_window_is_the_configured_one_up_to_ten_robots_then_grows_in_proportion() {
+    let params = VoteParams::default();
+    for robots in [1, 2, 10] {
+        assert_eq!(params.backoff_window(robots), 8);
+    }
+    assert_eq!(params.backoff_window(11), 9);
+    assert_eq!(params.backoff_window(1000), 800);
 }
 
 #[test]
@@ -190,6 +224,6 @@ fn zero_timers_are_rejected_by_name() {
         max_rounds: 0,
         ..VoteParams::default()
     };
-    let err = GroupDecision::new(RobotId(0), params, 0).unwrap_err();
+    let err = GroupDecision::new(RobotId(0), params, 1, 0).unwrap_err();
     assert!(err.to_string().contains("vote.max_rounds"), "{err}");
 }

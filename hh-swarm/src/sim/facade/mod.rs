@@ -70,14 +70,16 @@ fn default_barrier_thickness_m() -> f64 {
 }
 
 /// The longest side a facade may have, metres: the simulator's grids (and a domain's dirt
-/// grid) cover the whole rectangle.
-pub const MAX_FACADE_SIDE_M: f64 = 100.0;
+/// grid) cover the whole rectangle. 300 m holds a 10,000-robot swarm at the layouts' density (10
+/// robots per 64 m²: a 253 m square, `LayoutParams::scaled_to_robots`).
+pub const MAX_FACADE_SIDE_M: f64 = 300.0;
 /// The thickest barrier, metres.
 pub const MAX_BARRIER_THICKNESS_M: f64 = 10.0;
 /// The most surfaces a facade may have (their overlap check is pairwise).
 pub const MAX_SURFACES: usize = 1_000;
-/// The most obstacles a facade may have (a domain may check each against every cell of a grid).
-pub const MAX_OBSTACLES: usize = 500;
+/// The most obstacles a facade may have: 50 per 64 m² over the largest facade (the `obstacles`
+/// layout scaled to 10,000 robots has 50,000).
+pub const MAX_OBSTACLES: usize = 80_000;
 
 /// Why a [`FacadeSpec`] is not a valid facade. Each variant names the offending field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
