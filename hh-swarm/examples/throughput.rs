@@ -2,10 +2,13 @@
 //! robots under the wander-and-avoid controller with every sensor on, in an `obstacles` arena
 //! scaled with N (10 robots and 50 obstacles per 64 m²).
 //!
-//! `cargo run --release -p hh-swarm --example throughput` prints one line per size:
-//! `N=<robots> robot_ticks_per_s=<rate>`.
+//! `cargo run --release -p hh-swarm --example throughput` prints two lines per size:
+//! `N=<robots> robot_ticks_per_s=<rate>`, then where the time goes,
+//! `N=<robots> ns_per_robot_tick: sense=… control=… physics=… … total=…`.
 //!
-//! The rate is robot-ticks per second of the simulating thread's own CPU time; see `clock`.
+//! The rate is robot-ticks per second of the simulating thread's own CPU time; see `clock`. The
+//! phases are timed on the wall clock in a further stretch of a fifth as many ticks (timing
+//! costs about 0.2 µs a tick, so it is kept out of the rate).
 
 #[path = "clock/mod.rs"]
 mod clock;
@@ -40,6 +43,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let seconds = clock::timed(|| sim.run(ticks, &mut ()));
         let rate = (ticks * robots as u64) as f64 / seconds;
         println!("N={robots} robot_ticks_per_s={rate:.0}");
+        sim.time_phases(true);
+        sim.run(ticks / 5, &mut ());
+        clock::print_phases(robots, sim.phase_times().expect("timing is on"));
     }
     Ok(())
 }

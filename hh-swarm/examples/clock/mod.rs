@@ -1,8 +1,11 @@
 //! The clock the throughput examples measure with: the simulating thread's own CPU time (Linux
 //! `/proc/thread-self/schedstat`), so that other work on a shared machine does not count against
-//! it; `THROUGHPUT_CLOCK=wall` (or a system without schedstat) uses wall-clock time.
+//! it; `THROUGHPUT_CLOCK=wall` (or a system without schedstat) uses wall-clock time. And the line
+//! that says where a tick's time went.
 
 use std::time::Instant;
+
+use hh_swarm::sim::{Phase, PhaseTimes};
 
 /// CPU time of this thread, nanoseconds, if the OS reports it.
 fn thread_cpu_ns() -> Option<u64> {
@@ -19,4 +22,18 @@ pub fn timed(work: impl FnOnce()) -> f64 {
         (false, Some(a), Some(b)) => (b - a) as f64 * 1e-9,
         _ => start_wall.elapsed().as_secs_f64(),
     }
+}
+
+/// Prints `N=<robots> ns_per_robot_tick: sense=<ns> control=<ns> … total=<ns>`: each phase's
+/// wall-clock nanoseconds per robot-tick in a timed stretch of the run.
+pub fn print_phases(robots: usize, times: &PhaseTimes) {
+    let phases: Vec<String> = Phase::ALL
+        .iter()
+        .map(|&p| format!("{}={:.0}", p.name(), times.ns_per_robot_tick(p)))
+        .collect();
+    println!(
+        "N={robots} ns_per_robot_tick: {} total={:.0}",
+        phases.join(" "),
+        times.total_ns_per_robot_tick()
+    );
 }

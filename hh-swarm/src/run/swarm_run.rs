@@ -123,6 +123,12 @@ impl<O: SwarmObjective> SwarmRun<O> {
         self.stop.as_ref()
     }
 
+    /// Times every phase of every tick from now on, or stops: see
+    /// [`Simulation::phase_times`] (through [`SwarmRun::simulation`]).
+    pub fn time_phases(&mut self, on: bool) {
+        self.sim.time_phases(on);
+    }
+
     pub fn simulation(&self) -> &Simulation<HyperHeuristicRobot<O>> {
         &self.sim
     }

@@ -17,6 +17,6 @@ pub(crate) mod state;
 #[cfg(test)]
 pub(crate) use simulation::allocation_tests;
 pub use simulation::{
-    LoopFunctions, MAX_SOLVER_ITERATIONS, RobotView, SOLVER_ITERATIONS, SimConfig, SimError,
-    Simulation, TICK_RANGE_S, WorldView, derive_seed,
+    LoopFunctions, MAX_SOLVER_ITERATIONS, Phase, PhaseTimes, RobotView, SOLVER_ITERATIONS,
+    SimConfig, SimError, Simulation, TICK_RANGE_S, WorldView, derive_seed,
 };

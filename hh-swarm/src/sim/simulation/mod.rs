@@ -41,11 +41,13 @@
 pub(crate) mod allocation_tests;
 mod config;
 mod kill;
+mod phases;
 mod view;
 
 pub use config::{
     MAX_SOLVER_ITERATIONS, SOLVER_ITERATIONS, SimConfig, SimError, TICK_RANGE_S, derive_seed,
 };
+pub use phases::{Phase, PhaseTimes};
 pub use view::{LoopFunctions, RobotView, WorldView};
 
 use nalgebra::{Point2, Vector2};
@@ -60,6 +62,7 @@ use crate::sim::physics::Physics;
 use crate::sim::radio::{Radio, RadioStats};
 use crate::sim::sensing::Sensing;
 use crate::sim::state::RobotState;
+use phases::{PhaseClock, lap};
 
 /// Neighbour-list capacity reserved per robot, so that lists rarely grow during a run (a list
 /// grows, amortised, only when a robot sees more neighbours than ever before).
@@ -97,6 +100,8 @@ pub struct Simulation<C: Controller> {
     lost: usize,
     /// Robots killed by [`Simulation::kill`].
     killed: usize,
+    /// Time per phase, when timed ([`Simulation::time_phases`]).
+    phase_times: Option<PhaseTimes>,
 }
 
 impl<C: Controller> Simulation<C> {
@@ -171,6 +176,7 @@ impl<C: Controller> Simulation<C> {
             tick: 0,
             lost: 0,
             killed: 0,
+            phase_times: None,
             facade,
             params,
             config,
@@ -191,15 +197,25 @@ impl<C: Controller> Simulation<C> {
 
     /// One tick: the phases of the module docs, in order.
     pub fn step_with<L: LoopFunctions<C::DomainReading>>(&mut self, loop_functions: &mut L) {
+        let live = self.robots.len() - self.lost - self.killed;
+        let mut clock = self.phase_times.take().map(PhaseClock::start);
         self.sense();
+        lap(&mut clock, Phase::Sense);
         self.control();
+        lap(&mut clock, Phase::Control);
         self.gripper_and_radio_out();
+        lap(&mut clock, Phase::GripperAndRadio);
         self.drive();
+        lap(&mut clock, Phase::Drive);
         self.physics.step();
+        lap(&mut clock, Phase::Physics);
         self.odometry();
+        lap(&mut clock, Phase::Odometry);
         self.falls();
+        lap(&mut clock, Phase::Falls);
         let robots = &self.robots;
         self.radio.deliver(self.tick, |i| robots[i].alive);
+        lap(&mut clock, Phase::Delivery);
         self.tick += 1;
         let mut view = WorldView {
             tick: self.tick,
@@ -212,6 +228,18 @@ impl<C: Controller> Simulation<C> {
             lost: self.lost,
         };
         loop_functions.post_step(&mut view);
+        lap(&mut clock, Phase::LoopFunctions);
+        self.phase_times = clock.map(|c| c.finish(live));
+    }
+
+    /// Starts timing every phase of every tick from now on (`on`), from zero, or stops.
+    pub fn time_phases(&mut self, on: bool) {
+        self.phase_times = on.then(PhaseTimes::default);
+    }
+
+    /// The time spent per phase since [`Simulation::time_phases`] switched timing on.
+    pub fn phase_times(&self) -> Option<&PhaseTimes> {
+        self.phase_times.as_ref()
     }
 
     fn sense(&mut self) {
