@@ -1,7 +1,9 @@
 //! The clock the throughput examples measure with: the simulating thread's own CPU time (Linux
 //! `/proc/thread-self/schedstat`), so that other work on a shared machine does not count against
-//! it; `THROUGHPUT_CLOCK=wall` (or a system without schedstat) uses wall-clock time. And the line
-//! that says where a tick's time went.
+//! it; wall-clock time when `THROUGHPUT_CLOCK=wall`, on a system without schedstat, or when
+//! rayon's pool has more than one thread (large swarms then sense and control on the pool's
+//! threads, which the simulating thread's clock would miss: `RAYON_NUM_THREADS=1`, or
+//! `taskset -c 0`, measures one core). And the line that says where a tick's time went.
 
 use std::time::Instant;
 
@@ -15,7 +17,8 @@ fn thread_cpu_ns() -> Option<u64> {
 
 /// Seconds taken by `work`, on the clock chosen by `THROUGHPUT_CLOCK`.
 pub fn timed(work: impl FnOnce()) -> f64 {
-    let wall = std::env::var("THROUGHPUT_CLOCK").is_ok_and(|v| v == "wall");
+    let wall = std::env::var("THROUGHPUT_CLOCK").is_ok_and(|v| v == "wall")
+        || rayon::current_num_threads() > 1;
     let (start_wall, start_cpu) = (Instant::now(), thread_cpu_ns());
     work();
     match (wall, start_cpu, thread_cpu_ns()) {

@@ -311,16 +311,18 @@ impl<M> Actuators<M> {
 }
 
 /// The software of one robot. The simulation calls `init` once, then `control_step` every tick,
-/// and `reset` to start over; the trace records `tag` beside the robot's pose.
-pub trait Controller {
+/// and `reset` to start over; the trace records `tag` beside the robot's pose. A large swarm's
+/// controllers step on several threads (each robot's alone, so the results do not depend on
+/// it): hence `Send`, and messages and readings that threads may share.
+pub trait Controller: Send {
     /// What this controller's radio carries.
-    type Message: Clone;
+    type Message: Clone + Send + Sync;
 
     /// What the domain's sensor reads (the cleaning domain's dirt sensor, say): written by the
     /// domain's loop functions after each tick ([`crate::sim::WorldView::set_domain_reading`]),
     /// read at the next control step; `Default` until first written. `()` when the domain adds
     /// no sensor.
-    type DomainReading: Copy + Default;
+    type DomainReading: Copy + Default + Send + Sync;
 
     /// Called once before the first tick. `seed` is this robot's own seed, derived from the run
     /// seed and the id: a controller that needs randomness seeds its own RNG from it.

@@ -7,6 +7,7 @@ pub(crate) mod assembly;
 pub mod body;
 pub mod controller;
 pub mod facade;
+mod parallel;
 pub(crate) mod physics;
 pub mod radio;
 pub mod range;

@@ -27,9 +27,9 @@ pub struct IntervalEnd<'a> {
 ///   for each robot after each tick (`()`: no domain sensor);
 /// - position beacons: [`SwarmObjective::hear_beacon`] receives every beacon the robot hears.
 ///   Robots broadcast them only when `SwarmConfig::beacon_period_ticks` is set.
-pub trait SwarmObjective: Clone + for<'a> Objective<IntervalEnd<'a>> {
+pub trait SwarmObjective: Clone + Send + for<'a> Objective<IntervalEnd<'a>> {
     /// The domain sensor's reading (the dirt under the swath, say); `()` for none.
-    type Reading: Copy + Default;
+    type Reading: Copy + Default + Send + Sync;
 
     /// A new interval starts now.
     fn begin(&mut self, sensors: &Sensors);

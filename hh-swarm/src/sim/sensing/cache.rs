@@ -6,7 +6,7 @@
 
 use nalgebra::Point2;
 
-use super::statics::{StaticGrid, StaticShape};
+use super::statics::{Seen, StaticGrid, StaticShape};
 
 /// How far a robot may move before its list is gathered again, metres.
 pub(crate) const CACHE_MARGIN_M: f64 = 0.25;
@@ -18,6 +18,7 @@ pub(crate) struct StaticCaches {
     lens: Vec<usize>,
     shapes: Vec<StaticShape>,
     scratch: Vec<StaticShape>,
+    seen: Seen,
 }
 
 const STALE: Point2<f64> = Point2::new(f64::INFINITY, f64::INFINITY);
@@ -30,6 +31,7 @@ impl StaticCaches {
             lens: Vec::new(),
             shapes: Vec::new(),
             scratch: Vec::new(),
+            seen: Seen::default(),
         }
     }
 
@@ -45,10 +47,10 @@ impl StaticCaches {
         );
     }
 
-    /// The static shapes within `reach_m` + margin of robot `i` at `p`.
+    /// The static shapes within `reach_m` + margin of robot `i` (of `robots`) at `p`.
     pub(crate) fn near(
         &mut self,
-        grid: &mut StaticGrid,
+        grid: &StaticGrid,
         robots: usize,
         i: usize,
         p: Point2<f64>,
@@ -58,7 +60,8 @@ impl StaticCaches {
             self.layout(robots);
         }
         if (p - self.anchors[i]).norm_squared() > CACHE_MARGIN_M * CACHE_MARGIN_M {
-            grid.gather(p, reach_m + CACHE_MARGIN_M, &mut self.scratch);
+            let reach_m = reach_m + CACHE_MARGIN_M;
+            grid.gather(p, reach_m, &mut self.seen, &mut self.scratch);
             // Disks first, then boxes: the per-tick conversion then branches predictably.
             self.scratch
                 .sort_unstable_by_key(|s| matches!(s, StaticShape::Box(_)));
@@ -100,26 +103,20 @@ mod tests {
             barriers: Default::default(),
         })
         .unwrap();
-        let mut grid = StaticGrid::new(&facade, 1.0);
+        let grid = StaticGrid::new(&facade, 1.0);
         let mut caches = StaticCaches::new();
         assert_eq!(
-            caches
-                .near(&mut grid, 3, 0, Point2::new(2.0, 2.0), 0.83)
-                .len(),
+            caches.near(&grid, 3, 0, Point2::new(2.0, 2.0), 0.83).len(),
             0
         );
         assert_eq!(
-            caches
-                .near(&mut grid, 3, 1, Point2::new(4.0, 4.0), 0.83)
-                .len(),
+            caches.near(&grid, 3, 1, Point2::new(4.0, 4.0), 0.83).len(),
             25
         );
         assert!(caches.stride >= 25);
         // Robot 0's list was laid out again and is regathered, not lost.
         assert_eq!(
-            caches
-                .near(&mut grid, 3, 0, Point2::new(3.0, 4.0), 0.83)
-                .len(),
+            caches.near(&grid, 3, 0, Point2::new(3.0, 4.0), 0.83).len(),
             15
         );
     }

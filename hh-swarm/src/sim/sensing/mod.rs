@@ -26,6 +26,7 @@ use crate::sim::assembly::Links;
 use crate::sim::body::RobotParams;
 use crate::sim::controller::{CliffReading, IrRay, Neighbour, ObstacleReading, RobotId, Sensors};
 use crate::sim::facade::Facade;
+use crate::sim::parallel::{BLOCK, on_threads};
 use crate::sim::state::RobotState;
 use cache::StaticCaches;
 use grid::RobotGrid;
@@ -86,21 +87,53 @@ impl NeighbourQuery {
 
 /// The sensing pipeline with its grids and scratch buffers (reused from tick to tick).
 pub(crate) struct Sensing {
+    world: SensedWorld,
+    /// One per block of [`BLOCK`] robots (see `sim::parallel`), whatever the threads.
+    blocks: Vec<BlockScratch>,
+}
+
+/// What every query of a tick reads: the grids, the sensor layout, the robots' bodies.
+struct SensedWorld {
     robots: RobotGrid,
     statics: StaticGrid,
     /// (cos, sin) of each IR ray's bearing, and the bearing.
     rays: Vec<(f64, f64, f64)>,
     /// Cliff probe offsets in the robot frame (left, centre, right), metres.
     probes: [Vector2<f64>; 3],
-    near: Candidates,
-    ray_scratch: RayScratch,
-    caches: StaticCaches,
     /// Compact copy of each robot's position and heading for the neighbour queries.
     bodies: Vec<[f64; 3]>,
-    query: NeighbourQuery,
     /// [`BRANCHY_MAX_ROBOTS`], a field so tests can take either path.
     branchy_max_robots: usize,
     params: RobotParams,
+}
+
+/// The scratch buffers and static caches of one block of robots' queries.
+struct BlockScratch {
+    near: Candidates,
+    ray_scratch: RayScratch,
+    caches: StaticCaches,
+    query: NeighbourQuery,
+}
+
+impl BlockScratch {
+    fn new(rays: usize) -> Self {
+        Self {
+            near: Candidates::default(),
+            ray_scratch: RayScratch::new(rays),
+            caches: StaticCaches::new(),
+            query: NeighbourQuery::default(),
+        }
+    }
+}
+
+/// The state one tick senses.
+struct Frame<'a> {
+    facade: &'a Facade,
+    robots: &'a [RobotState],
+    links: &'a Links,
+    tick: u64,
+    time_s: f64,
+    reach: Reach,
 }
 
 impl Sensing {
@@ -120,7 +153,7 @@ impl Sensing {
             .collect();
         let d = params.radius_m + params.cliff_probe_ahead_m;
         let b = params.cliff_probe_bearing_rad;
-        Self {
+        let world = SensedWorld {
             robots: RobotGrid::new(facade.bounds(), robot_cell_m),
             statics: StaticGrid::new(facade, 1.0),
             rays,
@@ -129,18 +162,19 @@ impl Sensing {
                 Vector2::new(d, 0.0),
                 Vector2::new(d * b.cos(), -d * b.sin()),
             ],
-            near: Candidates::default(),
-            ray_scratch: RayScratch::new(params.ir_ray_count),
-            caches: StaticCaches::new(),
             bodies: Vec::new(),
-            query: NeighbourQuery::default(),
             branchy_max_robots: BRANCHY_MAX_ROBOTS,
             params: params.clone(),
+        };
+        Self {
+            world,
+            blocks: Vec::new(),
         }
     }
 
     /// Fills `sensors[i]` for every live robot `i`: its own state, then the range-and-bearing
-    /// sensor (by one of two neighbour searches), the IR ring and the cliff probes.
+    /// sensor (by one of two neighbour searches), the IR ring and the cliff probes; a block of
+    /// robots at a time, on several threads for a large swarm (`sim::parallel`).
     pub(crate) fn sense(
         &mut self,
         facade: &Facade,
@@ -150,51 +184,95 @@ impl Sensing {
         time_s: f64,
         sensors: &mut [Sensors],
     ) {
-        self.robots
+        let world = &mut self.world;
+        world
+            .robots
             .rebuild(robots.iter().map(|r| r.alive.then_some(r.pose.position)));
-        let reach = Reach::of(&self.params);
-        self.bodies.clear();
-        self.bodies.extend(
+        world.bodies.clear();
+        world.bodies.extend(
             robots
                 .iter()
                 .map(|r| [r.pose.position.x, r.pose.position.y, r.pose.heading]),
         );
-        // Robots are visited in index order, so each robot's own state, sensors and static
-        // list stream through memory; the neighbour queries read only the compact `bodies` and
-        // the grid, which stay in cache.
-        for (i, (state, s)) in robots.iter().zip(sensors.iter_mut()).enumerate() {
+        let frame = Frame {
+            facade,
+            robots,
+            links,
+            tick,
+            time_s,
+            reach: Reach::of(&world.params),
+        };
+        let world = &self.world;
+        let rays = world.rays.len();
+        self.blocks
+            .resize_with(robots.len().div_ceil(BLOCK).max(1), || {
+                BlockScratch::new(rays)
+            });
+        let work = |(b, (sensors, scratch)): (usize, (&mut [Sensors], &mut BlockScratch))| {
+            world.sense_block(&frame, b * BLOCK, sensors, scratch);
+        };
+        if on_threads(robots.len()) {
+            use rayon::prelude::*;
+            let blocks = sensors.par_chunks_mut(BLOCK).zip(&mut self.blocks);
+            blocks.enumerate().for_each(work);
+        } else {
+            let blocks = sensors.chunks_mut(BLOCK).zip(&mut self.blocks);
+            blocks.enumerate().for_each(work);
+        }
+    }
+}
+
+impl SensedWorld {
+    /// Senses robots `first..first + sensors.len()` into `sensors`, in index order, so each
+    /// robot's own state, sensors and static list stream through memory; the neighbour queries
+    /// read only the compact `bodies` and the grid, which stay in cache.
+    fn sense_block(
+        &self,
+        frame: &Frame<'_>,
+        first: usize,
+        sensors: &mut [Sensors],
+        scratch: &mut BlockScratch,
+    ) {
+        let (robots, links, reach) = (frame.robots, frame.links, &frame.reach);
+        let block = sensors.len();
+        for (k, s) in sensors.iter_mut().enumerate() {
+            let i = first + k;
+            let state = &robots[i];
             if !state.alive {
                 continue;
             }
-            own_state(s, i, robots, links, tick, time_s);
+            own_state(s, i, robots, links, frame.tick, frame.time_s);
             // Range and bearing, and the robots the IR ring may see, nearest first.
-            self.near.clear();
+            scratch.near.clear();
             let me = Me::new(i, state, links.partners(i));
             let search = NeighbourSearch {
                 grid: &self.robots,
                 bodies: &self.bodies,
                 me: &me,
-                reach: &reach,
+                reach,
             };
             if robots.len() <= self.branchy_max_robots {
-                search.branchy(&mut self.near, s);
+                search.branchy(&mut scratch.near, s);
             } else {
-                search.branch_free(&mut self.query, &mut self.near, s);
+                search.branch_free(&mut scratch.query, &mut scratch.near, s);
             }
-            self.ir_ring(robots.len(), &me, &reach, s);
-            s.cliff = self.cliff_probes(facade, state);
+            let shapes =
+                scratch
+                    .caches
+                    .near(&self.statics, block, k, me.position, reach.ir_reach_m);
+            scratch
+                .near
+                .add_statics(me.position, reach.ir_reach_m, shapes);
+            self.ir_ring(&me, reach, scratch, s);
+            s.cliff = self.cliff_probes(frame.facade, state);
         }
     }
 
-    /// The IR ring: every ray against every candidate near the robot (the robots `near` holds
-    /// already, and the statics added here), and the nearest reading.
-    fn ir_ring(&mut self, robot_count: usize, me: &Me<'_>, reach: &Reach, s: &mut Sensors) {
-        let (i, p, (cos_h, sin_h)) = (me.index, me.position, me.cos_sin);
+    /// The IR ring: every ray against every candidate near the robot (the robots and statics
+    /// `scratch.near` holds), and the nearest reading.
+    fn ir_ring(&self, me: &Me<'_>, reach: &Reach, scratch: &mut BlockScratch, s: &mut Sensors) {
+        let (p, (cos_h, sin_h)) = (me.position, me.cos_sin);
         let (r, ir_reach) = (reach.radius_m, reach.ir_reach_m);
-        let shapes = self
-            .caches
-            .near(&mut self.statics, robot_count, i, p, ir_reach);
-        self.near.add_statics(p, ir_reach, shapes);
         s.ir.resize(
             self.rays.len(),
             IrRay {
@@ -204,19 +282,19 @@ impl Sensing {
         );
         // Every ray against every candidate, a candidate at a time so the inner loop over
         // the rays is branch-free and vectorises.
-        let rays = &mut self.ray_scratch;
+        let (rays, near) = (&mut scratch.ray_scratch, &scratch.near);
         for (k, &(cb, sb, _)) in self.rays.iter().enumerate() {
             rays.dx[k] = cos_h * cb - sin_h * sb;
             rays.dy[k] = sin_h * cb + cos_h * sb;
             rays.t[k] = ir_reach;
         }
-        for &mc in &self.near.disks {
+        for &mc in &near.disks {
             rays.cast_disk(mc);
         }
-        if !self.near.boxes.is_empty() {
+        if !near.boxes.is_empty() {
             rays.invert();
         }
-        for (b, circle) in &self.near.boxes {
+        for (b, circle) in &near.boxes {
             rays.cast_box(p, b, *circle);
         }
         let mut nearest: Option<ObstacleReading> = None;
@@ -512,9 +590,9 @@ mod tests {
         let mut links = Links::new(robots.len());
         links.add(10, 11, crate::sim::physics::tests_support::joint_key());
         let mut branchy = Sensing::new(&facade, &params);
-        branchy.branchy_max_robots = usize::MAX;
+        branchy.world.branchy_max_robots = usize::MAX;
         let mut branch_free = Sensing::new(&facade, &params);
-        branch_free.branchy_max_robots = 0;
+        branch_free.world.branchy_max_robots = 0;
         let mut a = vec![Sensors::default(); robots.len()];
         let mut b = vec![Sensors::default(); robots.len()];
         for tick in 0..40u64 {

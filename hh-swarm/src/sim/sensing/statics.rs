@@ -76,9 +76,37 @@ pub(crate) struct StaticGrid {
     rows: usize,
     starts: Vec<u32>,
     items: Vec<u32>,
-    /// Query stamp of the last query that met each shape (dedupes shapes spanning cells).
-    seen: Vec<u32>,
+}
+
+/// Which shapes one query has met already (a shape spanning cells is listed in each): the
+/// stamp of the last query that met each shape. A gatherer's own, so the grid itself is only
+/// read and several gatherers can share it.
+#[derive(Default)]
+pub(crate) struct Seen {
+    stamps: Vec<u32>,
     stamp: u32,
+}
+
+impl Seen {
+    /// Starts a query over `shapes` shapes.
+    fn next_query(&mut self, shapes: usize) {
+        if self.stamps.len() != shapes {
+            self.stamps = vec![0; shapes];
+            self.stamp = 0;
+        }
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.stamps.fill(0);
+            self.stamp = 1;
+        }
+    }
+
+    /// Whether this query meets shape `k` for the first time (marking it met).
+    fn first(&mut self, k: usize) -> bool {
+        let first = self.stamps[k] != self.stamp;
+        self.stamps[k] = self.stamp;
+        first
+    }
 }
 
 impl StaticGrid {
@@ -107,7 +135,6 @@ impl StaticGrid {
         let columns = (outer.width_m() / cell_m).ceil() as usize + 1;
         let rows = (outer.height_m() / cell_m).ceil() as usize + 1;
         let mut grid = Self {
-            seen: vec![0; shapes.len()],
             shapes,
             origin: Point2::new(outer.x_min, outer.y_min),
             cell_m,
@@ -115,7 +142,6 @@ impl StaticGrid {
             rows,
             starts: vec![0; columns * rows + 1],
             items: Vec::new(),
-            stamp: 0,
         };
         let mut buckets: Vec<Vec<u32>> = vec![Vec::new(); columns * rows];
         for (i, s) in grid.shapes.iter().enumerate() {
@@ -141,14 +167,16 @@ impl StaticGrid {
     }
 
     /// Pushes into `out` (cleared first) every shape with a part within `reach_m` metres of `p`,
-    /// once each.
-    pub(crate) fn gather(&mut self, p: Point2<f64>, reach_m: f64, out: &mut Vec<StaticShape>) {
+    /// once each (`seen` is the gatherer's scratch).
+    pub(crate) fn gather(
+        &self,
+        p: Point2<f64>,
+        reach_m: f64,
+        seen: &mut Seen,
+        out: &mut Vec<StaticShape>,
+    ) {
         out.clear();
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.seen.fill(0);
-            self.stamp = 1;
-        }
+        seen.next_query(self.shapes.len());
         let (c0, r0, c1, r1) = self.span(&Rect::new(p.x, p.y, p.x, p.y).inflated(reach_m));
         for row in r0..=r1 {
             let base = row * self.columns;
@@ -158,10 +186,9 @@ impl StaticGrid {
             );
             for &i in &self.items[lo..hi] {
                 let k = i as usize;
-                if self.seen[k] == self.stamp {
+                if !seen.first(k) {
                     continue;
                 }
-                self.seen[k] = self.stamp;
                 let within = match self.shapes[k] {
                     StaticShape::Disk { centre, radius_m } => {
                         (p - centre).norm_squared() <= (reach_m + radius_m).powi(2)

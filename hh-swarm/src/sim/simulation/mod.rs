@@ -58,6 +58,7 @@ use crate::sim::controller::{
     Actuators, Controller, FULL_SUPPORT, GripperCommand, Pose, RobotId, Sensors,
 };
 use crate::sim::facade::Facade;
+use crate::sim::parallel::{BLOCK, on_threads};
 use crate::sim::physics::Physics;
 use crate::sim::radio::{Radio, RadioStats};
 use crate::sim::sensing::Sensing;
@@ -254,22 +255,47 @@ impl<C: Controller> Simulation<C> {
         );
     }
 
+    /// Every live robot's control step, a block of robots at a time, on several threads for a
+    /// large swarm (`sim::parallel`): each step reads only its robot's sensors, reading and
+    /// inbox, and writes only its controller and actuators.
     fn control(&mut self) {
-        for (i, c) in self.controllers.iter_mut().enumerate() {
-            if !self.robots[i].alive {
-                continue;
+        let (robots, sensors, readings, radio) = (
+            &self.robots,
+            &self.sensors,
+            &self.domain_readings,
+            &self.radio,
+        );
+        let step = |i: usize, c: &mut C, a: &mut Actuators<C::Message>| {
+            if !robots[i].alive {
+                return;
             }
-            let a = &mut self.actuators[i];
             a.linear_mps = 0.0;
             a.angular_radps = 0.0;
             a.gripper = GripperCommand::Hold;
             a.outbox.clear();
-            c.control_step(
-                &self.sensors[i],
-                &self.domain_readings[i],
-                self.radio.inbox(RobotId(i as u32)),
-                a,
-            );
+            let inbox = radio.inbox(RobotId(i as u32));
+            c.control_step(&sensors[i], &readings[i], inbox, a);
+        };
+        let block = |b: usize, cs: &mut [C], actuators: &mut [Actuators<C::Message>]| {
+            for (k, (c, a)) in cs.iter_mut().zip(actuators).enumerate() {
+                step(b * BLOCK + k, c, a);
+            }
+        };
+        let (controllers, actuators) = (&mut self.controllers, &mut self.actuators);
+        if on_threads(controllers.len()) {
+            use rayon::prelude::*;
+            let blocks = controllers.par_chunks_mut(BLOCK);
+            blocks
+                .zip(actuators.par_chunks_mut(BLOCK))
+                .enumerate()
+                .for_each(|(b, (cs, actuators))| block(b, cs, actuators));
+        } else {
+            let blocks = controllers
+                .chunks_mut(BLOCK)
+                .zip(actuators.chunks_mut(BLOCK));
+            for (b, (cs, actuators)) in blocks.enumerate() {
+                block(b, cs, actuators);
+            }
         }
     }
 
