@@ -167,7 +167,7 @@ fn a_malformed_or_hostile_scenario_names_the_problem_and_its_bound() {
         ("[cleaning]\nswath_width_m = 5e-324", "swath_width_m"),
         (
             "[facade]\nwidth_m = 1e308\nheight_m = 8.0\nsurfaces = [{ x_min = 0.0, y_min = 0.0, x_max = 8.0, y_max = 8.0 }]",
-            "width_m = 1e308 is out of range: expected a finite number in (0, 100]",
+            "width_m = 1e308 is out of range: expected a finite number in (0, 300]",
         ),
         (
             "[swarm.agent]\nchange_detection = { kind = \"page-hinkley\", delta = nan, lambda = 5.0 }",

@@ -16,8 +16,10 @@
 //!    domain sensor reading for its next control step).
 //!
 //! Deterministic: the same facade, parameters, start poses, controllers and seed give
-//! bit-identical trajectories. The hot loop reuses its buffers and allocates nothing once warm
-//! (inboxes, outboxes and neighbour lists keep their capacity).
+//! bit-identical trajectories, whatever the number of threads (a swarm of more than 256 robots
+//! senses and controls in blocks on rayon's pool: `sim::parallel`). The hot loop reuses its
+//! buffers and allocates nothing once warm (inboxes, outboxes and neighbour lists keep their
+//! capacity). [`Simulation::time_phases`] times each phase, for the throughput examples.
 //!
 //! ```
 //! use hh_swarm::sim::facade::{Layout, Placement, place_robots};
