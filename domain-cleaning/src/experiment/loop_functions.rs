@@ -1,5 +1,5 @@
 use hh_swarm::sim::controller::{Pose, RobotId};
-use hh_swarm::sim::facade::{Facade, Obstacle};
+use hh_swarm::sim::facade::{Facade, Rect};
 use hh_swarm::sim::{LoopFunctions, WorldView};
 use nalgebra::Point2;
 
@@ -27,10 +27,9 @@ impl CleaningLoop {
         starts: &[Pose],
     ) -> Result<Self, CleaningError> {
         let bounds = facade.bounds();
-        let obstacles = ObstacleBuckets::new(facade);
         let classify = |p| match facade.surface_at(p) {
             None => CellKind::Gap,
-            Some(_) if obstacles.covers(p) => CellKind::Obstacle,
+            Some(_) if on_obstacle(facade, p) => CellKind::Obstacle,
             Some(s) => CellKind::Surface(s as u32),
         };
         let min = Point2::new(bounds.x_min, bounds.y_min);
@@ -73,62 +72,13 @@ impl LoopFunctions<DirtReading> for CleaningLoop {
     }
 }
 
-/// The facade's obstacles bucketed by the square metres their bounds overlap, so that
-/// classifying a dirt cell tests only the obstacles near it (a facade may hold tens of
-/// thousands, a grid millions of cells).
-struct ObstacleBuckets<'a> {
-    obstacles: &'a [Obstacle],
-    columns: usize,
-    rows: usize,
-    /// Indices into `obstacles`, per bucket (row-major).
-    buckets: Vec<Vec<u32>>,
-}
-
-impl<'a> ObstacleBuckets<'a> {
-    /// Bucket side, metres.
-    const BUCKET_M: f64 = 1.0;
-    /// Bounds are grown by this much when bucketed, so that a point rounding onto an
-    /// obstacle's edge is still tested against it.
-    const MARGIN_M: f64 = 1e-6;
-
-    fn new(facade: &'a Facade) -> Self {
-        let bounds = facade.bounds();
-        let columns = (bounds.width_m() / Self::BUCKET_M).ceil() as usize + 1;
-        let rows = (bounds.height_m() / Self::BUCKET_M).ceil() as usize + 1;
-        let mut lookup = Self {
-            obstacles: facade.obstacles(),
-            columns,
-            rows,
-            buckets: vec![Vec::new(); columns * rows],
-        };
-        for (k, o) in lookup.obstacles.iter().enumerate() {
-            let b = o.bounds().inflated(Self::MARGIN_M);
-            let (c0, r0) = lookup.bucket(b.x_min, b.y_min);
-            let (c1, r1) = lookup.bucket(b.x_max, b.y_max);
-            for row in r0..=r1 {
-                for col in c0..=c1 {
-                    lookup.buckets[row * columns + col].push(k as u32);
-                }
-            }
-        }
-        lookup
-    }
-
-    /// The bucket holding `(x, y)`, clamped to the grid.
-    fn bucket(&self, x: f64, y: f64) -> (usize, usize) {
-        // `as usize` truncates (= floor for v ≥ 0) and saturates negatives and NaN to 0.
-        let col = ((x / Self::BUCKET_M) as usize).min(self.columns - 1);
-        let row = ((y / Self::BUCKET_M) as usize).min(self.rows - 1);
-        (col, row)
-    }
-
-    /// Whether `p` lies on an obstacle (at distance 0 from it).
-    fn covers(&self, p: Point2<f64>) -> bool {
-        let (col, row) = self.bucket(p.x, p.y);
-        self.buckets[row * self.columns + col]
-            .iter()
-            .any(|&k| self.obstacles[k as usize].distance_to(p) == 0.0)
-    }
+/// Whether `p` lies on one of the facade's obstacles (at distance 0 from it), testing only the
+/// obstacles near it: a facade may hold tens of thousands, a dirt grid millions of cells. The
+/// point's box is grown by a micrometre, so that a point that rounds onto an obstacle's edge
+/// meets that obstacle's bounds.
+fn on_obstacle(facade: &Facade, p: Point2<f64>) -> bool {
+    let around = Rect::new(p.x, p.y, p.x, p.y).inflated(1e-6);
+    facade.any_obstacle_near(&around, |o| o.distance_to(p) == 0.0)
 }
 
 #[cfg(test)]
@@ -137,15 +87,14 @@ mod tests {
     use hh_swarm::sim::facade::Layout;
 
     #[test]
-    fn bucketed_obstacles_cover_exactly_the_points_a_brute_force_finds() {
+    fn the_obstacles_near_a_point_cover_it_exactly_when_a_brute_force_does() {
         for seed in 1..4 {
             let facade = Layout::GapsObstacles.generate(seed).unwrap();
-            let lookup = ObstacleBuckets::new(&facade);
             for j in 0..400 {
                 for i in 0..400 {
                     let p = Point2::new(i as f64 * 0.02 + 0.001, j as f64 * 0.02 + 0.003);
                     let brute = facade.obstacles().iter().any(|o| o.distance_to(p) == 0.0);
-                    assert_eq!(lookup.covers(p), brute, "seed {seed} at {p:?}");
+                    assert_eq!(on_obstacle(&facade, p), brute, "seed {seed} at {p:?}");
                 }
             }
         }

@@ -21,6 +21,7 @@ pub use layout::{Layout, LayoutError, LayoutParams, ParseLayoutError};
 pub use placement::{Placement, PlacementError, place_robots};
 
 use nalgebra::Point2;
+use occupancy::Occupancy;
 use serde::{Deserialize, Serialize};
 
 use crate::sim::range::{OutOfRange, Range};
@@ -143,6 +144,8 @@ pub struct Facade {
     spec: FacadeSpec,
     /// The barrier rectangles `spec.barriers` describes.
     barriers: Vec<Rect>,
+    /// The obstacles by the 1 m cells their bounds touch.
+    obstacles_near: Occupancy,
 }
 
 impl Facade {
@@ -243,7 +246,23 @@ impl Facade {
         let barriers = spec
             .barriers
             .rects(&bounds, &spec.surfaces, spec.barrier_thickness_m);
-        Ok(Self { spec, barriers })
+        let mut obstacles_near = Occupancy::new(bounds, 1.0);
+        for (i, o) in spec.obstacles.iter().enumerate() {
+            obstacles_near.insert(i, &o.bounds());
+        }
+        Ok(Self {
+            spec,
+            barriers,
+            obstacles_near,
+        })
+    }
+
+    /// Whether `pred` holds for an obstacle whose bounds may touch `area`: the obstacles in the
+    /// 1 m cells `area` touches (an obstacle may be offered more than once). Every obstacle
+    /// whose bounds meet `area` is offered.
+    pub fn any_obstacle_near(&self, area: &Rect, mut pred: impl FnMut(&Obstacle) -> bool) -> bool {
+        let obstacles = &self.spec.obstacles;
+        self.obstacles_near.any_near(area, |i| pred(&obstacles[i]))
     }
 
     /// Checks that a robot of `radius_m` fits on every surface: each is at least a robot's

@@ -1,9 +1,11 @@
 //! A coarse bucket grid used while generating a facade or placing robots, so rejection sampling
-//! checks only nearby items (linear in the count, not quadratic). Build-time only; the
-//! simulation's per-tick grids live in `sensing`.
+//! checks only nearby items (linear in the count, not quadratic), and kept by a facade over its
+//! obstacles ([`super::Facade::any_obstacle_near`]). The simulation's per-tick grids live in
+//! `sensing`.
 
 use super::Rect;
 
+#[derive(Clone, Debug, PartialEq)]
 pub(super) struct Occupancy {
     origin_x: f64,
     origin_y: f64,

@@ -215,22 +215,16 @@ struct Spots<'a> {
     radius_m: f64,
     clearance_m: f64,
     robots_near: Occupancy,
-    obstacles_near: Occupancy,
     poses: Vec<Pose>,
 }
 
 impl<'a> Spots<'a> {
     fn new(facade: &'a Facade, count: usize, radius_m: f64, clearance_m: f64) -> Self {
-        let mut obstacles_near = Occupancy::new(facade.bounds(), 1.0);
-        for (i, o) in facade.obstacles().iter().enumerate() {
-            obstacles_near.insert(i, &o.bounds());
-        }
         Self {
             facade,
             radius_m,
             clearance_m,
             robots_near: Occupancy::new(facade.bounds(), 2.0 * radius_m + clearance_m),
-            obstacles_near,
             poses: Vec::with_capacity(count),
         }
     }
@@ -239,11 +233,10 @@ impl<'a> Spots<'a> {
     fn try_add(&mut self, c: Point2<f64>, heading: f64) {
         let (radius_m, clearance_m) = (self.radius_m, self.clearance_m);
         let point = Rect::new(c.x, c.y, c.x, c.y);
-        let obstacles = self.facade.obstacles();
         let hits_obstacle = self
-            .obstacles_near
-            .any_near(&point.inflated(radius_m + clearance_m), |i| {
-                obstacles[i].distance_to(c) < radius_m + clearance_m
+            .facade
+            .any_obstacle_near(&point.inflated(radius_m + clearance_m), |o| {
+                o.distance_to(c) < radius_m + clearance_m
             });
         let min_gap = 2.0 * radius_m + clearance_m;
         let poses = &self.poses;

@@ -59,7 +59,7 @@ use crate::sim::body::RobotParams;
 use crate::sim::controller::{
     Actuators, Controller, FULL_SUPPORT, GripperCommand, Pose, RobotId, Sensors,
 };
-use crate::sim::facade::Facade;
+use crate::sim::facade::{Facade, Rect};
 use crate::sim::parallel::{BLOCK, on_threads};
 use crate::sim::physics::Physics;
 use crate::sim::radio::{Radio, RadioStats};
@@ -594,10 +594,8 @@ fn check_starts(facade: &Facade, params: &RobotParams, starts: &[Pose]) -> Resul
                 needed: params.fall_below_support,
             });
         }
-        let blocked = facade
-            .obstacles()
-            .iter()
-            .any(|o| o.distance_to(s.position) < r)
+        let around = Rect::new(x, y, x, y).inflated(r);
+        let blocked = facade.any_obstacle_near(&around, |o| o.distance_to(s.position) < r)
             || facade
                 .barriers()
                 .iter()
