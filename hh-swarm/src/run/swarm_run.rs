@@ -61,7 +61,9 @@ impl<O: SwarmObjective> SwarmRun<O> {
         config.validate()?;
         let robots = starts
             .iter()
-            .map(|_| HyperHeuristicRobot::new(config.robot_settings(), objective.clone()))
+            .map(|_| {
+                HyperHeuristicRobot::new(config.robot_settings(starts.len()), objective.clone())
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let sim = Simulation::new(
             facade,
@@ -119,6 +121,12 @@ impl<O: SwarmObjective> SwarmRun<O> {
     /// Why the run stopped, once it has.
     pub fn stop_reason(&self) -> Option<&StopReason> {
         self.stop.as_ref()
+    }
+
+    /// Times every phase of every tick from now on, or stops: see
+    /// [`Simulation::phase_times`] (through [`SwarmRun::simulation`]).
+    pub fn time_phases(&mut self, on: bool) {
+        self.sim.time_phases(on);
     }
 
     pub fn simulation(&self) -> &Simulation<HyperHeuristicRobot<O>> {

@@ -168,6 +168,85 @@ pub struct Envelope<M> {
     pub payload: M,
 }
 
+/// The messages a robot received at the end of the last tick, in send order: indices into
+/// that tick's one message log, so a broadcast is stored once however many robots hear it.
+#[derive(Debug)]
+pub struct Inbox<'a, M> {
+    log: &'a [Envelope<M>],
+    indices: &'a [u32],
+}
+
+// Derived `Clone`/`Copy` would ask `M: Clone`; an inbox is two slices whatever `M` is.
+impl<M> Clone for Inbox<'_, M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<M> Copy for Inbox<'_, M> {}
+
+impl<'a, M> Inbox<'a, M> {
+    /// The messages `log[k]` for each `k` in `indices`, in that order (indices must be in
+    /// `log`'s bounds).
+    pub fn new(log: &'a [Envelope<M>], indices: &'a [u32]) -> Self {
+        Self { log, indices }
+    }
+
+    /// An inbox with no messages.
+    pub fn empty() -> Self {
+        Self {
+            log: &[],
+            indices: &[],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.indices.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.indices.is_empty()
+    }
+
+    /// The messages in send order.
+    pub fn iter(&self) -> InboxIter<'a, M> {
+        InboxIter {
+            log: self.log,
+            indices: self.indices.iter(),
+        }
+    }
+}
+
+impl<'a, M> IntoIterator for Inbox<'a, M> {
+    type Item = &'a Envelope<M>;
+    type IntoIter = InboxIter<'a, M>;
+
+    fn into_iter(self) -> InboxIter<'a, M> {
+        self.iter()
+    }
+}
+
+/// The messages of an [`Inbox`], in send order.
+#[derive(Debug)]
+pub struct InboxIter<'a, M> {
+    log: &'a [Envelope<M>],
+    indices: std::slice::Iter<'a, u32>,
+}
+
+impl<'a, M> Iterator for InboxIter<'a, M> {
+    type Item = &'a Envelope<M>;
+
+    fn next(&mut self) -> Option<&'a Envelope<M>> {
+        self.indices.next().map(|&k| &self.log[k as usize])
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        self.indices.size_hint()
+    }
+}
+
+impl<M> ExactSizeIterator for InboxIter<'_, M> {}
+
 /// What a gripper should do this tick.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum GripperCommand {
@@ -232,16 +311,18 @@ impl<M> Actuators<M> {
 }
 
 /// The software of one robot. The simulation calls `init` once, then `control_step` every tick,
-/// and `reset` to start over; the trace records `tag` beside the robot's pose.
-pub trait Controller {
+/// and `reset` to start over; the trace records `tag` beside the robot's pose. A large swarm's
+/// controllers step on several threads (each robot's alone, so the results do not depend on
+/// it): hence `Send`, and messages and readings that threads may share.
+pub trait Controller: Send {
     /// What this controller's radio carries.
-    type Message: Clone;
+    type Message: Clone + Send + Sync;
 
     /// What the domain's sensor reads (the cleaning domain's dirt sensor, say): written by the
     /// domain's loop functions after each tick ([`crate::sim::WorldView::set_domain_reading`]),
     /// read at the next control step; `Default` until first written. `()` when the domain adds
     /// no sensor.
-    type DomainReading: Copy + Default;
+    type DomainReading: Copy + Default + Send + Sync;
 
     /// Called once before the first tick. `seed` is this robot's own seed, derived from the run
     /// seed and the id: a controller that needs randomness seeds its own RNG from it.
@@ -254,7 +335,7 @@ pub trait Controller {
         &mut self,
         sensors: &Sensors,
         domain: &Self::DomainReading,
-        inbox: &[Envelope<Self::Message>],
+        inbox: Inbox<'_, Self::Message>,
         actuators: &mut Actuators<Self::Message>,
     );
 

@@ -7,6 +7,7 @@ pub(crate) mod assembly;
 pub mod body;
 pub mod controller;
 pub mod facade;
+mod parallel;
 pub(crate) mod physics;
 pub mod radio;
 pub mod range;
@@ -17,6 +18,6 @@ pub(crate) mod state;
 #[cfg(test)]
 pub(crate) use simulation::allocation_tests;
 pub use simulation::{
-    LoopFunctions, MAX_SOLVER_ITERATIONS, RobotView, SOLVER_ITERATIONS, SimConfig, SimError,
-    Simulation, TICK_RANGE_S, WorldView, derive_seed,
+    LoopFunctions, MAX_SOLVER_ITERATIONS, Phase, PhaseTimes, RobotView, SOLVER_ITERATIONS,
+    SimConfig, SimError, Simulation, TICK_RANGE_S, WorldView, derive_seed,
 };

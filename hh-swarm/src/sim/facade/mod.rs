@@ -21,6 +21,7 @@ pub use layout::{Layout, LayoutError, LayoutParams, ParseLayoutError};
 pub use placement::{Placement, PlacementError, place_robots};
 
 use nalgebra::Point2;
+use occupancy::Occupancy;
 use serde::{Deserialize, Serialize};
 
 use crate::sim::range::{OutOfRange, Range};
@@ -70,14 +71,16 @@ fn default_barrier_thickness_m() -> f64 {
 }
 
 /// The longest side a facade may have, metres: the simulator's grids (and a domain's dirt
-/// grid) cover the whole rectangle.
-pub const MAX_FACADE_SIDE_M: f64 = 100.0;
+/// grid) cover the whole rectangle. 300 m holds a 10,000-robot swarm at the layouts' density (10
+/// robots per 64 m²: a 253 m square, `LayoutParams::scaled_to_robots`).
+pub const MAX_FACADE_SIDE_M: f64 = 300.0;
 /// The thickest barrier, metres.
 pub const MAX_BARRIER_THICKNESS_M: f64 = 10.0;
 /// The most surfaces a facade may have (their overlap check is pairwise).
 pub const MAX_SURFACES: usize = 1_000;
-/// The most obstacles a facade may have (a domain may check each against every cell of a grid).
-pub const MAX_OBSTACLES: usize = 500;
+/// The most obstacles a facade may have: 50 per 64 m² over the largest facade (the `obstacles`
+/// layout scaled to 10,000 robots has 50,000).
+pub const MAX_OBSTACLES: usize = 80_000;
 
 /// Why a [`FacadeSpec`] is not a valid facade. Each variant names the offending field.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -141,6 +144,8 @@ pub struct Facade {
     spec: FacadeSpec,
     /// The barrier rectangles `spec.barriers` describes.
     barriers: Vec<Rect>,
+    /// The obstacles by the 1 m cells their bounds touch.
+    obstacles_near: Occupancy,
 }
 
 impl Facade {
@@ -241,7 +246,23 @@ impl Facade {
         let barriers = spec
             .barriers
             .rects(&bounds, &spec.surfaces, spec.barrier_thickness_m);
-        Ok(Self { spec, barriers })
+        let mut obstacles_near = Occupancy::new(bounds, 1.0);
+        for (i, o) in spec.obstacles.iter().enumerate() {
+            obstacles_near.insert(i, &o.bounds());
+        }
+        Ok(Self {
+            spec,
+            barriers,
+            obstacles_near,
+        })
+    }
+
+    /// Whether `pred` holds for an obstacle whose bounds may touch `area`: the obstacles in the
+    /// 1 m cells `area` touches (an obstacle may be offered more than once). Every obstacle
+    /// whose bounds meet `area` is offered.
+    pub fn any_obstacle_near(&self, area: &Rect, mut pred: impl FnMut(&Obstacle) -> bool) -> bool {
+        let obstacles = &self.spec.obstacles;
+        self.obstacles_near.any_near(area, |i| pred(&obstacles[i]))
     }
 
     /// Checks that a robot of `radius_m` fits on every surface: each is at least a robot's

@@ -16,8 +16,10 @@
 //!    domain sensor reading for its next control step).
 //!
 //! Deterministic: the same facade, parameters, start poses, controllers and seed give
-//! bit-identical trajectories. The hot loop reuses its buffers and allocates nothing once warm
-//! (inboxes, outboxes and neighbour lists keep their capacity).
+//! bit-identical trajectories, whatever the number of threads (a swarm of more than 256 robots
+//! senses and controls in blocks on rayon's pool: `sim::parallel`). The hot loop reuses its
+//! buffers and allocates nothing once warm (inboxes, outboxes and neighbour lists keep their
+//! capacity). [`Simulation::time_phases`] times each phase, for the throughput examples.
 //!
 //! ```
 //! use hh_swarm::sim::facade::{Layout, Placement, place_robots};
@@ -41,11 +43,13 @@
 pub(crate) mod allocation_tests;
 mod config;
 mod kill;
+mod phases;
 mod view;
 
 pub use config::{
     MAX_SOLVER_ITERATIONS, SOLVER_ITERATIONS, SimConfig, SimError, TICK_RANGE_S, derive_seed,
 };
+pub use phases::{Phase, PhaseTimes};
 pub use view::{LoopFunctions, RobotView, WorldView};
 
 use nalgebra::{Point2, Vector2};
@@ -55,11 +59,13 @@ use crate::sim::body::RobotParams;
 use crate::sim::controller::{
     Actuators, Controller, FULL_SUPPORT, GripperCommand, Pose, RobotId, Sensors,
 };
-use crate::sim::facade::Facade;
+use crate::sim::facade::{Facade, Rect};
+use crate::sim::parallel::{BLOCK, on_threads};
 use crate::sim::physics::Physics;
 use crate::sim::radio::{Radio, RadioStats};
 use crate::sim::sensing::Sensing;
 use crate::sim::state::RobotState;
+use phases::{PhaseClock, lap};
 
 /// Neighbour-list capacity reserved per robot, so that lists rarely grow during a run (a list
 /// grows, amortised, only when a robot sees more neighbours than ever before).
@@ -97,6 +103,8 @@ pub struct Simulation<C: Controller> {
     lost: usize,
     /// Robots killed by [`Simulation::kill`].
     killed: usize,
+    /// Time per phase, when timed ([`Simulation::time_phases`]).
+    phase_times: Option<PhaseTimes>,
 }
 
 impl<C: Controller> Simulation<C> {
@@ -171,6 +179,7 @@ impl<C: Controller> Simulation<C> {
             tick: 0,
             lost: 0,
             killed: 0,
+            phase_times: None,
             facade,
             params,
             config,
@@ -191,15 +200,25 @@ impl<C: Controller> Simulation<C> {
 
     /// One tick: the phases of the module docs, in order.
     pub fn step_with<L: LoopFunctions<C::DomainReading>>(&mut self, loop_functions: &mut L) {
+        let live = self.robots.len() - self.lost - self.killed;
+        let mut clock = self.phase_times.take().map(PhaseClock::start);
         self.sense();
+        lap(&mut clock, Phase::Sense);
         self.control();
+        lap(&mut clock, Phase::Control);
         self.gripper_and_radio_out();
+        lap(&mut clock, Phase::GripperAndRadio);
         self.drive();
+        lap(&mut clock, Phase::Drive);
         self.physics.step();
+        lap(&mut clock, Phase::Physics);
         self.odometry();
+        lap(&mut clock, Phase::Odometry);
         self.falls();
+        lap(&mut clock, Phase::Falls);
         let robots = &self.robots;
         self.radio.deliver(self.tick, |i| robots[i].alive);
+        lap(&mut clock, Phase::Delivery);
         self.tick += 1;
         let mut view = WorldView {
             tick: self.tick,
@@ -212,6 +231,18 @@ impl<C: Controller> Simulation<C> {
             lost: self.lost,
         };
         loop_functions.post_step(&mut view);
+        lap(&mut clock, Phase::LoopFunctions);
+        self.phase_times = clock.map(|c| c.finish(live));
+    }
+
+    /// Starts timing every phase of every tick from now on (`on`), from zero, or stops.
+    pub fn time_phases(&mut self, on: bool) {
+        self.phase_times = on.then(PhaseTimes::default);
+    }
+
+    /// The time spent per phase since [`Simulation::time_phases`] switched timing on.
+    pub fn phase_times(&self) -> Option<&PhaseTimes> {
+        self.phase_times.as_ref()
     }
 
     fn sense(&mut self) {
@@ -226,22 +257,47 @@ impl<C: Controller> Simulation<C> {
         );
     }
 
+    /// Every live robot's control step, a block of robots at a time, on several threads for a
+    /// large swarm (`sim::parallel`): each step reads only its robot's sensors, reading and
+    /// inbox, and writes only its controller and actuators.
     fn control(&mut self) {
-        for (i, c) in self.controllers.iter_mut().enumerate() {
-            if !self.robots[i].alive {
-                continue;
+        let (robots, sensors, readings, radio) = (
+            &self.robots,
+            &self.sensors,
+            &self.domain_readings,
+            &self.radio,
+        );
+        let step = |i: usize, c: &mut C, a: &mut Actuators<C::Message>| {
+            if !robots[i].alive {
+                return;
             }
-            let a = &mut self.actuators[i];
             a.linear_mps = 0.0;
             a.angular_radps = 0.0;
             a.gripper = GripperCommand::Hold;
             a.outbox.clear();
-            c.control_step(
-                &self.sensors[i],
-                &self.domain_readings[i],
-                self.radio.inbox(RobotId(i as u32)),
-                a,
-            );
+            let inbox = radio.inbox(RobotId(i as u32));
+            c.control_step(&sensors[i], &readings[i], inbox, a);
+        };
+        let block = |b: usize, cs: &mut [C], actuators: &mut [Actuators<C::Message>]| {
+            for (k, (c, a)) in cs.iter_mut().zip(actuators).enumerate() {
+                step(b * BLOCK + k, c, a);
+            }
+        };
+        let (controllers, actuators) = (&mut self.controllers, &mut self.actuators);
+        if on_threads(controllers.len()) {
+            use rayon::prelude::*;
+            let blocks = controllers.par_chunks_mut(BLOCK);
+            blocks
+                .zip(actuators.par_chunks_mut(BLOCK))
+                .enumerate()
+                .for_each(|(b, (cs, actuators))| block(b, cs, actuators));
+        } else {
+            let blocks = controllers
+                .chunks_mut(BLOCK)
+                .zip(actuators.chunks_mut(BLOCK));
+            for (b, (cs, actuators)) in blocks.enumerate() {
+                block(b, cs, actuators);
+            }
         }
     }
 
@@ -538,10 +594,8 @@ fn check_starts(facade: &Facade, params: &RobotParams, starts: &[Pose]) -> Resul
                 needed: params.fall_below_support,
             });
         }
-        let blocked = facade
-            .obstacles()
-            .iter()
-            .any(|o| o.distance_to(s.position) < r)
+        let around = Rect::new(x, y, x, y).inflated(r);
+        let blocked = facade.any_obstacle_near(&around, |o| o.distance_to(s.position) < r)
             || facade
                 .barriers()
                 .iter()
