@@ -10,7 +10,7 @@ use std::process::{Child, Command, Output, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
-use common::{fresh_dir, read_json, swarm_hh, text};
+use common::{TABLE_1, fresh_dir, read_json, swarm_hh, text};
 
 /// A protocol small enough for CI: every layout and arm, 3 robots, 3 intervals (64 runs).
 const TINY: [&str; 6] = ["--runs-scale", "0.01", "--robots", "3", "--iterations", "3"];
@@ -514,23 +514,6 @@ fn a_slurm_job_array_and_its_report_job_give_the_local_reproduce_json() {
         std::fs::remove_dir_all(d).unwrap();
     }
 }
-
-/// Table 1 as irace passes it to the target runner.
-const TABLE_1: [&str; 13] = [
-    "--theta=0.29",
-    "--alpha=0.99",
-    "--beta=0.01",
-    "--gamma=0.9",
-    "--reward_scale=running-max",
-    "--selector=roulette",
-    "--delta=0.5",
-    "--max_rounds=5",
-    "--s_x=0.5",
-    "--s_z=0.5",
-    "--k_rise=1",
-    "--k_omega=10",
-    "--r_avoid=0.46",
-];
 
 #[test]
 #[ignore = "needs a running Slurm and R + irace: ./scripts/test.sh installs them and starts a one-node Slurm"]

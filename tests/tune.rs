@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::{Command, Output};
 
-use common::{fresh_dir, swarm_hh, text};
+use common::{TABLE_1, fresh_dir, swarm_hh, text};
 
 /// A race small enough for CI: 2 robots, 3 intervals of 4 s, 12 instances, irace's minimum
 /// budget for this space.
@@ -30,23 +30,6 @@ fn tiny_race(out: &Path) -> Output {
         out.to_str().unwrap(),
     ])
 }
-
-/// Table 1 as the target runner's arguments (irace's first candidate, `configurations.txt`).
-const TABLE_1: [&str; 13] = [
-    "--theta=0.29",
-    "--alpha=0.99",
-    "--beta=0.01",
-    "--gamma=0.9",
-    "--reward_scale=running-max",
-    "--selector=roulette",
-    "--delta=0.5",
-    "--max_rounds=5",
-    "--s_x=0.5",
-    "--s_z=0.5",
-    "--k_rise=1",
-    "--k_omega=10",
-    "--r_avoid=0.46",
-];
 
 const CONFIG: [&str; 14] = [
     "--theta=0.29",

@@ -32,3 +32,21 @@ pub fn read_json(path: &Path) -> serde_json::Value {
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
+
+/// Table 1 as irace passes it to the target runner (irace's first candidate,
+/// `configurations.txt`).
+pub const TABLE_1: [&str; 13] = [
+    "--theta=0.29",
+    "--alpha=0.99",
+    "--beta=0.01",
+    "--gamma=0.9",
+    "--reward_scale=running-max",
+    "--selector=roulette",
+    "--delta=0.5",
+    "--max_rounds=5",
+    "--s_x=0.5",
+    "--s_z=0.5",
+    "--k_rise=1",
+    "--k_omega=10",
+    "--r_avoid=0.46",
+];
