@@ -149,6 +149,16 @@ impl Sensors {
             .copied()
             .zip(self.partner_support.iter().copied())
     }
+
+    /// Each docked partner the neighbour sensor sees, with its support.
+    pub fn partners_in_sight(&self) -> impl Iterator<Item = (&Neighbour, f64)> + '_ {
+        self.partners().filter_map(|(id, support)| {
+            self.neighbours
+                .iter()
+                .find(|n| n.id == id)
+                .map(|n| (n, support))
+        })
+    }
 }
 
 impl Default for Pose {

@@ -268,10 +268,8 @@ impl Crossing {
     /// over it (below [`HANGING_SUPPORT`]).
     fn holds_over_gap(&self, sensors: &Sensors) -> bool {
         sensors
-            .partners()
-            .filter(|(_, support)| *support < HANGING_SUPPORT)
-            .filter_map(|(id, _)| sensors.neighbours.iter().find(|n| n.id == id))
-            .any(|n| self.is_behind(n.offset))
+            .partners_in_sight()
+            .any(|(n, support)| support < HANGING_SUPPORT && self.is_behind(n.offset))
     }
 
     /// For a member that hangs over a gap (below [`HANGING_SUPPORT`]) behind a partner that
@@ -283,10 +281,8 @@ impl Crossing {
             return None;
         };
         let across_ahead = sensors
-            .partners()
-            .filter(|(_, support)| *support >= FULL_SUPPORT)
-            .filter_map(|(id, _)| sensors.neighbours.iter().find(|n| n.id == id))
-            .any(|n| n.offset.dot(&entering) > 0.0);
+            .partners_in_sight()
+            .any(|(n, support)| support >= FULL_SUPPORT && n.offset.dot(&entering) > 0.0);
         (sensors.support < HANGING_SUPPORT && across_ahead).then_some(-entering)
     }
 
@@ -701,10 +697,9 @@ fn dependent_behind(sensors: &Sensors) -> Option<Vector2<f64>> {
     }
     let forward = sensors.pose.forward();
     sensors
-        .partners()
+        .partners_in_sight()
         .filter(|&(_, support)| support < FULL_SUPPORT)
-        .filter_map(|(id, _)| sensors.neighbours.iter().find(|n| n.id == id))
-        .map(|n| n.offset.normalize())
+        .map(|(n, _)| n.offset.normalize())
         .find(|way| forward.dot(way) < 0.0)
 }
 

@@ -34,7 +34,7 @@ use super::BehaviourIo;
 use super::steering::{Driver, Steering};
 use crate::robot::avoidance::{Exemptions, Twist};
 use crate::sim::angle::wrap_angle;
-use crate::sim::controller::{FULL_SUPPORT, GripperCommand, RobotId, Sensors};
+use crate::sim::controller::{FULL_SUPPORT, GripperCommand, Pose, RobotId, Sensors};
 
 /// How structures are formed (shared by sweeping and bridging).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -473,12 +473,11 @@ pub fn join_command(
             outward,
         } if outward.norm() > 0.5 => {
             let queue = slot_offset + outward * (params.queue_distance_m + 2.0 * body_radius_m);
-            let twist = if queue.norm() > QUEUE_ARRIVED_M {
-                steering.steer_towards(pose, queue, 0.5)
-            } else {
-                Twist::STOP
-            };
-            (twist, GripperCommand::Hold, None)
+            (
+                stand_at(steering, pose, queue, QUEUE_ARRIVE_M),
+                GripperCommand::Hold,
+                None,
+            )
         }
         Role::Wait { slot_offset, .. } => {
             let distance_m = slot_offset.norm();
@@ -531,13 +530,7 @@ pub fn drive_to_slot(
             ..
         } if !approach.may_grip => {
             let stand_off = slot_offset + outward * STAND_OFF_M;
-            let twist = if stand_off.norm() > QUEUE_ARRIVED_M {
-                driver
-                    .steering
-                    .steer_towards(&sensors.pose, stand_off, ARRIVE_M)
-            } else {
-                Twist::STOP
-            };
+            let twist = stand_at(&driver.steering, &sensors.pose, stand_off, ARRIVE_M);
             (twist, GripperCommand::Hold, Exemptions::default())
         }
         ref role => {
@@ -596,6 +589,19 @@ const ARRIVE_M: f64 = 0.3;
 /// metres: beyond the reach of a chain's reversal (`ShuttleParams::reverse_distance_m`), a
 /// few seconds' drive from the slot.
 const STAND_OFF_M: f64 = 0.5;
+
+/// Drive to the point `offset` from the robot (slowing within `arrive_radius_m` of it) and stand
+/// once within [`QUEUE_ARRIVED_M`] of it: a waiter's place in the queue, a claimant's stand-off.
+fn stand_at(steering: &Steering, pose: &Pose, offset: Vector2<f64>, arrive_radius_m: f64) -> Twist {
+    if offset.norm() > QUEUE_ARRIVED_M {
+        steering.steer_towards(pose, offset, arrive_radius_m)
+    } else {
+        Twist::STOP
+    }
+}
+
+/// A waiter slows within this distance of its place in the queue, metres.
+const QUEUE_ARRIVE_M: f64 = 0.5;
 
 /// A waiting robot this close to its place in the queue, metres, stands.
 const QUEUE_ARRIVED_M: f64 = 0.15;
