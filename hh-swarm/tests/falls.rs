@@ -3,7 +3,9 @@
 mod common;
 
 use common::{Scripted, gap_facade, sim, ticks};
+use hh_swarm::sim::body::RobotParams;
 use hh_swarm::sim::controller::{Pose, RobotId};
+use hh_swarm::sim::{SimConfig, Simulation};
 
 #[test]
 fn lone_robot_falls_into_gap() {
@@ -37,7 +39,7 @@ fn robot_stopping_with_half_its_body_over_the_edge_does_not_fall() {
 
 /// Five robots in a line along +x, 0.62 m apart (2 cm edge to edge), each docking to the one
 /// ahead at tick 0, then all driving at 0.5 m/s from tick 1.
-fn chain_of_five(gap_m: f64) -> hh_swarm::sim::Simulation<Scripted> {
+fn chain_of_five(gap_m: f64) -> Simulation<Scripted> {
     let starts: Vec<Pose> = (0..5)
         .map(|k| Pose::new(2.88 - 0.62 * k as f64, 1.0, 0.0))
         .collect();
@@ -77,4 +79,53 @@ fn undocked_line_of_five_loses_robots_in_the_same_gap() {
     let mut s = sim(gap_facade(0.6, vec![]), &starts, controllers);
     s.run(ticks(9.0), &mut ());
     assert_eq!(s.lost_count(), 5);
+}
+
+/// Robot 1, docked at tick 0 to robot 0 behind it, is driven with it over the edge of a 0.6 m
+/// gap until it hangs (support ≈ 0.04) and robot 0's rim is 3 cm over the edge (support ≈ 0.98).
+fn hanging_from_a_robot_at_the_edge(params: RobotParams) -> Simulation<Scripted> {
+    let starts = [Pose::new(2.83, 1.0, 0.0), Pose::new(3.45, 1.0, 0.0)];
+    let drive = |dock| Scripted {
+        linear_mps: 0.5,
+        start_tick: 1,
+        stop_tick: Some(1 + ticks(0.8)),
+        dock,
+        ..Scripted::default()
+    };
+    let controllers = vec![drive(vec![]), drive(vec![RobotId(0)])];
+    Simulation::new(
+        gap_facade(0.6, vec![]),
+        params,
+        SimConfig::default(),
+        &starts,
+        controllers,
+    )
+    .unwrap()
+}
+
+#[test]
+fn a_robot_standing_on_a_surface_but_for_its_rim_anchors_a_hanging_partner() {
+    let mut s = hanging_from_a_robot_at_the_edge(RobotParams::default());
+    s.run(ticks(2.0), &mut ());
+    let anchor = s.robot(RobotId(0)).unwrap().support;
+    assert!(anchor > 0.95 && anchor < 0.99, "anchor support {anchor}");
+    assert!(s.robot(RobotId(1)).unwrap().support < 0.5);
+    assert_eq!(s.lost_count(), 0, "the partner fell");
+    assert_eq!(s.links().count(), 1);
+}
+
+#[test]
+fn a_robot_with_less_than_anchor_support_holds_nobody() {
+    let params = RobotParams {
+        anchor_support: 0.99,
+        ..RobotParams::default()
+    };
+    let mut s = hanging_from_a_robot_at_the_edge(params);
+    s.run(ticks(2.0), &mut ());
+    assert!(s.is_alive(RobotId(0)));
+    assert!(
+        !s.is_alive(RobotId(1)),
+        "held by a robot below anchor support"
+    );
+    assert_eq!(s.lost_count(), 1);
 }

@@ -75,8 +75,9 @@ fn commands_are_clamped_to_the_robot_limits() {
 }
 
 #[test]
-fn a_resting_robot_is_pushed_by_one_driving_into_it() {
-    // Robot 1 stands still long enough to fall asleep in the physics, then robot 0 arrives.
+fn a_standing_robot_holds_its_ground_against_one_driving_into_it() {
+    // Robot 1 stands still long enough to fall asleep in the physics, then robot 0 drives into
+    // it: a standing robot's suction cups and braked wheels hold it, so the driving one stops.
     let starts = [Pose::new(1.0, 3.0, 0.0), Pose::new(5.0, 3.0, 0.0)];
     let controllers = vec![
         Scripted {
@@ -88,8 +89,27 @@ fn a_resting_robot_is_pushed_by_one_driving_into_it() {
     ];
     let mut s = sim(flat_facade(8.0, 6.0, vec![]), &starts, controllers);
     s.run(ticks(14.0), &mut ());
+    let stood = s.robot(RobotId(1)).unwrap().pose.position;
+    let pusher = s.robot(RobotId(0)).unwrap().pose.position;
+    assert!(
+        (stood.x - 5.0).abs() < 0.005,
+        "the standing robot moved to {stood}"
+    );
+    assert!(
+        pusher.x > 4.3 && (stood - pusher).norm() > 0.58,
+        "the driving robot at {pusher} did not stop at the standing one"
+    );
+}
+
+#[test]
+fn a_robot_that_drives_is_pushed_by_one_driving_faster_into_it() {
+    let starts = [Pose::new(1.0, 3.0, 0.0), Pose::new(3.0, 3.0, 0.0)];
+    let controllers = vec![Scripted::driving(0.5, 0.0), Scripted::driving(0.1, 0.0)];
+    let mut s = sim(flat_facade(12.0, 6.0, vec![]), &starts, controllers);
+    s.run(ticks(10.0), &mut ());
     let pushed = s.robot(RobotId(1)).unwrap().pose.position;
     let pusher = s.robot(RobotId(0)).unwrap().pose.position;
-    assert!(pushed.x > 5.5, "the resting robot was pushed to {pushed}");
+    // On its own it would be at 4.0; pushed from 5 s on, both go at about 0.3 m/s.
+    assert!(pushed.x > 4.5, "the slower robot was not pushed: {pushed}");
     assert!((pushed - pusher).norm() > 0.58);
 }

@@ -31,9 +31,14 @@ pub struct RobotParams {
     pub dock_range_m: f64,
     /// Gripper links one robot can hold (2 makes lines and chains).
     pub max_links: usize,
-    /// A docked robot with too little support is held if it is at most this many links from a
-    /// fully supported robot of its structure.
+    /// A docked robot with too little support is held if it is at most this many links from an
+    /// anchor of its structure (see `anchor_support`).
     pub max_unsupported_links: usize,
+    /// Support at or above which a docked robot anchors its structure: its gripper's load rests
+    /// on a robot standing on a surface but for a rim (0.95: about 6 cm of a 0.3 m body's rim
+    /// over the edge). Not in the paper, which says only that links keep robots "from falling
+    /// when they lose contact with the surface".
+    pub anchor_support: f64,
     /// A robot whose support falls below this fraction falls (Sect. 4: one half).
     pub fall_below_support: f64,
     /// Half the distance between the wheels, metres: weighs a member's turning command against
@@ -56,6 +61,7 @@ impl Default for RobotParams {
             dock_range_m: 0.05,
             max_links: 2,
             max_unsupported_links: 2,
+            anchor_support: 0.95,
             fall_below_support: 0.5,
             wheel_half_track_m: 0.25,
         }
@@ -67,9 +73,10 @@ pub type RobotParamsError = OutOfRange;
 
 impl RobotParams {
     /// Checks every field against its range: lengths, speeds and the mass finite and positive
-    /// (`cliff_probe_ahead_m` and `cliff_probe_bearing_rad` may be 0), support a fraction, and
-    /// bounds that keep a body a robot (5 cm to 1 m of radius, top speeds of 0.01 to 10 m/s and
-    /// rad/s, at most 64 IR rays and 8 gripper links).
+    /// (`cliff_probe_ahead_m` and `cliff_probe_bearing_rad` may be 0), support a fraction,
+    /// `anchor_support` from `fall_below_support` to 1, and bounds that keep a body a robot (5 cm
+    /// to 1 m of radius, top speeds of 0.01 to 10 m/s and rad/s, at most 64 IR rays and 8
+    /// gripper links).
     pub fn validate(&self) -> Result<(), RobotParamsError> {
         let fields = [
             ("robot.radius_m", self.radius_m, Range::closed(0.05, 1.0)),
@@ -135,7 +142,9 @@ impl RobotParams {
         for (field, value, range) in fields {
             range.check(field, value)?;
         }
-        Ok(())
+        // An anchor stands on its own: at or above the fall threshold.
+        Range::closed(self.fall_below_support, 1.0)
+            .check("robot.anchor_support", self.anchor_support)
     }
 
     /// Clamps a commanded (v, ω) to the robot's limits; a non-finite command becomes 0.
@@ -151,5 +160,23 @@ impl RobotParams {
             clamp(linear_mps, self.max_linear_mps),
             clamp(angular_radps, self.max_angular_radps),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_anchor_below_the_fall_threshold_is_refused_by_name() {
+        assert_eq!(RobotParams::default().validate(), Ok(()));
+        let params = RobotParams {
+            fall_below_support: 0.6,
+            anchor_support: 0.55,
+            ..RobotParams::default()
+        };
+        let err = params.validate().unwrap_err();
+        assert_eq!(err.field, "robot.anchor_support");
+        assert!(err.to_string().contains("[0.6, 1]"), "{err}");
     }
 }

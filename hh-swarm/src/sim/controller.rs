@@ -129,10 +129,10 @@ pub struct Sensors {
     /// The support of each robot in `docked_to` (same order), which a partner reports over the
     /// gripper's contacts: a robot lets go of a partner only if the partner stands on its own.
     pub partner_support: Vec<f64>,
-    /// Whether this robot stands wholly on a surface and is the only robot that does within the
-    /// hold's reach (`max_unsupported_links`) of some robot of its structure that hangs (support
-    /// below the fall threshold plus a margin): were it to lose its footing, that robot would
-    /// fall. The load its links carry tells it.
+    /// Whether this robot anchors its structure (`RobotParams::anchor_support`) and is the only
+    /// anchor within the hold's reach (`max_unsupported_links`) of some robot of its structure
+    /// that hangs (support below the fall threshold plus a margin): were it to lose its footing,
+    /// that robot would fall. The load its links carry tells it.
     pub sole_support: bool,
 }
 

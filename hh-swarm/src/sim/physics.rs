@@ -24,6 +24,12 @@ pub(crate) struct JointKey(ImpulseJointHandle);
 /// Friction between bodies sliding past each other in the facade plane.
 const BODY_FRICTION: f32 = 0.1;
 
+/// Below this linear speed a robot stands and holds its ground (see [`Physics::set_velocity`]).
+const STANDING_SPEED_MPS: f64 = 1e-6;
+
+/// Dominance group of a standing robot over driving ones.
+const STANDING_DOMINANCE: i8 = 1;
+
 pub(crate) struct Physics {
     world: PhysicsWorld,
     /// Body of each robot by index; `None` once the robot is removed.
@@ -95,6 +101,12 @@ impl Physics {
     }
 
     /// Sets a robot's velocity for the next step: linear (m/s, facade frame) and angular (rad/s).
+    ///
+    /// A robot that does not drive (no linear velocity; it may turn on the spot) holds its
+    /// ground: its suction cups and braked wheels resist more than a driving robot's wheels can
+    /// push, so in a contact between the two only the driving one gives way (rapier's dominance
+    /// groups; joints are not affected). Two robots that both drive, or both stand, push each
+    /// other as equal masses.
     pub(crate) fn set_velocity(&mut self, index: usize, linear: Vector2<f64>, angular_radps: f64) {
         // rapier records the change in a list it empties every step, growing it again here.
         #[cfg(test)]
@@ -104,6 +116,8 @@ impl Physics {
             let body = &mut self.world.bodies[handle];
             body.set_linvel(vec(linear), moving);
             body.set_angvel(angular_radps as f32, moving);
+            let stands = linear.norm_squared() < STANDING_SPEED_MPS * STANDING_SPEED_MPS;
+            body.set_dominance_group(if stands { STANDING_DOMINANCE } else { 0 });
         }
     }
 

@@ -45,6 +45,8 @@ pub struct Scripted {
     pub linear_mps: f64,
     pub angular_radps: f64,
     pub start_tick: u64,
+    /// The tick from which it stands again (`None`: it drives on).
+    pub stop_tick: Option<u64>,
     pub dock: Vec<RobotId>,
     pub undock_all_at: Option<u64>,
     pub broadcast: bool,
@@ -95,7 +97,8 @@ impl Controller for Scripted {
         if self.undock_all_at == Some(sensors.tick) {
             actuators.gripper = GripperCommand::UndockAll;
         }
-        if sensors.tick >= self.start_tick {
+        if sensors.tick >= self.start_tick && self.stop_tick.is_none_or(|stop| sensors.tick < stop)
+        {
             actuators.set_velocity(self.linear_mps, self.angular_radps);
         }
         self.last = Some(sensors.clone());

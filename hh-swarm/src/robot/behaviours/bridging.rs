@@ -86,7 +86,7 @@ pub struct BridgingParams {
     /// Speed of the chain, m/s (default 0.3).
     pub speed_mps: f64,
     /// Fewest robots a chain sets off with (default 3). With the simulation's default of holding
-    /// robots up to 2 links from a fully supported one, a chain of 4 or more holds its members
+    /// robots up to 2 links from an anchor (`RobotParams::anchor_support`), a chain of 4 or more holds its members
     /// over gaps up to 2 × 0.64 − 0.3 − 0.05 (the probes' look-ahead) − 0.02 ≈ 0.91 m: the robot
     /// three links behind the head stands wholly on the surface until the head, half on the far
     /// side, stands on its own. A chain of 3 has no such robot: its head goes no further than
@@ -437,8 +437,8 @@ const HANGING_SUPPORT: f64 = 0.6;
 /// surface).
 const ALONGSIDE_SUPPORT: f64 = 0.85;
 
-/// The simulation's default hold: a robot hangs safely at most this many links from a robot
-/// with full support (`RobotParams::max_unsupported_links`).
+/// The simulation's default hold: a robot hangs safely at most this many links from an anchor
+/// (`RobotParams::max_unsupported_links`).
 const HOLD_LINKS: f64 = 2.0;
 
 /// Margin on the hold's reach, metres: the chain moves on a few centimetres while the other

@@ -10,6 +10,12 @@
 //!   against the travel drive backwards) and reverse at barriers and gaps ([`super::shuttle`]).
 //!   A robot still without a slot at the time-out sweeps on its own, turning round where the line
 //!   would reverse.
+//! - **Links from an earlier behaviour** (a bridging chain caught over a gap, say) are not a line:
+//!   turned onto the x axis, such a structure would swing its hanging members sideways over the
+//!   edge. A robot docked when sweeping takes over lets go of them as free robots do, once that
+//!   drops nobody ([`Driver::settle_links`]), and then forms or joins a line.
+//!
+//! [`Driver::settle_links`]: super::steering::Driver::settle_links
 
 use nalgebra::Vector2;
 use rand::Rng;
@@ -22,7 +28,7 @@ use super::formation::{
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::Driver;
 use super::{BehaviourIo, BehaviourParams};
-use crate::robot::avoidance::Reaction;
+use crate::robot::avoidance::{Reaction, Twist};
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::GripperCommand;
 use hh_core::Heuristic;
@@ -69,6 +75,8 @@ pub struct Sweeping {
     moving: bool,
     /// Whether the avoidance acted last tick (a lone sweeper turns round when it starts to).
     avoiding: bool,
+    /// Whether links left by an earlier behaviour are still held (see the module docs).
+    inherited_links: bool,
     begun_s: f64,
 }
 
@@ -83,6 +91,7 @@ impl Sweeping {
             shuttle: Shuttle::default(),
             moving: false,
             avoiding: false,
+            inherited_links: false,
             begun_s: 0.0,
         }
     }
@@ -121,11 +130,17 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
         self.shuttle = Shuttle::default();
         self.moving = false;
         self.avoiding = false;
+        self.inherited_links = !io.sensors.docked_to.is_empty();
         self.begun_s = io.sensors.time_s;
     }
 
     fn apply(&mut self, io: &mut BehaviourIo<'a>, rng: &mut dyn Rng) {
         let sensors = io.sensors;
+        self.inherited_links &= !sensors.docked_to.is_empty();
+        if self.inherited_links {
+            self.driver.drive_free(io, Twist::STOP, rng);
+            return;
+        }
         let r = self.body_radius_m;
         let survey =
             self.formation
@@ -181,8 +196,9 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::behaviours::test_support::{neighbour, run_once_as};
+    use crate::robot::behaviours::test_support::{neighbour, run_once_as, run_once_formed_as};
     use crate::sim::controller::{CliffReading, Pose, RobotId, Sensors};
+    use std::f64::consts::FRAC_PI_2;
 
     /// Robot 1 docked below anchor 0, which faces +x; nobody else in sight.
     fn member_below_anchor(heading: f64) -> Sensors {
@@ -192,6 +208,7 @@ mod tests {
             pose: Pose::new(2.0, 2.0, heading),
             neighbours: vec![anchor],
             docked_to: vec![RobotId(0)],
+            partner_support: vec![1.0],
             support: 1.0,
             ..Sensors::default()
         }
@@ -200,13 +217,13 @@ mod tests {
     #[test]
     fn a_complete_line_drives_along_x_with_members_facing_either_way() {
         let mut sweeping = Sweeping::new(&BehaviourParams::default());
-        let motion = run_once_as(&mut sweeping, &member_below_anchor(PI), RobotId(1), 0);
+        let motion = run_once_formed_as(&mut sweeping, &member_below_anchor(PI), RobotId(1), 0);
         assert_eq!(
             (motion.linear_mps, motion.angular_radps),
             (-0.5, 0.0),
             "facing −x, it backs the line along +x"
         );
-        let motion = run_once_as(&mut sweeping, &member_below_anchor(0.0), RobotId(1), 0);
+        let motion = run_once_formed_as(&mut sweeping, &member_below_anchor(0.0), RobotId(1), 0);
         assert_eq!(motion.linear_mps, 0.5);
     }
 
@@ -219,13 +236,29 @@ mod tests {
             centre: true,
             right: false,
         };
-        let motion = run_once_as(&mut sweeping, &sensors, RobotId(1), 0);
+        let motion = run_once_formed_as(&mut sweeping, &sensors, RobotId(1), 0);
         assert_eq!(motion.linear_mps, -0.5);
         assert_eq!(
             motion.gripper,
             GripperCommand::Hold,
             "a member never lets go of its line"
         );
+    }
+
+    #[test]
+    fn links_left_by_an_earlier_behaviour_go_once_that_drops_nobody() {
+        // Docked when sweeping takes over, facing along z (a bridging chain, say): not a line.
+        let mut sweeping = Sweeping::new(&BehaviourParams::default());
+        let mut sensors = member_below_anchor(FRAC_PI_2);
+        let motion = run_once_as(&mut sweeping, &sensors, RobotId(1), 0);
+        assert_eq!(motion.gripper, GripperCommand::UndockAll);
+        assert_eq!((motion.linear_mps, motion.angular_radps), (0.0, 0.0));
+        // The partner hangs: the robot holds it, standing still, and does not turn onto x.
+        let mut sweeping = Sweeping::new(&BehaviourParams::default());
+        sensors.partner_support = vec![0.2];
+        let motion = run_once_as(&mut sweeping, &sensors, RobotId(1), 0);
+        assert_eq!(motion.gripper, GripperCommand::Hold);
+        assert_eq!((motion.linear_mps, motion.angular_radps), (0.0, 0.0));
     }
 
     #[test]

@@ -42,3 +42,37 @@ pub fn run_once_as(
     behaviour.apply(&mut io, &mut rng);
     motion
 }
+
+/// `begin` as robot `id` holding no links, then one `apply` with `sensors`: a structure that
+/// formed under this behaviour, not one left by an earlier behaviour.
+pub fn run_once_formed_as(
+    behaviour: &mut dyn Behaviour,
+    sensors: &Sensors,
+    id: RobotId,
+    seed: u64,
+) -> Motion {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut motion = Motion::default();
+    let before = Sensors {
+        docked_to: Vec::new(),
+        partner_support: Vec::new(),
+        ..sensors.clone()
+    };
+    behaviour.begin(
+        &mut BehaviourIo {
+            id,
+            sensors: &before,
+            motion: &mut motion,
+        },
+        &mut rng,
+    );
+    behaviour.apply(
+        &mut BehaviourIo {
+            id,
+            sensors,
+            motion: &mut motion,
+        },
+        &mut rng,
+    );
+    motion
+}

@@ -9,8 +9,8 @@
 //! 5. **physics** — one rapier2d step (contacts, joints);
 //! 6. **odometry** — new poses, distance and speed over the tick;
 //! 7. **falls** — support is measured; robots below `fall_below_support` fall and are removed,
-//!    unless at most `max_unsupported_links` links from a fully supported robot of their
-//!    structure;
+//!    unless at most `max_unsupported_links` links from an anchor of their structure (a robot
+//!    with at least `anchor_support`);
 //! 8. **radio delivery** — messages due are put into inboxes for the next control step;
 //! 9. **loop functions** — the domain's `post_step` sees the new state (and writes each robot's
 //!    domain sensor reading for its next control step).
@@ -56,9 +56,7 @@ use nalgebra::{Point2, Vector2};
 
 use crate::sim::assembly::{Command, Links, SoleSupports, TwistSolver};
 use crate::sim::body::RobotParams;
-use crate::sim::controller::{
-    Actuators, Controller, FULL_SUPPORT, GripperCommand, Pose, RobotId, Sensors,
-};
+use crate::sim::controller::{Actuators, Controller, GripperCommand, Pose, RobotId, Sensors};
 use crate::sim::facade::{Facade, Rect};
 use crate::sim::parallel::{BLOCK, on_threads};
 use crate::sim::physics::Physics;
@@ -436,9 +434,9 @@ impl<C: Controller> Simulation<C> {
             return;
         }
         if self.links.any() {
-            let robots = &self.robots;
+            let (robots, anchor) = (&self.robots, self.params.anchor_support);
             self.links.hops_from(
-                |i| robots[i].alive && robots[i].support >= FULL_SUPPORT,
+                |i| robots[i].alive && robots[i].support >= anchor,
                 &mut self.hops,
             );
         }
@@ -469,10 +467,10 @@ impl<C: Controller> Simulation<C> {
             }
             return;
         }
-        let robots = &self.robots;
+        let (robots, anchor) = (&self.robots, self.params.anchor_support);
         let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
         self.links.sole_supports(
-            |i| robots[i].alive && robots[i].support >= FULL_SUPPORT,
+            |i| robots[i].alive && robots[i].support >= anchor,
             |i| robots[i].alive && robots[i].support < hang_below,
             self.params.max_unsupported_links,
             &mut self.sole_buffers,
