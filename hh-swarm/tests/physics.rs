@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{Scripted, flat_facade, sim, ticks};
+use common::{Scripted, flat_facade, gap_facade, sim, ticks};
 use hh_swarm::sim::controller::{Pose, RobotId};
 use hh_swarm::sim::facade::Obstacle;
 
@@ -75,9 +75,26 @@ fn commands_are_clamped_to_the_robot_limits() {
 }
 
 #[test]
-fn a_standing_robot_holds_its_ground_against_one_driving_into_it() {
-    // Robot 1 stands still long enough to fall asleep in the physics, then robot 0 drives into
-    // it: a standing robot's suction cups and braked wheels hold it, so the driving one stops.
+fn a_robot_standing_at_an_edge_holds_its_ground_against_one_driving_into_it() {
+    // Robot 1 stands with its rim 10 cm over the edge of a gap; robot 0 drives into it: a
+    // standing robot's suction cups and braked wheels hold it, so the driving one stops.
+    let starts = [Pose::new(1.0, 1.0, 0.0), Pose::new(3.3, 1.0, 0.0)];
+    let controllers = vec![Scripted::driving(0.5, 0.0), Scripted::default()];
+    let mut s = sim(gap_facade(0.6, vec![]), &starts, controllers);
+    s.run(ticks(10.0), &mut ());
+    assert!(s.is_alive(RobotId(1)), "pushed into the gap");
+    let stood = s.robot(RobotId(1)).unwrap().pose.position;
+    let pusher = s.robot(RobotId(0)).unwrap().pose.position;
+    assert!((stood.x - 3.3).abs() < 0.005, "the standing robot moved to {stood}");
+    assert!(
+        pusher.x > 2.6 && (stood - pusher).norm() > 0.58,
+        "the driving robot at {pusher} did not stop at the standing one"
+    );
+}
+
+#[test]
+fn a_resting_robot_is_pushed_by_one_driving_into_it() {
+    // Robot 1 stands still long enough to fall asleep in the physics, then robot 0 arrives.
     let starts = [Pose::new(1.0, 3.0, 0.0), Pose::new(5.0, 3.0, 0.0)];
     let controllers = vec![
         Scripted {
@@ -89,16 +106,10 @@ fn a_standing_robot_holds_its_ground_against_one_driving_into_it() {
     ];
     let mut s = sim(flat_facade(8.0, 6.0, vec![]), &starts, controllers);
     s.run(ticks(14.0), &mut ());
-    let stood = s.robot(RobotId(1)).unwrap().pose.position;
+    let pushed = s.robot(RobotId(1)).unwrap().pose.position;
     let pusher = s.robot(RobotId(0)).unwrap().pose.position;
-    assert!(
-        (stood.x - 5.0).abs() < 0.005,
-        "the standing robot moved to {stood}"
-    );
-    assert!(
-        pusher.x > 4.3 && (stood - pusher).norm() > 0.58,
-        "the driving robot at {pusher} did not stop at the standing one"
-    );
+    assert!(pushed.x > 5.5, "the resting robot was pushed to {pushed}");
+    assert!((pushed - pusher).norm() > 0.58);
 }
 
 #[test]

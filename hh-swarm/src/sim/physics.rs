@@ -102,12 +102,18 @@ impl Physics {
 
     /// Sets a robot's velocity for the next step: linear (m/s, facade frame) and angular (rad/s).
     ///
-    /// A robot that does not drive (no linear velocity; it may turn on the spot) holds its
-    /// ground: its suction cups and braked wheels resist more than a driving robot's wheels can
-    /// push, so in a contact between the two only the driving one gives way (rapier's dominance
-    /// groups; joints are not affected). Two robots that both drive, or both stand, push each
-    /// other as equal masses.
-    pub(crate) fn set_velocity(&mut self, index: usize, linear: Vector2<f64>, angular_radps: f64) {
+    /// A robot that stands at an edge (`at_edge`: not wholly on a surface) and does not drive (no
+    /// linear velocity; it may turn on the spot) holds its ground: its suction cups and braked
+    /// wheels resist more than a driving robot's wheels can push, so in a contact between the
+    /// two only the driving one gives way (rapier's dominance groups; joints are not affected).
+    /// Anywhere else robots push each other as equal masses.
+    pub(crate) fn set_velocity(
+        &mut self,
+        index: usize,
+        linear: Vector2<f64>,
+        angular_radps: f64,
+        at_edge: bool,
+    ) {
         // rapier records the change in a list it empties every step, growing it again here.
         #[cfg(test)]
         let _inside = crate::sim::allocation_tests::InsidePhysics::enter();
@@ -116,8 +122,8 @@ impl Physics {
             let body = &mut self.world.bodies[handle];
             body.set_linvel(vec(linear), moving);
             body.set_angvel(angular_radps as f32, moving);
-            let stands = linear.norm_squared() < STANDING_SPEED_MPS * STANDING_SPEED_MPS;
-            body.set_dominance_group(if stands { STANDING_DOMINANCE } else { 0 });
+            let holds = at_edge && linear.norm_squared() < STANDING_SPEED_MPS.powi(2);
+            body.set_dominance_group(if holds { STANDING_DOMINANCE } else { 0 });
         }
     }
 

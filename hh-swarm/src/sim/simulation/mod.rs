@@ -56,7 +56,9 @@ use nalgebra::{Point2, Vector2};
 
 use crate::sim::assembly::{Command, Links, SoleSupports, TwistSolver};
 use crate::sim::body::RobotParams;
-use crate::sim::controller::{Actuators, Controller, GripperCommand, Pose, RobotId, Sensors};
+use crate::sim::controller::{
+    Actuators, Controller, FULL_SUPPORT, GripperCommand, Pose, RobotId, Sensors,
+};
 use crate::sim::facade::{Facade, Rect};
 use crate::sim::parallel::{BLOCK, on_threads};
 use crate::sim::physics::Physics;
@@ -401,9 +403,11 @@ impl<C: Controller> Simulation<C> {
                 lambda,
             );
         }
-        for (i, c) in self.commands.iter().enumerate() {
-            if self.robots[i].alive {
-                self.physics.set_velocity(i, c.linear, c.angular_radps);
+        for (i, (c, r)) in self.commands.iter().zip(&self.robots).enumerate() {
+            if r.alive {
+                let at_edge = r.support < FULL_SUPPORT;
+                self.physics
+                    .set_velocity(i, c.linear, c.angular_radps, at_edge);
             }
         }
     }
