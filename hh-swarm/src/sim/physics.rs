@@ -5,9 +5,38 @@
 //! Robots are driven by velocity: each tick the simulation sets every robot's linear and angular
 //! velocity from its (resolved) wheel command, and the solver then resolves contacts and joints
 //! within the step, so obstacles, barriers and other robots push back.
+//!
+//! # The hybrid: free robots skip the solver
+//!
+//! rapier finds a step's contacts at the poses the step starts from, between colliders closer
+//! than its prediction distance (`IntegrationParameters::prediction_distance`, 2 cm); a body
+//! with no such contact and no joint is moved by its velocity alone, in
+//! `num_solver_iterations` substeps of `dt / n` each (`RigidBodyVelocity::integrate_linearized`
+//! in the staged solver: the rotation turned by `ω dt/n`, linearised and renormalised, the
+//! translation moved by `v dt/n`; no gravity, no damping). Most of a step's cost is per body
+//! (broad phase, narrow phase, solver bodies), whether it touches anything or not.
+//!
+//! So each tick, before the step, every robot is classified:
+//!
+//! - **free**: no gripper link, and no other robot, obstacle or barrier within its radius plus
+//!   the distance both could travel in the tick (top speed, or the fastest command of the tick
+//!   if faster) plus the prediction distance plus 1 mm (conservative: rapier itself would need
+//!   only the prediction distance). A free robot's body is disabled (out of the broad phase,
+//!   the narrow phase and the solver) and its pose is integrated here, with rapier's own
+//!   `Rot2`/`Vec2` operations in rapier's order ([`integrate`]), so the pose is the one
+//!   rapier's step would give, to f32 rounding;
+//! - **stepped**: everything else. Its body is (re-)enabled at its current pose and rapier
+//!   steps it, contacts and joints as before. A robot docking is synced and enabled at once.
+//!
+//! When every robot is free the step is skipped altogether. Free and stepped robots are more
+//! than a step apart, so neither can touch the other within the tick. rapier rebuilds the
+//! broad-phase entries of a re-enabled body, so the solver may meet contacts in another order
+//! than without the hybrid: trajectories agree to rounding, not bit for bit, with a run that
+//! steps every body. The classification depends on poses and commands alone: results stay a
+//! pure function of configuration and seed, whatever the thread count.
 
 use nalgebra::{Point2, Vector2};
-use rapier2d::math::{Pose as RapierPose, Vector};
+use rapier2d::math::{Pose as RapierPose, Rotation, Vector};
 use rapier2d::prelude::{
     ColliderBuilder, FixedJointBuilder, ImpulseJointHandle, PhysicsWorld, RevoluteJointBuilder,
     RigidBodyBuilder, RigidBodyHandle,
@@ -15,7 +44,10 @@ use rapier2d::prelude::{
 
 use crate::sim::body::RobotParams;
 use crate::sim::controller::Pose;
-use crate::sim::facade::{Facade, Obstacle};
+use crate::sim::facade::{Facade, Obstacle, Rect};
+
+#[cfg(test)]
+mod tests;
 
 /// A gripper link in the physics world.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -24,10 +56,47 @@ pub(crate) struct JointKey(ImpulseJointHandle);
 /// Friction between bodies sliding past each other in the facade plane.
 const BODY_FRICTION: f32 = 0.1;
 
+/// Slack added to the free margin for f32 rounding of poses, metres.
+const FREE_SLACK_M: f64 = 1e-3;
+
 pub(crate) struct Physics {
     world: PhysicsWorld,
-    /// Body of each robot by index; `None` once the robot is removed.
-    robots: Vec<Option<RigidBodyHandle>>,
+    /// Each robot by index.
+    robots: Vec<Robot>,
+    /// Radius and top speed of the robots (all alike), metres and m/s.
+    radius_m: f64,
+    max_linear_mps: f64,
+    /// Each robot's distance to the nearest static collider, as last measured.
+    clearance: Vec<Clearance>,
+    /// Scratch: whether each robot is free this tick.
+    free_now: Vec<bool>,
+    pub(crate) stats: [u64; 8],
+    off: bool,
+}
+
+impl Drop for Physics {
+    fn drop(&mut self) {
+        if std::env::var("HYBRID_STATS").is_ok() {
+            let s = self.stats;
+            eprintln!("robots={} free_frac={:.3} to_free/robot-tick={:.4} to_stepped/robot-tick={:.4} skipped_ticks={} ticks={} classify_ns/rt={:.0} step_ns/rt={:.0}", self.robots.len(), s[0] as f64 / s[1] as f64, s[2] as f64 / s[1] as f64, s[3] as f64 / s[1] as f64, s[4], s[5], s[6] as f64 / s[1] as f64, s[7] as f64 / s[1] as f64);
+        }
+    }
+}
+
+/// One robot as the hybrid keeps it (module docs).
+#[derive(Clone, Copy)]
+struct Robot {
+    /// Its body; `None` once the robot is removed.
+    body: Option<RigidBodyHandle>,
+    /// Integrated here, its body disabled; `translation` and `rotation` hold its pose.
+    free: bool,
+    translation: Vector,
+    rotation: Rotation,
+    /// The velocity command of this tick, as rapier stores it.
+    linvel: Vector,
+    angvel: f32,
+    /// Gripper links holding it.
+    joints: u32,
 }
 
 fn vec(v: Vector2<f64>) -> Vector {
@@ -69,6 +138,12 @@ impl Physics {
         Self {
             world,
             robots: Vec::new(),
+            radius_m: 0.0,
+            max_linear_mps: 0.0,
+            clearance: Vec::new(),
+            free_now: Vec::new(),
+            stats: [0; 8],
+            off: std::env::var("HYBRID_OFF").is_ok(),
         }
     }
 
@@ -83,36 +158,50 @@ impl Physics {
             .mass(params.mass_kg as f32)
             .friction(BODY_FRICTION);
         let (handle, _) = self.world.insert(body, collider);
-        self.robots.push(Some(handle));
-        self.robots.len() - 1
+        let index = self.robots.len();
+        self.world.bodies[handle].user_data = index as u128;
+        let b = &self.world.bodies[handle];
+        self.robots.push(Robot {
+            body: Some(handle),
+            free: false,
+            translation: b.translation(),
+            rotation: *b.rotation(),
+            linvel: Vector::ZERO,
+            angvel: 0.0,
+            joints: 0,
+        });
+        self.clearance.push(Clearance::UNMEASURED);
+        self.radius_m = params.radius_m;
+        self.max_linear_mps = params.max_linear_mps;
+        index
     }
 
     /// Removes a robot's body, its collider and its joints (a fall).
     pub(crate) fn remove_robot(&mut self, index: usize) {
-        if let Some(handle) = self.robots[index].take() {
+        let robot = &mut self.robots[index];
+        robot.joints = 0;
+        if let Some(handle) = robot.body.take() {
             self.world.remove_body(handle);
         }
     }
 
     /// Sets a robot's velocity for the next step: linear (m/s, facade frame) and angular (rad/s).
     pub(crate) fn set_velocity(&mut self, index: usize, linear: Vector2<f64>, angular_radps: f64) {
-        // rapier records the change in a list it empties every step, growing it again here.
-        #[cfg(test)]
-        let _inside = crate::sim::allocation_tests::InsidePhysics::enter();
-        if let Some(handle) = self.robots[index] {
-            let moving = linear.x != 0.0 || linear.y != 0.0 || angular_radps != 0.0;
-            let body = &mut self.world.bodies[handle];
-            body.set_linvel(vec(linear), moving);
-            body.set_angvel(angular_radps as f32, moving);
-        }
+        let robot = &mut self.robots[index];
+        robot.linvel = vec(linear);
+        robot.angvel = angular_radps as f32;
     }
 
     /// A robot's pose and the unit vector along its heading; `None` once it is removed.
     pub(crate) fn pose(&self, index: usize) -> Option<(Pose, Vector2<f64>)> {
-        let handle = self.robots[index]?;
-        let body = &self.world.bodies[handle];
-        let t = body.translation();
-        let rotation = body.rotation();
+        let robot = &self.robots[index];
+        let handle = robot.body?;
+        let (t, rotation) = if robot.free {
+            (robot.translation, &robot.rotation)
+        } else {
+            let body = &self.world.bodies[handle];
+            (body.translation(), body.rotation())
+        };
         let forward = Vector2::new(rotation.re as f64, rotation.im as f64);
         let pose = Pose {
             position: Point2::new(t.x as f64, t.y as f64),
@@ -124,7 +213,7 @@ impl Physics {
     /// Joins two robots by a fixed joint at their current relative pose, with contacts between
     /// them disabled.
     pub(crate) fn dock(&mut self, a: usize, b: usize) -> Option<JointKey> {
-        let (ha, hb) = (self.robots[a]?, self.robots[b]?);
+        let (ha, hb) = (self.stepped(a)?, self.stepped(b)?);
         let pa = *self.world.bodies[ha].position();
         let pb = *self.world.bodies[hb].position();
         let middle = RapierPose::new(0.5 * (pa.translation + pb.translation), pa.rotation.angle());
@@ -132,7 +221,7 @@ impl Physics {
             .local_frame1(pa.inv_mul(&middle))
             .local_frame2(pb.inv_mul(&middle))
             .contacts_enabled(false);
-        Some(JointKey(self.world.insert_impulse_joint(ha, hb, joint)))
+        Some(self.link(a, b, joint))
     }
 
     /// Joins two robots by a pin (a revolute joint) on the line between their centres, `gap_m`
@@ -147,7 +236,7 @@ impl Physics {
         gap_m: f64,
         limit_rad: f64,
     ) -> Option<JointKey> {
-        let (ha, hb) = (self.robots[a]?, self.robots[b]?);
+        let (ha, hb) = (self.stepped(a)?, self.stepped(b)?);
         let pa = *self.world.bodies[ha].position();
         let pb = *self.world.bodies[hb].position();
         let d = pb.translation - pa.translation;
@@ -168,19 +257,190 @@ impl Physics {
             .local_anchor2(anchor(&pb, -d))
             .limits([relative - limit, relative + limit])
             .contacts_enabled(false);
-        Some(JointKey(self.world.insert_impulse_joint(ha, hb, joint)))
+        Some(self.link(a, b, joint))
+    }
+
+    fn link(&mut self, a: usize, b: usize, joint: impl Into<rapier2d::prelude::GenericJoint>) -> JointKey {
+        let (ha, hb) = (self.robots[a].body, self.robots[b].body);
+        let (ha, hb) = (ha.expect("a live robot"), hb.expect("a live robot"));
+        self.robots[a].joints += 1;
+        self.robots[b].joints += 1;
+        JointKey(self.world.insert_impulse_joint(ha, hb, joint))
     }
 
     /// Removes a gripper link.
     pub(crate) fn undock(&mut self, joint: JointKey) {
+        if let Some(j) = self.world.impulse_joints.get(joint.0) {
+            for body in [j.body1(), j.body2()] {
+                let index = self.world.bodies[body].user_data as usize;
+                self.robots[index].joints -= 1;
+            }
+        }
         self.world.remove_impulse_joint(joint.0);
     }
 
-    /// Advances the world by one tick.
-    pub(crate) fn step(&mut self) {
+    /// Makes robot `index` a stepped one now (its body enabled at its pose); its body, if live.
+    fn stepped(&mut self, index: usize) -> Option<RigidBodyHandle> {
+        let robot = &mut self.robots[index];
+        let handle = robot.body?;
+        if robot.free {
+            let body = &mut self.world.bodies[handle];
+            body.set_position(RapierPose::from_parts(robot.translation, robot.rotation), false);
+            body.set_enabled(true);
+            robot.free = false;
+        }
+        Some(handle)
+    }
+
+    /// Advances the world by one tick: free robots by hand, the others by rapier's step
+    /// (module docs).
+    pub(crate) fn step(&mut self, facade: &Facade, seen: impl Fn(usize) -> (Point2<f64>, f64)) {
         #[cfg(test)]
         let _inside = crate::sim::allocation_tests::InsidePhysics::enter();
-        self.world.step();
+        let t0 = std::time::Instant::now();
+        self.classify(facade, seen);
+        self.stats[6] += t0.elapsed().as_nanos() as u64;
+        let params = &self.world.integration_parameters;
+        let substeps = params.num_solver_iterations;
+        let dt = params.dt / substeps as f32;
+        let mut any_stepped = false;
+        for index in 0..self.robots.len() {
+            if self.free_now[index] {
+                let robot = &mut self.robots[index];
+                let Some(handle) = robot.body else { continue };
+                self.stats[0] += 1;
+                if !robot.free {
+                    self.stats[2] += 1;
+                    let body = &mut self.world.bodies[handle];
+                    robot.translation = body.translation();
+                    robot.rotation = *body.rotation();
+                    body.set_enabled(false);
+                    robot.free = true;
+                }
+                integrate(
+                    &mut robot.translation,
+                    &mut robot.rotation,
+                    robot.linvel,
+                    robot.angvel,
+                    dt,
+                    substeps,
+                );
+            } else if let Some(handle) = {
+                if self.robots[index].free && self.robots[index].body.is_some() { self.stats[3] += 1; }
+                self.stepped(index)
+            } {
+                let robot = &self.robots[index];
+                let moving = robot.linvel != Vector::ZERO || robot.angvel != 0.0;
+                let body = &mut self.world.bodies[handle];
+                body.set_linvel(robot.linvel, moving);
+                body.set_angvel(robot.angvel, moving);
+                any_stepped = true;
+            }
+        }
+        self.stats[1] += self.robots.iter().filter(|r| r.body.is_some()).count() as u64;
+        self.stats[5] += 1;
+        if any_stepped {
+            let t0 = std::time::Instant::now();
+            self.world.step();
+            self.stats[7] += t0.elapsed().as_nanos() as u64;
+        } else {
+            self.stats[4] += 1;
+        }
+    }
+
+    /// Fills `free_now`: which robots are free this tick (module docs); `seen(i)` is robot
+    /// `i`'s position and a lower bound on the distance from its centre to any other robot's.
+    fn classify(&mut self, facade: &Facade, seen: impl Fn(usize) -> (Point2<f64>, f64)) {
+        let tick_s = f64::from(self.world.integration_parameters.dt);
+        // A free robot moves at most at top speed; another robot may be faster (a member of
+        // a turning structure).
+        let fastest = self
+            .robots
+            .iter()
+            .filter(|r| r.body.is_some())
+            .map(|r| f64::from(r.linvel.length()))
+            .fold(self.max_linear_mps, f64::max);
+        let pad = f64::from(self.world.integration_parameters.prediction_distance()) + FREE_SLACK_M;
+        let r = self.radius_m;
+        let static_reach = r + self.max_linear_mps * tick_s + pad;
+        let robot_reach = 2.0 * r + (self.max_linear_mps + fastest) * tick_s + pad;
+        self.free_now.clear();
+        for (index, robot) in self.robots.iter().enumerate() {
+            let free = robot.body.is_some() && robot.joints == 0 && {
+                let (p, nearest_robot_m) = seen(index);
+                nearest_robot_m >= robot_reach && self.clearance[index].clear(facade, p, static_reach)
+            };
+            self.free_now.push(free && !self.off);
+        }
+    }
+}
+
+/// A robot's distance to the nearest obstacle or barrier, as last measured, so that it is
+/// measured again only when the robot has moved far enough to matter: the distance changes by
+/// at most the distance moved.
+#[derive(Clone, Copy)]
+struct Clearance {
+    /// Where it was measured (NaN: never).
+    from: Point2<f64>,
+    /// The distance, or [`CLEARANCE_HORIZON_M`] beyond `reach` if none is that near.
+    distance_m: f64,
+}
+
+/// How far beyond the reach a clearance looks, metres: a robot in open space is measured
+/// again after moving this far (about 16 ticks at top speed).
+const CLEARANCE_HORIZON_M: f64 = 0.25;
+
+impl Clearance {
+    const UNMEASURED: Self = Self {
+        from: Point2::new(f64::NAN, f64::NAN),
+        distance_m: 0.0,
+    };
+
+    /// Whether no obstacle or barrier is within `reach` of `p`.
+    fn clear(&mut self, facade: &Facade, p: Point2<f64>, reach: f64) -> bool {
+        let moved = (p - self.from).norm();
+        if self.distance_m - moved >= reach {
+            return true;
+        }
+        if self.distance_m + moved < reach {
+            return false;
+        }
+        let horizon = reach + CLEARANCE_HORIZON_M;
+        let area = Rect::new(p.x, p.y, p.x, p.y).inflated(horizon);
+        let mut nearest = horizon;
+        facade.any_obstacle_near(&area, |o| {
+            nearest = nearest.min(o.distance_to(p));
+            false
+        });
+        for b in facade.barriers() {
+            nearest = nearest.min(b.distance_to(p));
+        }
+        *self = Self {
+            from: p,
+            distance_m: nearest,
+        };
+        nearest >= reach
+    }
+}
+
+/// Moves a pose by a constant velocity over `substeps` substeps of `dt`, as rapier 0.36's
+/// solver integrates a body without contacts or joints (`integrate_linearized`, 2D): per
+/// substep the rotation is turned by the linearised `angvel dt` and renormalised, then the
+/// translation moves by `linvel dt`.
+fn integrate(
+    translation: &mut Vector,
+    rotation: &mut Rotation,
+    linvel: Vector,
+    angvel: f32,
+    dt: f32,
+    substeps: usize,
+) {
+    for _ in 0..substeps {
+        let turn = angvel * dt;
+        let (re, im) = (rotation.re, rotation.im);
+        *rotation = Rotation::from_cos_sin_unchecked(re - turn * im, im + turn * re);
+        rotation.normalize_mut();
+        *translation += linvel * dt;
     }
 }
 

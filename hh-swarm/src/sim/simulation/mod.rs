@@ -210,7 +210,15 @@ impl<C: Controller> Simulation<C> {
         lap(&mut clock, Phase::GripperAndRadio);
         self.drive();
         lap(&mut clock, Phase::Drive);
-        self.physics.step();
+        // Where each robot starts the step from, and a lower bound on its nearest robot's
+        // distance: the range-and-bearing sensor lists every robot within its range, nearest
+        // first, sensed at the same poses.
+        let (robots, sensors) = (&self.robots, &self.sensors);
+        let range = self.params.neighbour_range_m;
+        self.physics.step(&self.facade, |i| {
+            let nearest = sensors[i].neighbours.first().map_or(range, |n| n.distance_m);
+            (robots[i].pose.position, nearest)
+        });
         lap(&mut clock, Phase::Physics);
         self.odometry();
         lap(&mut clock, Phase::Odometry);
