@@ -66,21 +66,8 @@ pub(crate) struct Physics {
     /// Radius and top speed of the robots (all alike), metres and m/s.
     radius_m: f64,
     max_linear_mps: f64,
-    /// Each robot's distance to the nearest static collider, as last measured.
-    clearance: Vec<Clearance>,
     /// Scratch: whether each robot is free this tick.
     free_now: Vec<bool>,
-    pub(crate) stats: [u64; 8],
-    off: bool,
-}
-
-impl Drop for Physics {
-    fn drop(&mut self) {
-        if std::env::var("HYBRID_STATS").is_ok() {
-            let s = self.stats;
-            eprintln!("robots={} free_frac={:.3} to_free/robot-tick={:.4} to_stepped/robot-tick={:.4} skipped_ticks={} ticks={} classify_ns/rt={:.0} step_ns/rt={:.0}", self.robots.len(), s[0] as f64 / s[1] as f64, s[2] as f64 / s[1] as f64, s[3] as f64 / s[1] as f64, s[4], s[5], s[6] as f64 / s[1] as f64, s[7] as f64 / s[1] as f64);
-        }
-    }
 }
 
 /// One robot as the hybrid keeps it (module docs).
@@ -97,6 +84,8 @@ struct Robot {
     angvel: f32,
     /// Gripper links holding it.
     joints: u32,
+    /// Its distance to the nearest obstacle or barrier, as last measured.
+    clearance: Clearance,
 }
 
 fn vec(v: Vector2<f64>) -> Vector {
@@ -140,10 +129,7 @@ impl Physics {
             robots: Vec::new(),
             radius_m: 0.0,
             max_linear_mps: 0.0,
-            clearance: Vec::new(),
             free_now: Vec::new(),
-            stats: [0; 8],
-            off: std::env::var("HYBRID_OFF").is_ok(),
         }
     }
 
@@ -169,8 +155,8 @@ impl Physics {
             linvel: Vector::ZERO,
             angvel: 0.0,
             joints: 0,
+            clearance: Clearance::UNMEASURED,
         });
-        self.clearance.push(Clearance::UNMEASURED);
         self.radius_m = params.radius_m;
         self.max_linear_mps = params.max_linear_mps;
         index
@@ -260,7 +246,12 @@ impl Physics {
         Some(self.link(a, b, joint))
     }
 
-    fn link(&mut self, a: usize, b: usize, joint: impl Into<rapier2d::prelude::GenericJoint>) -> JointKey {
+    fn link(
+        &mut self,
+        a: usize,
+        b: usize,
+        joint: impl Into<rapier2d::prelude::GenericJoint>,
+    ) -> JointKey {
         let (ha, hb) = (self.robots[a].body, self.robots[b].body);
         let (ha, hb) = (ha.expect("a live robot"), hb.expect("a live robot"));
         self.robots[a].joints += 1;
@@ -285,7 +276,10 @@ impl Physics {
         let handle = robot.body?;
         if robot.free {
             let body = &mut self.world.bodies[handle];
-            body.set_position(RapierPose::from_parts(robot.translation, robot.rotation), false);
+            body.set_position(
+                RapierPose::from_parts(robot.translation, robot.rotation),
+                false,
+            );
             body.set_enabled(true);
             robot.free = false;
         }
@@ -294,12 +288,15 @@ impl Physics {
 
     /// Advances the world by one tick: free robots by hand, the others by rapier's step
     /// (module docs).
-    pub(crate) fn step(&mut self, facade: &Facade, seen: impl Fn(usize) -> (Point2<f64>, f64)) {
+    pub(crate) fn step(
+        &mut self,
+        facade: &Facade,
+        position: impl Fn(usize) -> Point2<f64>,
+        nearest_robot_m: impl Fn(usize) -> f64,
+    ) {
         #[cfg(test)]
         let _inside = crate::sim::allocation_tests::InsidePhysics::enter();
-        let t0 = std::time::Instant::now();
-        self.classify(facade, seen);
-        self.stats[6] += t0.elapsed().as_nanos() as u64;
+        self.classify(facade, position, nearest_robot_m);
         let params = &self.world.integration_parameters;
         let substeps = params.num_solver_iterations;
         let dt = params.dt / substeps as f32;
@@ -308,9 +305,7 @@ impl Physics {
             if self.free_now[index] {
                 let robot = &mut self.robots[index];
                 let Some(handle) = robot.body else { continue };
-                self.stats[0] += 1;
                 if !robot.free {
-                    self.stats[2] += 1;
                     let body = &mut self.world.bodies[handle];
                     robot.translation = body.translation();
                     robot.rotation = *body.rotation();
@@ -325,10 +320,7 @@ impl Physics {
                     dt,
                     substeps,
                 );
-            } else if let Some(handle) = {
-                if self.robots[index].free && self.robots[index].body.is_some() { self.stats[3] += 1; }
-                self.stepped(index)
-            } {
+            } else if let Some(handle) = self.stepped(index) {
                 let robot = &self.robots[index];
                 let moving = robot.linvel != Vector::ZERO || robot.angvel != 0.0;
                 let body = &mut self.world.bodies[handle];
@@ -337,20 +329,19 @@ impl Physics {
                 any_stepped = true;
             }
         }
-        self.stats[1] += self.robots.iter().filter(|r| r.body.is_some()).count() as u64;
-        self.stats[5] += 1;
         if any_stepped {
-            let t0 = std::time::Instant::now();
             self.world.step();
-            self.stats[7] += t0.elapsed().as_nanos() as u64;
-        } else {
-            self.stats[4] += 1;
         }
     }
 
-    /// Fills `free_now`: which robots are free this tick (module docs); `seen(i)` is robot
-    /// `i`'s position and a lower bound on the distance from its centre to any other robot's.
-    fn classify(&mut self, facade: &Facade, seen: impl Fn(usize) -> (Point2<f64>, f64)) {
+    /// Fills `free_now`: which robots are free this tick (module docs), given each robot's
+    /// position and a lower bound on the distance from its centre to any other robot's.
+    fn classify(
+        &mut self,
+        facade: &Facade,
+        position: impl Fn(usize) -> Point2<f64>,
+        nearest_robot_m: impl Fn(usize) -> f64,
+    ) {
         let tick_s = f64::from(self.world.integration_parameters.dt);
         // A free robot moves at most at top speed; another robot may be faster (a member of
         // a turning structure).
@@ -365,12 +356,12 @@ impl Physics {
         let static_reach = r + self.max_linear_mps * tick_s + pad;
         let robot_reach = 2.0 * r + (self.max_linear_mps + fastest) * tick_s + pad;
         self.free_now.clear();
-        for (index, robot) in self.robots.iter().enumerate() {
-            let free = robot.body.is_some() && robot.joints == 0 && {
-                let (p, nearest_robot_m) = seen(index);
-                nearest_robot_m >= robot_reach && self.clearance[index].clear(facade, p, static_reach)
-            };
-            self.free_now.push(free && !self.off);
+        for (index, robot) in self.robots.iter_mut().enumerate() {
+            let free = robot.body.is_some()
+                && robot.joints == 0
+                && robot.clearance.clear(facade, position(index), static_reach)
+                && nearest_robot_m(index) >= robot_reach;
+            self.free_now.push(free);
         }
     }
 }

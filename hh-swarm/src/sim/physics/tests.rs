@@ -54,13 +54,16 @@ fn run(
             physics.set_velocity(i, v, w);
         }
         let seen = now.clone();
-        physics.step(facade, |i| {
-            let nearest = (0..seen.len())
-                .filter(|&j| j != i)
-                .map(|j| (seen[j].position - seen[i].position).norm())
-                .fold(f64::INFINITY, f64::min);
-            (seen[i].position, nearest)
-        });
+        physics.step(
+            facade,
+            |i| seen[i].position,
+            |i| {
+                (0..seen.len())
+                    .filter(|&j| j != i)
+                    .map(|j| (seen[j].position - seen[i].position).norm())
+                    .fold(f64::INFINITY, f64::min)
+            },
+        );
         free += physics.free_now.iter().filter(|&&f| f).count();
         now = (0..starts.len())
             .map(|i| physics.pose(i).expect("live").0)
@@ -74,7 +77,10 @@ fn run(
 fn wobble(i: usize, tick: usize) -> (Vector2<f64>, f64) {
     let a = 0.37 * tick as f64 + i as f64;
     let speed = 0.5 * (0.5 + 0.5 * (0.11 * tick as f64).sin());
-    (Vector2::new(a.cos(), a.sin()) * speed, 0.66 * (0.23 * tick as f64).cos())
+    (
+        Vector2::new(a.cos(), a.sin()) * speed,
+        0.66 * (0.23 * tick as f64).cos(),
+    )
 }
 
 #[test]
@@ -136,7 +142,11 @@ fn a_free_robot_moves_as_a_robot_rapier_steps() {
         world.step();
         let p = world.bodies[h].translation();
         let got = &expected[0];
-        assert_eq!(got.position, Point2::new(p.x as f64, p.y as f64), "tick {t}");
+        assert_eq!(
+            got.position,
+            Point2::new(p.x as f64, p.y as f64),
+            "tick {t}"
+        );
     }
 }
 
@@ -150,7 +160,9 @@ fn a_robot_driving_into_an_obstacle_is_stepped_and_pushed_back() {
     let facade = facade(vec![obstacle]);
     // Starts 1 m left of the obstacle's edge and drives right at top speed for 4 s.
     let starts = [pose(3.5, 5.0, 0.0)];
-    let (poses, free) = run(&facade, &starts, 2, 125, |_, _| (Vector2::new(0.5, 0.0), 0.0));
+    let (poses, free) = run(&facade, &starts, 2, 125, |_, _| {
+        (Vector2::new(0.5, 0.0), 0.0)
+    });
     assert!(free > 0 && free < 125, "free first, stepped near: {free}");
     let last = poses.last().expect("ticks")[0].position;
     let gap = obstacle.distance_to(last) - 0.3;
@@ -182,7 +194,13 @@ fn the_hybrid_is_deterministic() {
         .collect();
     let facade = facade(obstacles);
     let starts: Vec<Pose> = (0..8)
-        .map(|i| pose(1.0 + 1.1 * i as f64, 2.0 + 0.9 * (i % 3) as f64, 0.4 * i as f64))
+        .map(|i| {
+            pose(
+                1.0 + 1.1 * i as f64,
+                2.0 + 0.9 * (i % 3) as f64,
+                0.4 * i as f64,
+            )
+        })
         .collect();
     let a = run(&facade, &starts, 2, 300, wobble);
     let b = run(&facade, &starts, 2, 300, wobble);

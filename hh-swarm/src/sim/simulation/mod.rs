@@ -215,10 +215,16 @@ impl<C: Controller> Simulation<C> {
         // first, sensed at the same poses.
         let (robots, sensors) = (&self.robots, &self.sensors);
         let range = self.params.neighbour_range_m;
-        self.physics.step(&self.facade, |i| {
-            let nearest = sensors[i].neighbours.first().map_or(range, |n| n.distance_m);
-            (robots[i].pose.position, nearest)
-        });
+        self.physics.step(
+            &self.facade,
+            |i| robots[i].pose.position,
+            |i| {
+                sensors[i]
+                    .neighbours
+                    .first()
+                    .map_or(range, |n| n.distance_m)
+            },
+        );
         lap(&mut clock, Phase::Physics);
         self.odometry();
         lap(&mut clock, Phase::Odometry);
