@@ -34,6 +34,13 @@
 //! than without the hybrid: trajectories agree to rounding, not bit for bit, with a run that
 //! steps every body. The classification depends on poses and commands alone: results stay a
 //! pure function of configuration and seed, whatever the thread count.
+//!
+//! What it buys depends on how often robots are apart: a 10-robot run on the `flat` or `gaps`
+//! layout (robots free ~80 % of the time) takes 15–25 % less time; among dense obstacles
+//! (robots free a third of the time or less) it gains little; see the README's Performance
+//! section. Classifying costs a few tens of ns per robot: the robot's clearance from obstacles
+//! and barriers is measured again only once it has moved far enough to matter, and the
+//! nearest robot comes from the range-and-bearing sensor's list, sensed at the same poses.
 
 use nalgebra::{Point2, Vector2};
 use rapier2d::math::{Pose as RapierPose, Rotation, Vector};
