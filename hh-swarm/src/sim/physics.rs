@@ -38,9 +38,12 @@
 //! What it buys depends on how often robots are apart: a 10-robot run on the `flat` or `gaps`
 //! layout (robots free ~80 % of the time) takes 15–25 % less time; among dense obstacles
 //! (robots free a third of the time or less) it gains little; see the README's Performance
-//! section. Classifying costs a few tens of ns per robot: the robot's clearance from obstacles
-//! and barriers is measured again only once it has moved far enough to matter, and the
-//! nearest robot comes from the range-and-bearing sensor's list, sensed at the same poses.
+//! section. Classifying costs about 10 ns per robot at 10 robots, 50–130 ns at 1,000–10,000 (cache
+//! misses): the robot's clearance from obstacles and barriers is measured again only once it has
+//! moved far enough to matter, and the nearest robot comes from the range-and-bearing sensor's
+//! list, sensed at the same poses (a robot that lists nobody is taken to have a robot just beyond
+//! the sensor's range, so a scenario whose range is shorter than the reach, about 0.67 m, keeps
+//! every robot stepped).
 
 use nalgebra::{Point2, Vector2};
 use rapier2d::math::{Pose as RapierPose, Rotation, Vector};

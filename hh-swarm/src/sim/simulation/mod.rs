@@ -6,7 +6,8 @@
 //! 3. **gripper and radio out** — dock/undock commands, in id order; outboxes go to the radio;
 //! 4. **drive** — commands are clamped to Fig. 4's limits, docked structures resolve their
 //!    members' commands into one rigid twist (see `assembly`), velocities go to the bodies;
-//! 5. **physics** — one rapier2d step (contacts, joints);
+//! 5. **physics** — one rapier2d step (contacts, joints) for the robots that may touch something
+//!    or are linked; free robots are moved by hand as rapier would move them (`physics`' hybrid);
 //! 6. **odometry** — new poses, distance and speed over the tick;
 //! 7. **falls** — support is measured; robots below `fall_below_support` fall and are removed,
 //!    unless at most `max_unsupported_links` links from a fully supported robot of their
