@@ -85,7 +85,10 @@ fn a_robot_standing_at_an_edge_holds_its_ground_against_one_driving_into_it() {
     assert!(s.is_alive(RobotId(1)), "pushed into the gap");
     let stood = s.robot(RobotId(1)).unwrap().pose.position;
     let pusher = s.robot(RobotId(0)).unwrap().pose.position;
-    assert!((stood.x - 3.3).abs() < 0.005, "the standing robot moved to {stood}");
+    assert!(
+        (stood.x - 3.3).abs() < 0.005,
+        "the standing robot moved to {stood}"
+    );
     assert!(
         pusher.x > 2.6 && (stood - pusher).norm() > 0.58,
         "the driving robot at {pusher} did not stop at the standing one"

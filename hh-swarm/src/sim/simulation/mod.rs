@@ -6,7 +6,8 @@
 //! 3. **gripper and radio out** — dock/undock commands, in id order; outboxes go to the radio;
 //! 4. **drive** — commands are clamped to Fig. 4's limits, docked structures resolve their
 //!    members' commands into one rigid twist (see `assembly`), velocities go to the bodies;
-//! 5. **physics** — one rapier2d step (contacts, joints);
+//! 5. **physics** — one rapier2d step (contacts, joints) for the robots that may touch something
+//!    or are linked; free robots are moved by hand as rapier would move them (`physics`' hybrid);
 //! 6. **odometry** — new poses, distance and speed over the tick;
 //! 7. **falls** — support is measured; robots below `fall_below_support` fall and are removed,
 //!    unless at most `max_unsupported_links` links from an anchor of their structure (a robot
@@ -210,7 +211,21 @@ impl<C: Controller> Simulation<C> {
         lap(&mut clock, Phase::GripperAndRadio);
         self.drive();
         lap(&mut clock, Phase::Drive);
-        self.physics.step();
+        // Where each robot starts the step from, and a lower bound on its nearest robot's
+        // distance: the range-and-bearing sensor lists every robot within its range, nearest
+        // first, sensed at the same poses.
+        let (robots, sensors) = (&self.robots, &self.sensors);
+        let range = self.params.neighbour_range_m;
+        self.physics.step(
+            &self.facade,
+            |i| robots[i].pose.position,
+            |i| {
+                sensors[i]
+                    .neighbours
+                    .first()
+                    .map_or(range, |n| n.distance_m)
+            },
+        );
         lap(&mut clock, Phase::Physics);
         self.odometry();
         lap(&mut clock, Phase::Odometry);
