@@ -86,8 +86,8 @@ pub struct BridgingParams {
     /// Speed of the chain, m/s (default 0.3).
     pub speed_mps: f64,
     /// Fewest robots a chain sets off with (default 3). With the simulation's default of holding
-    /// robots up to 2 links from an anchor (`RobotParams::anchor_support`), a chain of 4 or more holds its members
-    /// over gaps up to 2 × 0.64 − 0.3 − 0.05 (the probes' look-ahead) − 0.02 ≈ 0.91 m: the robot
+    /// robots up to 2 links from an anchor (`RobotParams::anchor_support`), a chain of 4 or more
+    /// holds its members over gaps up to 2 × 0.64 − 0.3 − 0.05 (the probes' look-ahead) − 0.02 ≈ 0.91 m: the robot
     /// three links behind the head stands wholly on the surface until the head, half on the far
     /// side, stands on its own. A chain of 3 has no such robot: its head goes no further than
     /// the hold's reach until it stands wholly on the far side, so it crosses gaps up to about

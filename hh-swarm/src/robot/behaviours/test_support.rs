@@ -31,16 +31,7 @@ pub fn run_once_as(
     id: RobotId,
     seed: u64,
 ) -> Motion {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut motion = Motion::default();
-    let mut io = BehaviourIo {
-        id,
-        sensors,
-        motion: &mut motion,
-    };
-    behaviour.begin(&mut io, &mut rng);
-    behaviour.apply(&mut io, &mut rng);
-    motion
+    begin_then_apply(behaviour, sensors, sensors, id, seed)
 }
 
 /// `begin` as robot `id` holding no links, then one `apply` with `sensors`: a structure that
@@ -51,28 +42,30 @@ pub fn run_once_formed_as(
     id: RobotId,
     seed: u64,
 ) -> Motion {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut motion = Motion::default();
     let before = Sensors {
         docked_to: Vec::new(),
         partner_support: Vec::new(),
         ..sensors.clone()
     };
-    behaviour.begin(
-        &mut BehaviourIo {
-            id,
-            sensors: &before,
-            motion: &mut motion,
-        },
-        &mut rng,
-    );
-    behaviour.apply(
-        &mut BehaviourIo {
-            id,
-            sensors,
-            motion: &mut motion,
-        },
-        &mut rng,
-    );
+    begin_then_apply(behaviour, &before, sensors, id, seed)
+}
+
+fn begin_then_apply(
+    behaviour: &mut dyn Behaviour,
+    at_begin: &Sensors,
+    sensors: &Sensors,
+    id: RobotId,
+    seed: u64,
+) -> Motion {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut motion = Motion::default();
+    let mut io = BehaviourIo {
+        id,
+        sensors: at_begin,
+        motion: &mut motion,
+    };
+    behaviour.begin(&mut io, &mut rng);
+    io.sensors = sensors;
+    behaviour.apply(&mut io, &mut rng);
     motion
 }
