@@ -428,6 +428,13 @@ fn away_from_others(sensors: &Sensors) -> Vector2<f64> {
 /// forming members hold still).
 const INHERITED_MOTION_S: f64 = 0.5;
 
+/// A leader with at least this support searches: a rim a few centimetres over an edge (where an
+/// earlier episode's chain left it, say) does not stop the search — turning on the spot leaves a
+/// round body's support as it is, and the scout drives along the grid, away from edges beside it
+/// — while the avoidance's gap escape, which drives a robot off an edge, starts only on a cliff
+/// reading or a growing overhang, never for a robot standing still.
+const SCOUT_SUPPORT: f64 = 0.95;
+
 /// Below this support a member hangs by its links (Sect. 4: a robot with less than one half
 /// falls unless held), with a margin.
 const HANGING_SUPPORT: f64 = 0.6;
@@ -513,7 +520,7 @@ impl Bridging {
     /// The leader's search for an edge, written to `io.motion`.
     fn search(&mut self, io: &mut BehaviourIo<'_>, rng: &mut dyn Rng) {
         let sensors = io.sensors;
-        if sensors.support < FULL_SUPPORT {
+        if sensors.support < SCOUT_SUPPORT {
             // Pushed over an edge: the avoidance's gap escape drives it off.
             self.scout = None;
             self.driver.drive(
