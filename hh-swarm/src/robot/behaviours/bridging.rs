@@ -1048,4 +1048,28 @@ mod tests {
         assert_eq!(motion.linear_mps, 0.0);
         assert!(motion.angular_radps < 0.0);
     }
+
+    #[test]
+    fn a_leader_standing_a_few_centimetres_over_an_edge_still_searches() {
+        let leader = |support: f64| Sensors {
+            pose: Pose::new(2.0, 1.0, 2.0),
+            neighbours: vec![neighbour(3, Vector2::new(-1.0, 0.3), 0.0)],
+            support,
+            ..Sensors::default()
+        };
+        let apply = |support: f64| {
+            run_once_as(
+                &mut Bridging::new(&BehaviourParams::default()),
+                &leader(support),
+                RobotId(0),
+                0,
+            )
+        };
+        // A rim 1 mm over an edge (support 0.998), standing still: it turns towards its grid
+        // heading, as on the open surface, rather than standing for the episode.
+        assert_eq!(apply(0.998), apply(1.0));
+        assert!(apply(0.998).angular_radps < 0.0);
+        // Well over the edge, it leaves the escape to the avoidance and does not search.
+        assert_ne!(apply(0.9), apply(1.0));
+    }
 }
