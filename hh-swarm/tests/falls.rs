@@ -81,18 +81,34 @@ fn undocked_line_of_five_loses_robots_in_the_same_gap() {
     assert_eq!(s.lost_count(), 5);
 }
 
-/// Robot 1, docked at tick 0 to robot 0 behind it, is driven with it over the edge of a 0.6 m
-/// gap until it hangs (support ≈ 0.04) and robot 0's rim is 3 cm over the edge (support ≈ 0.98).
-fn hanging_from_a_robot_at_the_edge(params: RobotParams) -> Simulation<Scripted> {
-    let starts = [Pose::new(2.83, 1.0, 0.0), Pose::new(3.45, 1.0, 0.0)];
+/// A chain of three, 2 – 0 – 1, docked at tick 0, drives over the edge of a 0.6 m gap until
+/// robot 1 hangs (support ≈ 0.04) and robot 0's rim is 3 cm over the edge (support ≈ 0.98);
+/// there robot 2, behind on the surface, lets go, and robots 0 and 1 drive on at
+/// `then_linear_mps` (+x: further over the gap).
+fn hanging_from_a_robot_at_the_edge(
+    params: RobotParams,
+    then_linear_mps: f64,
+) -> Simulation<Scripted> {
+    let starts = [
+        Pose::new(2.83, 1.0, 0.0),
+        Pose::new(3.45, 1.0, 0.0),
+        Pose::new(2.21, 1.0, 0.0),
+    ];
+    let arrive = 1 + ticks(0.8);
     let drive = |dock| Scripted {
         linear_mps: 0.5,
         start_tick: 1,
-        stop_tick: Some(1 + ticks(0.8)),
+        stop_tick: Some(arrive),
+        then_linear_mps,
         dock,
         ..Scripted::default()
     };
-    let controllers = vec![drive(vec![]), drive(vec![RobotId(0)])];
+    let behind = Scripted {
+        then_linear_mps: 0.0,
+        undock_all_at: Some(arrive),
+        ..drive(vec![RobotId(0)])
+    };
+    let controllers = vec![drive(vec![]), drive(vec![RobotId(0)]), behind];
     Simulation::new(
         gap_facade(0.6, vec![]),
         params,
@@ -105,13 +121,55 @@ fn hanging_from_a_robot_at_the_edge(params: RobotParams) -> Simulation<Scripted>
 
 #[test]
 fn a_robot_standing_on_a_surface_but_for_its_rim_anchors_a_hanging_partner() {
-    let mut s = hanging_from_a_robot_at_the_edge(RobotParams::default());
+    let mut s = hanging_from_a_robot_at_the_edge(RobotParams::default(), 0.0);
     s.run(ticks(2.0), &mut ());
     let anchor = s.robot(RobotId(0)).unwrap().support;
     assert!(anchor > 0.95 && anchor < 0.99, "anchor support {anchor}");
     assert!(s.robot(RobotId(1)).unwrap().support < 0.5);
     assert_eq!(s.lost_count(), 0, "the partner fell");
-    assert_eq!(s.links().count(), 1);
+    assert_eq!(
+        s.links().count(),
+        1,
+        "robot 2 let go, robot 0 holds robot 1"
+    );
+}
+
+#[test]
+fn the_sole_support_of_a_hanging_robot_is_not_dragged_off_its_surface() {
+    // Driven on over the gap, the pair would take robot 0's rim further over its edge, below
+    // anchor support, and drop robot 1: robot 0's suction cups hold the structure instead.
+    let mut s = hanging_from_a_robot_at_the_edge(RobotParams::default(), 0.3);
+    s.run(1 + ticks(0.8), &mut ());
+    let before = s.robot(RobotId(0)).unwrap().pose.position;
+    s.run(ticks(3.0), &mut ());
+    assert_eq!(s.lost_count(), 0, "the hanging robot fell");
+    let anchor = s.robot(RobotId(0)).unwrap();
+    assert!(anchor.support > 0.95, "anchor support {}", anchor.support);
+    assert!(
+        (anchor.pose.position - before).norm() < 0.05,
+        "dragged to {}",
+        anchor.pose.position
+    );
+}
+
+#[test]
+fn the_sole_support_of_a_hanging_robot_lets_the_structure_back_onto_its_surface() {
+    let mut s = hanging_from_a_robot_at_the_edge(RobotParams::default(), -0.3);
+    s.run(1 + ticks(0.8) + ticks(1.0), &mut ());
+    assert_eq!(s.lost_count(), 0);
+    let (anchor, hanging) = (s.robot(RobotId(0)).unwrap(), s.robot(RobotId(1)).unwrap());
+    // 0.3 m/s for 1 s from x ≈ 3.23, less the start.
+    assert!(
+        anchor.pose.position.x < 3.1,
+        "held at {}",
+        anchor.pose.position
+    );
+    assert!(
+        anchor.support >= 0.999 && hanging.support > 0.1,
+        "{} {}",
+        anchor.support,
+        hanging.support
+    );
 }
 
 #[test]
@@ -120,7 +178,7 @@ fn a_robot_with_less_than_anchor_support_holds_nobody() {
         anchor_support: 0.99,
         ..RobotParams::default()
     };
-    let mut s = hanging_from_a_robot_at_the_edge(params);
+    let mut s = hanging_from_a_robot_at_the_edge(params, 0.0);
     s.run(ticks(2.0), &mut ());
     assert!(s.is_alive(RobotId(0)));
     assert!(

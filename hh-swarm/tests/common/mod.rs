@@ -45,8 +45,10 @@ pub struct Scripted {
     pub linear_mps: f64,
     pub angular_radps: f64,
     pub start_tick: u64,
-    /// The tick from which it stands again (`None`: it drives on).
+    /// The tick from which it drives at `then_linear_mps` (straight; 0: it stands), `None`: it
+    /// drives on.
     pub stop_tick: Option<u64>,
+    pub then_linear_mps: f64,
     pub dock: Vec<RobotId>,
     pub undock_all_at: Option<u64>,
     pub broadcast: bool,
@@ -97,9 +99,13 @@ impl Controller for Scripted {
         if self.undock_all_at == Some(sensors.tick) {
             actuators.gripper = GripperCommand::UndockAll;
         }
-        if sensors.tick >= self.start_tick && self.stop_tick.is_none_or(|stop| sensors.tick < stop)
-        {
-            actuators.set_velocity(self.linear_mps, self.angular_radps);
+        if sensors.tick >= self.start_tick {
+            match self.stop_tick {
+                Some(stop) if sensors.tick >= stop => {
+                    actuators.set_velocity(self.then_linear_mps, 0.0);
+                }
+                _ => actuators.set_velocity(self.linear_mps, self.angular_radps),
+            }
         }
         self.last = Some(sensors.clone());
         self.last_reading = Some(*domain);

@@ -97,6 +97,8 @@ pub struct Simulation<C: Controller> {
     hops: Vec<u32>,
     sole_buffers: SoleSupports,
     sole: Vec<bool>,
+    /// Structures that stand still this tick (see `Simulation::brace_sole_supports`).
+    braced: Vec<usize>,
     falling: Vec<usize>,
     /// Each robot's position for the radio this tick (`None`: fallen).
     radio_positions: Vec<Option<Point2<f64>>>,
@@ -175,6 +177,7 @@ impl<C: Controller> Simulation<C> {
             hops: Vec::with_capacity(n),
             sole_buffers: SoleSupports::default(),
             sole: Vec::with_capacity(n),
+            braced: Vec::new(),
             falling: Vec::with_capacity(n),
             radio_positions: Vec::with_capacity(n),
             tick: 0,
@@ -417,12 +420,47 @@ impl<C: Controller> Simulation<C> {
                 |i| (robots[i].alive && links.count(i) > 0).then(|| links.structure(i)),
                 lambda,
             );
+            self.brace_sole_supports();
         }
         for (i, (c, r)) in self.commands.iter().zip(&self.robots).enumerate() {
             if r.alive {
                 let at_edge = r.support < FULL_SUPPORT;
                 self.physics
                     .set_velocity(i, c.linear, c.angular_radps, at_edge);
+            }
+        }
+    }
+
+    /// A robot that alone holds a hanging robot (`Sensors::sole_support`) is not dragged off its
+    /// surface: when its structure's twist would carry its centre to where it has less support
+    /// than now, the whole structure stands still this tick — its suction cups hold, and the
+    /// hanging robot stays held. Motion that keeps or raises its support (back onto the surface)
+    /// goes ahead. Without this, a structure jostled by its own members (a hanging member driving
+    /// on, a partner braking against a robot ahead) crept its anchor over its edge a few
+    /// millimetres a second until the hanging robot fell.
+    fn brace_sole_supports(&mut self) {
+        let (dt, radius) = (self.config.tick_s, self.params.radius_m);
+        self.braced.clear();
+        for (i, r) in self.robots.iter().enumerate() {
+            if !(r.alive && r.sole_support) {
+                continue;
+            }
+            let next = r.pose.position + self.commands[i].linear * dt;
+            let now = self.facade.support(r.pose.position, radius);
+            if self.facade.support(next, radius) < now {
+                self.braced.push(self.links.structure(i));
+            }
+        }
+        if self.braced.is_empty() {
+            return;
+        }
+        for (i, c) in self.commands.iter_mut().enumerate() {
+            if self.robots[i].alive
+                && self.links.count(i) > 0
+                && self.braced.contains(&self.links.structure(i))
+            {
+                c.linear = Vector2::zeros();
+                c.angular_radps = 0.0;
             }
         }
     }
