@@ -72,9 +72,14 @@ use phases::{PhaseClock, lap};
 /// grows, amortised, only when a robot sees more neighbours than ever before).
 const NEIGHBOURS_RESERVED: usize = 16;
 
-/// A robot this much above the fall threshold counts as hanging for `Sensors::sole_support`: it
-/// is about to need its hold.
+/// A robot this much above the fall threshold counts as hanging for `Sensors::sole_support`
+/// (and for `Simulation::brace_structures`): it is about to need its hold.
 const SOLE_SUPPORT_MARGIN: f64 = 0.05;
+
+/// Support above `anchor_support` by which a robot that loses support this tick still anchors
+/// next tick for `Simulation::brace_structures`: a structure stops a centimetre or so before its
+/// anchor would stop holding, not at the threshold.
+const BRACE_MARGIN: f64 = 0.01;
 
 /// A swarm of robots, each run by its own controller `C`, on a facade.
 pub struct Simulation<C: Controller> {
@@ -97,8 +102,11 @@ pub struct Simulation<C: Controller> {
     hops: Vec<u32>,
     sole_buffers: SoleSupports,
     sole: Vec<bool>,
-    /// Structures that stand still this tick (see `Simulation::brace_sole_supports`).
+    /// Structures that stand still this tick, each robot's support after this tick's motion,
+    /// and hops from next tick's anchors (see `Simulation::brace_structures`).
     braced: Vec<usize>,
+    predicted: Vec<f64>,
+    brace_hops: Vec<u32>,
     falling: Vec<usize>,
     /// Each robot's position for the radio this tick (`None`: fallen).
     radio_positions: Vec<Option<Point2<f64>>>,
@@ -178,6 +186,8 @@ impl<C: Controller> Simulation<C> {
             sole_buffers: SoleSupports::default(),
             sole: Vec::with_capacity(n),
             braced: Vec::new(),
+            predicted: Vec::with_capacity(n),
+            brace_hops: Vec::with_capacity(n),
             falling: Vec::with_capacity(n),
             radio_positions: Vec::with_capacity(n),
             tick: 0,
@@ -420,7 +430,7 @@ impl<C: Controller> Simulation<C> {
                 |i| (robots[i].alive && links.count(i) > 0).then(|| links.structure(i)),
                 lambda,
             );
-            self.brace_sole_supports();
+            self.brace_structures();
         }
         for (i, (c, r)) in self.commands.iter().zip(&self.robots).enumerate() {
             if r.alive {
@@ -431,23 +441,56 @@ impl<C: Controller> Simulation<C> {
         }
     }
 
-    /// A robot that alone holds a hanging robot (`Sensors::sole_support`) is not dragged off its
-    /// surface: when its structure's twist would carry its centre to where it has less support
-    /// than now, the whole structure stands still this tick — its suction cups hold, and the
-    /// hanging robot stays held. Motion that keeps or raises its support (back onto the surface)
-    /// goes ahead. Without this, a structure jostled by its own members (a hanging member driving
-    /// on, a partner braking against a robot ahead) crept its anchor over its edge a few
-    /// millimetres a second until the hanging robot fell.
-    fn brace_sole_supports(&mut self) {
+    /// No structure drives a member to its fall: when this tick's twist would leave a member
+    /// that hangs (support below `fall_below_support` plus [`SOLE_SUPPORT_MARGIN`]) without an
+    /// anchor within `max_unsupported_links` that it has now, the whole structure stands still
+    /// this tick — its anchors' suction cups hold, and the hanging robot stays held. An anchor
+    /// next tick is a robot with at least `anchor_support` plus [`BRACE_MARGIN`], or one at
+    /// `anchor_support` or more whose support this tick's motion does not lower: motion back
+    /// onto the surface goes ahead. Without this, a structure jostled by its own members (a
+    /// hanging member driving on, a partner braking against a robot ahead) crept its anchors over
+    /// their edge a few millimetres a second until the hanging robot fell.
+    fn brace_structures(&mut self) {
+        let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
+        let docked =
+            |robots: &[RobotState], links: &Links, i: usize| robots[i].alive && links.count(i) > 0;
+        let robots = &self.robots;
+        if !(0..robots.len())
+            .any(|i| docked(robots, &self.links, i) && robots[i].support < hang_below)
+        {
+            return;
+        }
         let (dt, radius) = (self.config.tick_s, self.params.radius_m);
-        self.braced.clear();
-        for (i, r) in self.robots.iter().enumerate() {
-            if !(r.alive && r.sole_support) {
-                continue;
-            }
+        self.predicted.clear();
+        for (i, r) in robots.iter().enumerate() {
             let next = r.pose.position + self.commands[i].linear * dt;
-            let now = self.facade.support(r.pose.position, radius);
-            if self.facade.support(next, radius) < now {
+            let support = if docked(robots, &self.links, i) {
+                self.facade.support(next, radius)
+            } else {
+                r.support
+            };
+            self.predicted.push(support);
+        }
+        let (anchor, predicted) = (self.params.anchor_support, &self.predicted);
+        let max_links = self.params.max_unsupported_links as u32;
+        self.links.hops_from(
+            |i| robots[i].alive && robots[i].support >= anchor,
+            &mut self.hops,
+        );
+        self.links.hops_from(
+            |i| {
+                robots[i].alive
+                    && (predicted[i] >= anchor + BRACE_MARGIN
+                        || (predicted[i] >= robots[i].support && robots[i].support >= anchor))
+            },
+            &mut self.brace_hops,
+        );
+        self.braced.clear();
+        for i in (0..robots.len()).filter(|&i| docked(robots, &self.links, i)) {
+            let dropped = predicted[i] < hang_below
+                && self.hops[i] <= max_links
+                && self.brace_hops[i] > max_links;
+            if dropped {
                 self.braced.push(self.links.structure(i));
             }
         }
@@ -455,10 +498,7 @@ impl<C: Controller> Simulation<C> {
             return;
         }
         for (i, c) in self.commands.iter_mut().enumerate() {
-            if self.robots[i].alive
-                && self.links.count(i) > 0
-                && self.braced.contains(&self.links.structure(i))
-            {
+            if docked(robots, &self.links, i) && self.braced.contains(&self.links.structure(i)) {
                 c.linear = Vector2::zeros();
                 c.angular_radps = 0.0;
             }
