@@ -428,6 +428,13 @@ fn away_from_others(sensors: &Sensors) -> Vector2<f64> {
 /// forming members hold still).
 const INHERITED_MOTION_S: f64 = 0.5;
 
+/// A leader with at least this support searches: a rim a few centimetres over an edge (where an
+/// earlier episode's chain left it, say) does not stop the search — turning on the spot leaves a
+/// round body's support as it is, and the scout drives along the grid, away from edges beside it
+/// — while the avoidance's gap escape, which drives a robot off an edge, starts only on a cliff
+/// reading or a growing overhang, never for a robot standing still.
+const SCOUT_SUPPORT: f64 = 0.95;
+
 /// Below this support a member hangs by its links (Sect. 4: a robot with less than one half
 /// falls unless held), with a margin.
 const HANGING_SUPPORT: f64 = 0.6;
@@ -513,7 +520,7 @@ impl Bridging {
     /// The leader's search for an edge, written to `io.motion`.
     fn search(&mut self, io: &mut BehaviourIo<'_>, rng: &mut dyn Rng) {
         let sensors = io.sensors;
-        if sensors.support < FULL_SUPPORT {
+        if sensors.support < SCOUT_SUPPORT {
             // Pushed over an edge: the avoidance's gap escape drives it off.
             self.scout = None;
             self.driver.drive(
@@ -1040,5 +1047,29 @@ mod tests {
         );
         assert_eq!(motion.linear_mps, 0.0);
         assert!(motion.angular_radps < 0.0);
+    }
+
+    #[test]
+    fn a_leader_standing_a_few_centimetres_over_an_edge_still_searches() {
+        let leader = |support: f64| Sensors {
+            pose: Pose::new(2.0, 1.0, 2.0),
+            neighbours: vec![neighbour(3, Vector2::new(-1.0, 0.3), 0.0)],
+            support,
+            ..Sensors::default()
+        };
+        let apply = |support: f64| {
+            run_once_as(
+                &mut Bridging::new(&BehaviourParams::default()),
+                &leader(support),
+                RobotId(0),
+                0,
+            )
+        };
+        // A rim 1 mm over an edge (support 0.998), standing still: it turns towards its grid
+        // heading, as on the open surface, rather than standing for the episode.
+        assert_eq!(apply(0.998), apply(1.0));
+        assert!(apply(0.998).angular_radps < 0.0);
+        // Well over the edge, it leaves the escape to the avoidance and does not search.
+        assert_ne!(apply(0.9), apply(1.0));
     }
 }
