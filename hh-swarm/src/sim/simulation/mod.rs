@@ -5,7 +5,9 @@
 //! 2. **control** — each controller reads its sensors and inbox and sets its actuators;
 //! 3. **gripper and radio out** — dock/undock commands, in id order; outboxes go to the radio;
 //! 4. **drive** — commands are clamped to Fig. 4's limits, docked structures resolve their
-//!    members' commands into one rigid twist (see `assembly`), velocities go to the bodies;
+//!    members' commands into one rigid twist (see `assembly`), a structure whose twist would
+//!    drop a hanging member stands still (`Simulation::brace_structures`), velocities go to the
+//!    bodies;
 //! 5. **physics** — one rapier2d step (contacts, joints) for the robots that may touch something
 //!    or are linked; free robots are moved by hand as rapier would move them (`physics`' hybrid);
 //! 6. **odometry** — new poses, distance and speed over the tick;
