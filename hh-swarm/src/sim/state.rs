@@ -15,6 +15,7 @@ pub(crate) struct RobotState {
     pub(crate) odometry_m: f64,
     pub(crate) speed_mps: f64,
     pub(crate) support: f64,
-    /// Whether this robot is the only anchor that some hanging robot of its structure rests on (see `Sensors::sole_support`).
+    /// Whether this robot is the only anchor that some hanging robot of its structure rests on
+    /// (see `Sensors::sole_support`).
     pub(crate) sole_support: bool,
 }

@@ -108,6 +108,9 @@ pub struct Simulation<C: Controller> {
     /// and hops from next tick's anchors (see `Simulation::brace_structures`).
     braced: Vec<usize>,
     predicted: Vec<f64>,
+    /// Whether some robot hung (support below the fall threshold plus [`SOLE_SUPPORT_MARGIN`])
+    /// when support was last measured.
+    any_hanging: bool,
     brace_hops: Vec<u32>,
     falling: Vec<usize>,
     /// Each robot's position for the radio this tick (`None`: fallen).
@@ -189,6 +192,8 @@ impl<C: Controller> Simulation<C> {
             sole: Vec::with_capacity(n),
             braced: Vec::new(),
             predicted: Vec::with_capacity(n),
+            // Not measured yet: the first tick looks.
+            any_hanging: true,
             brace_hops: Vec::with_capacity(n),
             falling: Vec::with_capacity(n),
             radio_positions: Vec::with_capacity(n),
@@ -453,15 +458,13 @@ impl<C: Controller> Simulation<C> {
     /// hanging member driving on, a partner braking against a robot ahead) crept its anchors over
     /// their edge a few millimetres a second until the hanging robot fell.
     fn brace_structures(&mut self) {
+        if !self.any_hanging {
+            return;
+        }
         let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
         let docked =
             |robots: &[RobotState], links: &Links, i: usize| robots[i].alive && links.count(i) > 0;
         let robots = &self.robots;
-        if !(0..robots.len())
-            .any(|i| docked(robots, &self.links, i) && robots[i].support < hang_below)
-        {
-            return;
-        }
         let (dt, radius) = (self.config.tick_s, self.params.radius_m);
         self.predicted.clear();
         for (i, r) in robots.iter().enumerate() {
@@ -528,6 +531,7 @@ impl<C: Controller> Simulation<C> {
             any_weak |= r.support < fall_below;
             any_hanging |= r.support < fall_below + SOLE_SUPPORT_MARGIN;
         }
+        self.any_hanging = any_hanging;
         self.mark_sole_supports(any_hanging);
         if !any_weak {
             return;
