@@ -174,16 +174,83 @@ fn the_sole_support_of_a_hanging_robot_lets_the_structure_back_onto_its_surface(
 
 #[test]
 fn a_robot_with_less_than_anchor_support_holds_nobody() {
+    // Robot 2, behind on the surface, fails (killed, not undocked: a failing robot's gripper
+    // opens whatever it holds) once robot 0's rim is over the edge. Robot 0, at support ≈ 0.98,
+    // holds robot 1 by the default anchor support, but not by 0.99.
+    let arrive = 1 + ticks(0.8);
+    let after_the_failure = |anchor_support: f64| {
+        let params = RobotParams {
+            anchor_support,
+            ..RobotParams::default()
+        };
+        let mut s = hanging_from_a_robot_at_the_edge(params, 0.0);
+        s.controller_mut(RobotId(2)).unwrap().undock_all_at = None;
+        s.run(arrive + 1, &mut ());
+        assert!(s.kill(RobotId(2)));
+        s.run(ticks(1.0), &mut ());
+        s
+    };
+    let held = after_the_failure(0.95);
+    assert_eq!(held.lost_count(), 0);
+    assert_eq!(held.links().count(), 1);
+    let dropped = after_the_failure(0.99);
+    assert!(dropped.is_alive(RobotId(0)));
+    assert!(
+        !dropped.is_alive(RobotId(1)),
+        "held by a robot below anchor support"
+    );
+    assert_eq!(dropped.lost_count(), 1);
+}
+
+#[test]
+fn a_gripper_does_not_open_while_its_link_bears_a_hanging_robots_hold() {
+    // By anchor support 0.99 robot 0 (≈ 0.98) holds nobody: robot 1 hangs two links from
+    // robot 2, whose release would drop it. Robot 2's gripper stays shut.
     let params = RobotParams {
         anchor_support: 0.99,
         ..RobotParams::default()
     };
     let mut s = hanging_from_a_robot_at_the_edge(params, 0.0);
     s.run(ticks(2.0), &mut ());
-    assert!(s.is_alive(RobotId(0)));
-    assert!(
-        !s.is_alive(RobotId(1)),
-        "held by a robot below anchor support"
-    );
-    assert_eq!(s.lost_count(), 1);
+    assert_eq!(s.lost_count(), 0, "the hanging robot fell");
+    assert_eq!(s.docked_to(RobotId(2)), &[RobotId(0)], "robot 2 let go");
+    // By the default anchor support robot 0 holds robot 1 alone, and robot 2 lets go (as in
+    // `a_robot_standing_on_a_surface_but_for_its_rim_anchors_a_hanging_partner`).
+    let mut s = hanging_from_a_robot_at_the_edge(RobotParams::default(), 0.0);
+    s.run(ticks(2.0), &mut ());
+    assert!(s.docked_to(RobotId(2)).is_empty());
+}
+
+/// A pair docked side by side across the edge of a 0.6 m gap at x = 3.5, neither wholly on the
+/// surface (supports ≈ 0.71 and 0.58: no anchor), both driving at `linear_mps` along +x.
+fn pair_along_an_edge(linear_mps: f64) -> Simulation<Scripted> {
+    let starts = [Pose::new(3.4, 0.7, 0.0), Pose::new(3.46, 1.32, 0.0)];
+    let drive = |dock| Scripted {
+        linear_mps,
+        start_tick: 1,
+        dock,
+        ..Scripted::default()
+    };
+    sim(
+        gap_facade(0.6, vec![]),
+        &starts,
+        vec![drive(vec![]), drive(vec![RobotId(0)])],
+    )
+}
+
+#[test]
+fn a_structure_with_no_anchor_does_not_drive_a_member_further_over_an_edge() {
+    let mut s = pair_along_an_edge(0.3);
+    s.step();
+    assert_eq!(s.links().count(), 1, "the pair docked");
+    let start = s.robot(RobotId(1)).unwrap().support;
+    assert!(start > 0.55 && start < 0.6, "{start}");
+    s.run(ticks(3.0), &mut ());
+    assert_eq!(s.lost_count(), 0, "driven off the edge");
+    let hanging = s.robot(RobotId(1)).unwrap().support;
+    assert!(hanging > 0.5 && hanging < 0.55, "{hanging}");
+    // Back, onto the surface, it goes.
+    let mut s = pair_along_an_edge(-0.3);
+    s.run(ticks(1.0), &mut ());
+    assert!(s.robot(RobotId(1)).unwrap().support > 0.9);
 }

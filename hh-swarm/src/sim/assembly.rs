@@ -150,6 +150,16 @@ impl Links {
     /// Link distance from each robot to the nearest robot with `source[i]` true, through links;
     /// `u32::MAX` where none is reachable. Written into `distance` (resized).
     pub(crate) fn hops_from(&mut self, source: impl Fn(usize) -> bool, distance: &mut Vec<u32>) {
+        self.hops_from_without(source, None, distance);
+    }
+
+    /// As [`Links::hops_from`], but as if the link `without` (if any) were open.
+    pub(crate) fn hops_from_without(
+        &mut self,
+        source: impl Fn(usize) -> bool,
+        without: Option<(usize, usize)>,
+        distance: &mut Vec<u32>,
+    ) {
         let n = self.partners.len();
         distance.clear();
         distance.resize(n, u32::MAX);
@@ -167,7 +177,8 @@ impl Links {
             head += 1;
             for p in &self.partners[i] {
                 let j = p.index();
-                if distance[j] == u32::MAX {
+                let open = without.is_some_and(|(a, b)| (i, j) == (a, b) || (j, i) == (a, b));
+                if distance[j] == u32::MAX && !open {
                     distance[j] = distance[i] + 1;
                     self.queue.push(j as u32);
                 }
@@ -381,6 +392,8 @@ mod tests {
         let mut d = Vec::new();
         links.hops_from(|i| i == 0, &mut d);
         assert_eq!(d, vec![0, 1, 2, 3]);
+        links.hops_from_without(|i| i == 0 || i == 3, Some((2, 1)), &mut d);
+        assert_eq!(d, vec![0, 1, 1, 0], "as if 1-2 were open");
         links.remove(1, 2);
         links.hops_from(|i| i == 0, &mut d);
         assert_eq!(d, vec![0, 1, u32::MAX, u32::MAX]);

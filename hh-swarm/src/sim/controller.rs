@@ -269,12 +269,13 @@ pub enum GripperCommand {
     /// Dock to this neighbour with a pin: a revolute link holding the bodies' edges 0.8 ×
     /// `RobotParams::dock_range_m` apart (within the gripper's reach), on the line between the
     /// two centres, about which the two robots may turn relative to each other — within
-    /// [`PIN_LIMIT_RAD`] of the relative heading they docked at. The bridging chain uses pins,
-    /// so that it can turn; conditions as for `Dock`.
+    /// [`PIN_LIMIT_RAD`] of the relative heading they docked at: for structures that bend (the
+    /// five behaviours' chains and lines are rigid); conditions as for `Dock`.
     Pin(RobotId),
-    /// Release the link to this neighbour.
+    /// Release the link to this neighbour — unless the link bears a hanging robot's hold (a
+    /// robot about to fall that no other anchor would hold): then the gripper stays shut.
     Undock(RobotId),
-    /// Release every link this robot holds.
+    /// Release every link this robot holds, but those that bear a hanging robot's hold.
     UndockAll,
 }
 

@@ -3,11 +3,12 @@
 //!
 //! 1. **sense** — every live robot's [`Sensors`] are filled from the current state;
 //! 2. **control** — each controller reads its sensors and inbox and sets its actuators;
-//! 3. **gripper and radio out** — dock/undock commands, in id order; outboxes go to the radio;
+//! 3. **gripper and radio out** — dock/undock commands, in id order (a gripper whose link bears
+//!    a hanging robot's hold stays shut: `Simulation::release`); outboxes go to the radio;
 //! 4. **drive** — commands are clamped to Fig. 4's limits, docked structures resolve their
 //!    members' commands into one rigid twist (see `assembly`), a structure whose twist would
-//!    drop a hanging member stands still (`Simulation::brace_structures`), velocities go to the
-//!    bodies;
+//!    drop a hanging member, or sink one that nothing holds, stands still
+//!    (`Simulation::brace_structures`), velocities go to the bodies;
 //! 5. **physics** — one rapier2d step (contacts, joints) for the robots that may touch something
 //!    or are linked; free robots are moved by hand as rapier would move them (`physics`' hybrid);
 //! 6. **odometry** — new poses, distance and speed over the tick;
@@ -45,6 +46,7 @@
 #[cfg(test)]
 pub(crate) mod allocation_tests;
 mod config;
+mod hold;
 mod kill;
 mod phases;
 mod view;
@@ -78,11 +80,6 @@ const NEIGHBOURS_RESERVED: usize = 16;
 /// (and for `Simulation::brace_structures`): it is about to need its hold.
 const SOLE_SUPPORT_MARGIN: f64 = 0.05;
 
-/// Support above `anchor_support` by which a robot that loses support this tick still anchors
-/// next tick for `Simulation::brace_structures`: a structure stops a centimetre or so before its
-/// anchor would stop holding, not at the threshold.
-const BRACE_MARGIN: f64 = 0.01;
-
 /// A swarm of robots, each run by its own controller `C`, on a facade.
 pub struct Simulation<C: Controller> {
     facade: Facade,
@@ -112,6 +109,8 @@ pub struct Simulation<C: Controller> {
     /// when support was last measured.
     any_hanging: bool,
     brace_hops: Vec<u32>,
+    /// Per docked robot: whether its structure touches a body it is not linked to.
+    pushed: Vec<bool>,
     falling: Vec<usize>,
     /// Each robot's position for the radio this tick (`None`: fallen).
     radio_positions: Vec<Option<Point2<f64>>>,
@@ -195,6 +194,7 @@ impl<C: Controller> Simulation<C> {
             // Not measured yet: the first tick looks.
             any_hanging: true,
             brace_hops: Vec::with_capacity(n),
+            pushed: Vec::with_capacity(n),
             falling: Vec::with_capacity(n),
             radio_positions: Vec::with_capacity(n),
             tick: 0,
@@ -361,8 +361,8 @@ impl<C: Controller> Simulation<C> {
                 GripperCommand::Hold => {}
                 GripperCommand::Dock(other) => self.dock(i, other.index(), false),
                 GripperCommand::Pin(other) => self.dock(i, other.index(), true),
-                GripperCommand::Undock(other) => self.undock(i, other.index()),
-                GripperCommand::UndockAll => self.undock_all(i),
+                GripperCommand::Undock(other) => self.release(i, other.index()),
+                GripperCommand::UndockAll => self.release_all(i),
             }
             let positions = &self.radio_positions;
             for (to, message) in self.actuators[i].outbox.drain(..) {
@@ -444,68 +444,6 @@ impl<C: Controller> Simulation<C> {
                 let at_edge = r.support < FULL_SUPPORT;
                 self.physics
                     .set_velocity(i, c.linear, c.angular_radps, at_edge);
-            }
-        }
-    }
-
-    /// No structure drives a member to its fall: when this tick's twist would leave a member
-    /// that hangs (support below `fall_below_support` plus [`SOLE_SUPPORT_MARGIN`]) without an
-    /// anchor within `max_unsupported_links` that it has now, the whole structure stands still
-    /// this tick — its anchors' suction cups hold, and the hanging robot stays held. An anchor
-    /// next tick is a robot with at least `anchor_support` plus [`BRACE_MARGIN`], or one at
-    /// `anchor_support` or more whose support this tick's motion does not lower: motion back
-    /// onto the surface goes ahead. Without this, a structure jostled by its own members (a
-    /// hanging member driving on, a partner braking against a robot ahead) crept its anchors over
-    /// their edge a few millimetres a second until the hanging robot fell.
-    fn brace_structures(&mut self) {
-        if !self.any_hanging {
-            return;
-        }
-        let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
-        let docked =
-            |robots: &[RobotState], links: &Links, i: usize| robots[i].alive && links.count(i) > 0;
-        let robots = &self.robots;
-        let (dt, radius) = (self.config.tick_s, self.params.radius_m);
-        self.predicted.clear();
-        for (i, r) in robots.iter().enumerate() {
-            let next = r.pose.position + self.commands[i].linear * dt;
-            let support = if docked(robots, &self.links, i) {
-                self.facade.support(next, radius)
-            } else {
-                r.support
-            };
-            self.predicted.push(support);
-        }
-        let (anchor, predicted) = (self.params.anchor_support, &self.predicted);
-        let max_links = self.params.max_unsupported_links as u32;
-        self.links.hops_from(
-            |i| robots[i].alive && robots[i].support >= anchor,
-            &mut self.hops,
-        );
-        self.links.hops_from(
-            |i| {
-                robots[i].alive
-                    && (predicted[i] >= anchor + BRACE_MARGIN
-                        || (predicted[i] >= robots[i].support && robots[i].support >= anchor))
-            },
-            &mut self.brace_hops,
-        );
-        self.braced.clear();
-        for i in (0..robots.len()).filter(|&i| docked(robots, &self.links, i)) {
-            let dropped = predicted[i] < hang_below
-                && self.hops[i] <= max_links
-                && self.brace_hops[i] > max_links;
-            if dropped {
-                self.braced.push(self.links.structure(i));
-            }
-        }
-        if self.braced.is_empty() {
-            return;
-        }
-        for (i, c) in self.commands.iter_mut().enumerate() {
-            if docked(robots, &self.links, i) && self.braced.contains(&self.links.structure(i)) {
-                c.linear = Vector2::zeros();
-                c.angular_radps = 0.0;
             }
         }
     }

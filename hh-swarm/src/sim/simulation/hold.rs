@@ -1,0 +1,174 @@
+//! Holding hanging robots: what the structure does so that no member falls while an anchor
+//! is within reach of it — a gripper whose link bears a hanging robot's hold stays shut, and a
+//! structure whose motion would drop a hanging member, or sink one that nothing holds, stands
+//! still (Sect. 4: a robot with less than half its footprint on a surface falls unless held).
+
+use nalgebra::Vector2;
+
+use super::{SOLE_SUPPORT_MARGIN, Simulation};
+use crate::sim::assembly::Links;
+use crate::sim::controller::Controller;
+use crate::sim::state::RobotState;
+
+/// Support above `anchor_support` by which a robot that loses support this tick still anchors
+/// next tick for `Simulation::brace_structures`: a structure stops a centimetre or so before its
+/// anchor would stop holding, not at the threshold.
+const BRACE_MARGIN: f64 = 0.01;
+
+/// A robot this close (metres, edge to edge) to another robot it is not linked to, or whose IR
+/// ring reads an obstacle or barrier this close, touches it, for
+/// `Simulation::brace_structures` (a ray half the default ring's spacing off a wall's normal
+/// meets it 2.5 cm from the edge).
+const TOUCHING_M: f64 = 0.03;
+
+impl<C: Controller> Simulation<C> {
+    /// A gripper told to let go opens — unless its link bears a hanging robot's hold: a robot
+    /// below `fall_below_support` plus [`SOLE_SUPPORT_MARGIN`] that is held now (an anchor within
+    /// `max_unsupported_links`) and would not be, by an anchor with [`BRACE_MARGIN`] to spare,
+    /// once the link is open. Its weight hangs on the link, and the gripper stays shut until
+    /// the structure has moved it onto a surface or another anchor holds it firmly (a robot let
+    /// go of at the very threshold was nudged below it as the bodies parted, and dropped the
+    /// robot it held). A member releasing a partner that stands on its own sees neither
+    /// the robot that partner holds nor how that robot stands; the structure does.
+    pub(super) fn release(&mut self, a: usize, b: usize) {
+        if !self.bears_hold(a, b) {
+            self.undock(a, b);
+        }
+    }
+
+    /// [`Simulation::release`] for every link `a` holds, in the order it holds them.
+    pub(super) fn release_all(&mut self, a: usize) {
+        let mut k = 0;
+        while let Some(b) = self.links.partners(a).get(k).map(|p| p.index()) {
+            if self.bears_hold(a, b) {
+                k += 1;
+            } else {
+                self.undock(a, b);
+            }
+        }
+    }
+
+    fn bears_hold(&mut self, a: usize, b: usize) -> bool {
+        if !self.any_hanging || b >= self.robots.len() || !self.links.linked(a, b) {
+            return false;
+        }
+        let (robots, anchor) = (&self.robots, self.params.anchor_support);
+        let anchors_above =
+            |margin: f64| move |i: usize| robots[i].alive && robots[i].support >= anchor + margin;
+        self.links.hops_from(anchors_above(0.0), &mut self.hops);
+        self.links.hops_from_without(
+            anchors_above(BRACE_MARGIN),
+            Some((a, b)),
+            &mut self.brace_hops,
+        );
+        let (max_links, hang_below) = (
+            self.params.max_unsupported_links as u32,
+            self.params.fall_below_support + SOLE_SUPPORT_MARGIN,
+        );
+        (0..robots.len()).any(|i| {
+            robots[i].alive
+                && robots[i].support < hang_below
+                && self.hops[i] <= max_links
+                && self.brace_hops[i] > max_links
+        })
+    }
+
+    /// No structure drives a member to its fall: the whole structure stands still this tick —
+    /// its anchors' suction cups hold, and the hanging robot stays held — when this tick's twist
+    /// would leave a member that hangs (support below `fall_below_support` plus
+    /// [`SOLE_SUPPORT_MARGIN`]) without an anchor within `max_unsupported_links` that it has now,
+    /// or would lower the support of one that hangs with no anchor in reach (or might: a
+    /// structure that touches another body is pushed aside by it whatever its command). An
+    /// anchor next tick is a robot with at least `anchor_support` plus [`BRACE_MARGIN`], or one
+    /// at `anchor_support` or more whose support this tick's motion does not lower, in a
+    /// structure that touches nothing ([`Simulation::mark_pushed_structures`]): motion back onto
+    /// the surface goes ahead. Without this, a structure jostled by its own members (a hanging
+    /// member driving on, a partner braking against a robot ahead) crept its anchors over their
+    /// edge a few millimetres a second until the hanging robot fell; an anchor driving into a
+    /// robot that stood against a barrier slid along it, off its surface.
+    pub(super) fn brace_structures(&mut self) {
+        if !self.any_hanging {
+            return;
+        }
+        let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
+        let docked =
+            |robots: &[RobotState], links: &Links, i: usize| robots[i].alive && links.count(i) > 0;
+        self.mark_pushed_structures();
+        let robots = &self.robots;
+        let (dt, radius) = (self.config.tick_s, self.params.radius_m);
+        self.predicted.clear();
+        for (i, r) in robots.iter().enumerate() {
+            let next = r.pose.position + self.commands[i].linear * dt;
+            let support = if docked(robots, &self.links, i) {
+                self.facade.support(next, radius)
+            } else {
+                r.support
+            };
+            self.predicted.push(support);
+        }
+        let (anchor, predicted) = (self.params.anchor_support, &self.predicted);
+        let max_links = self.params.max_unsupported_links as u32;
+        self.links.hops_from(
+            |i| robots[i].alive && robots[i].support >= anchor,
+            &mut self.hops,
+        );
+        let pushed = |i: usize| self.pushed[i];
+        self.links.hops_from(
+            |i| {
+                robots[i].alive
+                    && (predicted[i] >= anchor + BRACE_MARGIN
+                        || (predicted[i] >= robots[i].support
+                            && robots[i].support >= anchor
+                            && !pushed(i)))
+            },
+            &mut self.brace_hops,
+        );
+        self.braced.clear();
+        for i in (0..robots.len()).filter(|&i| docked(robots, &self.links, i)) {
+            let sinks = predicted[i] < robots[i].support || pushed(i);
+            let dropped = predicted[i] < hang_below
+                && self.brace_hops[i] > max_links
+                && (self.hops[i] <= max_links || sinks);
+            if dropped {
+                self.braced.push(self.links.structure(i));
+            }
+        }
+        if self.braced.is_empty() {
+            return;
+        }
+        for (i, c) in self.commands.iter_mut().enumerate() {
+            if docked(robots, &self.links, i) && self.braced.contains(&self.links.structure(i)) {
+                c.linear = Vector2::zeros();
+                c.angular_radps = 0.0;
+            }
+        }
+    }
+
+    /// Marks in `pushed` every docked robot whose structure has a member that touches a robot
+    /// it is not linked to, an obstacle or a barrier (within [`TOUCHING_M`]): the contact may
+    /// push the structure aside whatever its members command.
+    fn mark_pushed_structures(&mut self) {
+        let radius = self.params.radius_m;
+        let docked = |i: usize| self.robots[i].alive && self.links.count(i) > 0;
+        self.pushed.clear();
+        self.pushed.resize(self.robots.len(), false);
+        // First by structure label (the structure's smallest member index)...
+        for (i, s) in self.sensors.iter().enumerate().filter(|&(i, _)| docked(i)) {
+            // Linked now: a partner released this tick is a body like any other (and may drive
+            // into its old partner at once).
+            let robot = s
+                .neighbours
+                .iter()
+                .find(|n| !self.links.linked(i, n.id.index()));
+            let touching = robot.is_some_and(|n| n.distance_m - 2.0 * radius < TOUCHING_M)
+                || s.nearest_obstacle
+                    .is_some_and(|o| o.distance_m < TOUCHING_M);
+            self.pushed[self.links.structure(i)] |= touching;
+        }
+        // ...then per member, in place: a label is never above its members' indices, and the
+        // label's own entry, rewritten first, keeps its structure's mark.
+        for i in 0..self.robots.len() {
+            self.pushed[i] = docked(i) && self.pushed[self.links.structure(i)];
+        }
+    }
+}
