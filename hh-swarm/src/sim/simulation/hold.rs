@@ -27,8 +27,8 @@ impl<C: Controller> Simulation<C> {
     /// `max_unsupported_links`) and would not be, by an anchor with [`BRACE_MARGIN`] to spare,
     /// once the link is open. Its weight hangs on the link, and the gripper stays shut until
     /// the structure has moved it onto a surface or another anchor holds it firmly (a robot let
-    /// go of at the very threshold was nudged below it as the bodies parted, and dropped the
-    /// robot it held). A member releasing a partner that stands on its own sees neither
+    /// go of at the very threshold sank below it in the tick the bodies parted, and dropped
+    /// the robot it held). A member releasing a partner that stands on its own sees neither
     /// the robot that partner holds nor how that robot stands; the structure does.
     pub(super) fn release(&mut self, a: usize, b: usize) {
         if !self.bears_hold(a, b) {
