@@ -5,6 +5,7 @@ mod common;
 use common::{Scripted, gap_facade, sim, ticks};
 use hh_swarm::sim::body::RobotParams;
 use hh_swarm::sim::controller::{Pose, RobotId};
+use hh_swarm::sim::facade::Obstacle;
 use hh_swarm::sim::{SimConfig, Simulation};
 
 #[test]
@@ -253,4 +254,40 @@ fn a_structure_with_no_anchor_does_not_drive_a_member_further_over_an_edge() {
     let mut s = pair_along_an_edge(-0.3);
     s.run(ticks(1.0), &mut ());
     assert!(s.robot(RobotId(1)).unwrap().support > 0.9);
+}
+
+#[test]
+fn a_structure_pushed_aside_by_an_obstacle_does_not_sink_a_member_nothing_holds() {
+    // The pair of `pair_along_an_edge` faces along the edge, 0.15 rad away from the gap, and
+    // drives on: its command would raise every support, but a disk ahead and to the left of
+    // robot 1 pushes robot 1 towards the gap. The contact, not the command, sinks robot 1 (no
+    // anchor holds it), so the pair stands still from the moment robot 1 hangs (without the
+    // rule for structures that touch a body, robot 1 falls within 0.4 s).
+    let heading = std::f64::consts::FRAC_PI_2 + 0.15;
+    let starts = [Pose::new(3.4, 0.7, heading), Pose::new(3.46, 1.32, heading)];
+    let disk = Obstacle::Disk {
+        x: 3.135,
+        y: 1.645,
+        radius_m: 0.15,
+    };
+    let drive = |dock| Scripted {
+        linear_mps: 0.3,
+        start_tick: 1,
+        dock,
+        ..Scripted::default()
+    };
+    let mut s = sim(
+        gap_facade(0.6, vec![disk]),
+        &starts,
+        vec![drive(vec![]), drive(vec![RobotId(0)])],
+    );
+    s.step();
+    assert_eq!(s.links().count(), 1, "the pair docked");
+    s.run(ticks(4.0), &mut ());
+    assert_eq!(s.lost_count(), 0, "pushed off the edge");
+    let hanging = s.robot(RobotId(1)).unwrap();
+    assert!(
+        hanging.support > 0.5 && hanging.support < 0.55,
+        "{hanging:?}"
+    );
 }
