@@ -5,7 +5,9 @@
 
 use nalgebra::Vector2;
 
-use super::{SOLE_SUPPORT_MARGIN, Simulation};
+#[cfg(doc)]
+use super::SOLE_SUPPORT_MARGIN;
+use super::{Simulation, hanging_below, hops_from_anchors};
 use crate::sim::assembly::Links;
 use crate::sim::controller::Controller;
 use crate::sim::state::RobotState;
@@ -53,18 +55,17 @@ impl<C: Controller> Simulation<C> {
             return false;
         }
         let (robots, anchor) = (&self.robots, self.params.anchor_support);
-        let anchors_above =
-            |margin: f64| move |i: usize| robots[i].alive && robots[i].support >= anchor + margin;
-        self.links.hops_from(anchors_above(0.0), &mut self.hops);
-        self.links.hops_from_without(
-            anchors_above(BRACE_MARGIN),
+        hops_from_anchors(&mut self.links, robots, anchor, None, &mut self.hops);
+        let firm = anchor + BRACE_MARGIN;
+        hops_from_anchors(
+            &mut self.links,
+            robots,
+            firm,
             Some((a, b)),
             &mut self.brace_hops,
         );
-        let (max_links, hang_below) = (
-            self.params.max_unsupported_links as u32,
-            self.params.fall_below_support + SOLE_SUPPORT_MARGIN,
-        );
+        let max_links = self.params.max_unsupported_links as u32;
+        let hang_below = hanging_below(&self.params);
         (0..robots.len()).any(|i| {
             robots[i].alive
                 && robots[i].support < hang_below
@@ -90,7 +91,7 @@ impl<C: Controller> Simulation<C> {
         if !self.any_hanging {
             return;
         }
-        let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
+        let hang_below = hanging_below(&self.params);
         let docked =
             |robots: &[RobotState], links: &Links, i: usize| robots[i].alive && links.count(i) > 0;
         self.mark_pushed_structures();
@@ -108,10 +109,7 @@ impl<C: Controller> Simulation<C> {
         }
         let (anchor, predicted) = (self.params.anchor_support, &self.predicted);
         let max_links = self.params.max_unsupported_links as u32;
-        self.links.hops_from(
-            |i| robots[i].alive && robots[i].support >= anchor,
-            &mut self.hops,
-        );
+        hops_from_anchors(&mut self.links, robots, anchor, None, &mut self.hops);
         let pushed = |i: usize| self.pushed[i];
         self.links.hops_from(
             |i| {

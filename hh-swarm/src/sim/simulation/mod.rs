@@ -80,6 +80,28 @@ const NEIGHBOURS_RESERVED: usize = 16;
 /// (and for `Simulation::brace_structures`): it is about to need its hold.
 const SOLE_SUPPORT_MARGIN: f64 = 0.05;
 
+/// Below this support a robot hangs: the fall threshold plus [`SOLE_SUPPORT_MARGIN`].
+fn hanging_below(params: &RobotParams) -> f64 {
+    params.fall_below_support + SOLE_SUPPORT_MARGIN
+}
+
+/// Link distance (in `hops`) from each robot to the nearest live robot with at least
+/// `min_support` — an anchor, for `min_support` from `anchor_support` up — as if the link
+/// `without` (if any) were open.
+fn hops_from_anchors(
+    links: &mut Links,
+    robots: &[RobotState],
+    min_support: f64,
+    without: Option<(usize, usize)>,
+    hops: &mut Vec<u32>,
+) {
+    links.hops_from_without(
+        |i| robots[i].alive && robots[i].support >= min_support,
+        without,
+        hops,
+    );
+}
+
 /// A swarm of robots, each run by its own controller `C`, on a facade.
 pub struct Simulation<C: Controller> {
     facade: Facade,
@@ -467,7 +489,7 @@ impl<C: Controller> Simulation<C> {
         for r in self.robots.iter_mut().filter(|r| r.alive) {
             r.support = self.facade.support(r.pose.position, self.params.radius_m);
             any_weak |= r.support < fall_below;
-            any_hanging |= r.support < fall_below + SOLE_SUPPORT_MARGIN;
+            any_hanging |= r.support < hanging_below(&self.params);
         }
         self.any_hanging = any_hanging;
         self.mark_sole_supports(any_hanging);
@@ -475,11 +497,8 @@ impl<C: Controller> Simulation<C> {
             return;
         }
         if self.links.any() {
-            let (robots, anchor) = (&self.robots, self.params.anchor_support);
-            self.links.hops_from(
-                |i| robots[i].alive && robots[i].support >= anchor,
-                &mut self.hops,
-            );
+            let anchor = self.params.anchor_support;
+            hops_from_anchors(&mut self.links, &self.robots, anchor, None, &mut self.hops);
         }
         self.falling.clear();
         for (i, r) in self.robots.iter().enumerate() {
@@ -509,7 +528,7 @@ impl<C: Controller> Simulation<C> {
             return;
         }
         let (robots, anchor) = (&self.robots, self.params.anchor_support);
-        let hang_below = self.params.fall_below_support + SOLE_SUPPORT_MARGIN;
+        let hang_below = hanging_below(&self.params);
         self.links.sole_supports(
             |i| robots[i].alive && robots[i].support >= anchor,
             |i| robots[i].alive && robots[i].support < hang_below,
