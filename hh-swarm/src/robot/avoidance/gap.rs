@@ -2,9 +2,9 @@
 //! place until it faces away from the gap, then drives off the edge if it still hangs over it.
 
 use rand::{Rng, RngExt};
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_3, PI};
 
-use super::{AvoidanceParams, Twist};
+use super::{AvoidanceParams, Twist, contact_ahead};
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{FULL_SUPPORT, Sensors};
 
@@ -24,8 +24,10 @@ use crate::sim::controller::{FULL_SUPPORT, Sensors};
 /// - **Driving off**: a robot that has turned away but still hangs over the edge (support below
 ///   full) drives straight on, away from it, until its support is full again — without the
 ///   obstacle law, which would stall it against a robot pressing on it from the surface side
-///   (robots turning on the spot in contact at an edge otherwise rub each other over it). If its
-///   overhang grows meanwhile it turns on, the same way; it gives up after
+///   (robots turning on the spot in contact at an edge otherwise rub each other over it). It
+///   does not push a body in contact within 60° of straight ahead, though: it turns on instead
+///   (pushing a structure that holds still, it is the one to give way, sideways and over the
+///   edge). If its overhang grows meanwhile it turns on, the same way; it gives up after
 ///   [`DRIVE_OFF_LIMIT_S`] (a static obstacle in the way).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GapEscape {
@@ -49,6 +51,22 @@ struct Escape {
     turned_rad: f64,
     last_heading: f64,
 }
+
+impl Escape {
+    /// The drive straight off the edge — or, with a body in contact ahead, a turn on: pushing
+    /// it, the robot would be the one to give way, sideways, and a robot wedged between the gap
+    /// and a structure that holds still creeps over the edge a few millimetres a push.
+    fn drive_off(&self, params: &AvoidanceParams, sensors: &Sensors) -> Twist {
+        if contact_ahead(sensors, params.body_radius_m, CONTACT_M, FRAC_PI_3) {
+            Twist::new(0.0, self.direction * params.gap_turn_radps)
+        } else {
+            Twist::new(0.5 * params.cruise_speed_mps, 0.0)
+        }
+    }
+}
+
+/// A body this near the edge of a robot driving off an edge, metres, is in its way.
+const CONTACT_M: f64 = 0.02;
 
 /// Longest drive off an edge, seconds (at half the cruising speed, 0.75 m: far more than the
 /// body's radius).
@@ -109,7 +127,7 @@ impl GapEscape {
                 escape.last_heading = heading;
                 return Some(Twist::new(0.0, escape.direction * params.gap_turn_radps));
             }
-            return Some(Twist::new(0.5 * params.cruise_speed_mps, 0.0));
+            return Some(escape.drive_off(params, sensors));
         }
         escape.turned_rad += wrap_angle(heading - escape.last_heading).abs();
         escape.last_heading = heading;
@@ -122,7 +140,7 @@ impl GapEscape {
         if done {
             if escape.seen && sensors.support < FULL_SUPPORT {
                 escape.driving_off_since_s = Some(sensors.time_s);
-                return Some(Twist::new(0.5 * params.cruise_speed_mps, 0.0));
+                return Some(escape.drive_off(params, sensors));
             }
             self.state = None;
             return None;
@@ -134,7 +152,9 @@ impl GapEscape {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::robot::avoidance::test_support::neighbour;
     use crate::sim::controller::{CliffReading, Pose};
+    use nalgebra::Vector2;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 
@@ -234,6 +254,43 @@ mod tests {
         let again = escape.update(&params, &sensors, &mut rng).unwrap();
         assert_eq!(again.linear_mps, 0.0);
         assert!(again.angular_radps < 0.0, "turns on the same way");
+    }
+
+    #[test]
+    fn a_robot_driving_off_an_edge_does_not_push_a_robot_in_contact_ahead() {
+        let params = AvoidanceParams::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let mut escape = GapEscape::default();
+        let mut sensors = Sensors {
+            cliff: CliffReading {
+                left: true,
+                centre: false,
+                right: false,
+            },
+            support: 0.6,
+            ..Sensors::default()
+        };
+        escape.update(&params, &sensors, &mut rng).unwrap();
+        sensors.cliff = CliffReading::default();
+        sensors.pose.heading = -1.0;
+        assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        sensors.pose.heading = -1.6;
+        // A robot touching it 30° left of straight ahead, where it would drive off.
+        let towards = -1.6 + 30f64.to_radians();
+        let touching = |heading: f64| {
+            let mut n = neighbour(1, Vector2::new(towards.cos(), towards.sin()) * 0.605, false);
+            n.bearing = wrap_angle(towards - heading);
+            vec![n]
+        };
+        sensors.neighbours = touching(sensors.pose.heading);
+        let wedged = escape.update(&params, &sensors, &mut rng).unwrap();
+        assert_eq!(wedged.linear_mps, 0.0, "{wedged:?}");
+        assert!(wedged.angular_radps < 0.0, "turns on the same way");
+        // Turned on until that robot is 75° to the left, the way is clear: it drives off.
+        sensors.pose.heading = towards - 75f64.to_radians();
+        sensors.neighbours = touching(sensors.pose.heading);
+        let off = escape.update(&params, &sensors, &mut rng).unwrap();
+        assert!(off.linear_mps > 0.0 && off.angular_radps == 0.0, "{off:?}");
     }
 
     #[test]

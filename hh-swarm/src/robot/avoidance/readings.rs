@@ -118,6 +118,53 @@ pub fn obstacle_readings<'a>(
     })
 }
 
+/// Every reading within `within_m` of the body's edge: IR rays that do not end on a docked
+/// partner, and other robots as the range-and-bearing sensor places them (exact in contact,
+/// where the ring reads a robot between two rays several centimetres off).
+fn contacts<'a>(
+    sensors: &'a Sensors,
+    body_radius_m: f64,
+    within_m: f64,
+) -> impl Iterator<Item = ObstacleReading> + 'a {
+    let exempt = |n: &Neighbour| n.docked;
+    obstacle_readings(sensors, body_radius_m, exempt)
+        .chain(robot_readings(sensors, body_radius_m, within_m, exempt))
+        .filter(move |o| o.distance_m <= within_m)
+}
+
+/// Whether a reading within `within_m` of the body's edge ([`contacts`]) lies within
+/// `half_angle_rad` of dead ahead: driving on would push that body.
+pub fn contact_ahead(
+    sensors: &Sensors,
+    body_radius_m: f64,
+    within_m: f64,
+    half_angle_rad: f64,
+) -> bool {
+    contacts(sensors, body_radius_m, within_m).any(|o| o.bearing.abs() < half_angle_rad)
+}
+
+/// The way out for a robot hemmed in: the heading (facade frame, radians) opposite the sum of
+/// the directions of every reading within `within_m` of the body's edge ([`contacts`]). `None`
+/// when nothing is that near, or the contacts surround the robot evenly.
+///
+/// The obstacle law turns a robot until the nearest reading ahead is abeam; with two contacts,
+/// one either side ahead (robots queued round it, an obstacle beside), each turn brings the other
+/// ahead, the two merge into one "dead ahead" ([`TIE_M`]) and the robot turns to and fro on the
+/// spot for as long as its cruise heading points between them. Facing this heading, every
+/// contact lies behind it.
+pub fn away_from_contacts(sensors: &Sensors, body_radius_m: f64, within_m: f64) -> Option<f64> {
+    let towards: Vector2<f64> = contacts(sensors, body_radius_m, within_m)
+        .map(|o| {
+            let direction = sensors.pose.heading + o.bearing;
+            Vector2::new(direction.cos(), direction.sin())
+        })
+        .sum();
+    (towards.norm() > EVENLY_SURROUNDED).then(|| (-towards.y).atan2(-towards.x))
+}
+
+/// Below this length the sum of unit directions to the contacts points nowhere in particular.
+const EVENLY_SURROUNDED: f64 = 0.1;
+
 /// Half-width of the cone in which an IR reading lies ahead of a travel bearing (50°: the rays
 /// at ±45° count).
 pub const AHEAD_HALF_ANGLE_RAD: f64 = 50.0 * PI / 180.0;
@@ -201,6 +248,56 @@ mod tests {
         assert_eq!(
             nearest_obstacle_ahead(&sensors, 0.3, Some(RobotId(2)), &[RobotId(1)]),
             Some(reading(0.4, -FRAC_PI_4))
+        );
+    }
+
+    #[test]
+    fn the_way_out_between_two_contacts_ahead_points_away_from_both() {
+        // Facing +x, a robot touching ahead-left (+80°) and an obstacle touching ahead-right
+        // (−45°): the way out is opposite their bisector (17.5°), with both contacts behind.
+        let left = 80f64.to_radians();
+        let sensors = Sensors {
+            ir: vec![IrRay {
+                bearing: -FRAC_PI_4,
+                distance_m: Some(0.01),
+            }],
+            neighbours: vec![neighbour(
+                1,
+                Vector2::new(left.cos(), left.sin()) * 0.61,
+                false,
+            )],
+            ..Sensors::default()
+        };
+        let out = away_from_contacts(&sensors, 0.3, 0.05).expect("hemmed in");
+        let expected = (left - FRAC_PI_4) / 2.0 + PI;
+        assert!(
+            wrap_angle(out - expected).abs() < 1e-9,
+            "{out} vs {expected}"
+        );
+        for bearing in [left, -FRAC_PI_4] {
+            assert!(
+                wrap_angle(bearing - out).abs() > FRAC_PI_2,
+                "contact behind"
+            );
+        }
+        assert!(contact_ahead(&sensors, 0.3, 0.05, FRAC_PI_2));
+        assert!(
+            !contact_ahead(&sensors, 0.3, 0.005, FRAC_PI_2),
+            "not that near"
+        );
+        assert!(
+            !contact_ahead(&sensors, 0.3, 0.05, FRAC_PI_4),
+            "both off to the sides"
+        );
+        let docked = Sensors {
+            ir: Vec::new(),
+            neighbours: vec![neighbour(1, Vector2::new(0.6, 0.0), true)],
+            ..Sensors::default()
+        };
+        assert_eq!(
+            away_from_contacts(&docked, 0.3, 0.05),
+            None,
+            "a partner is no contact"
         );
     }
 

@@ -568,7 +568,8 @@ impl Bridging {
             .cruise
             .desired(&steering, &sensors.pose, sensors.time_s, interval, rng);
         let reaction = self.driver.drive_free(io, desired, rng);
-        self.cruise.follow_gap_escape(reaction, &sensors.pose);
+        self.cruise
+            .follow_escape(reaction, sensors, self.driver.body_radius_m());
     }
 
     /// A chain member on the move: drive the chain, track the crossing, release partners that

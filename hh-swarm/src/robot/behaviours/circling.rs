@@ -130,7 +130,10 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Circling {
         match (self.phase, reaction) {
             (_, Reaction::Clear) => {}
             (Phase::Spiral { .. }, _) => self.start_lines(sensors.pose.heading, now_s, rng),
-            (Phase::Lines, Reaction::Gap) => self.cruise.follow_gap_escape(reaction, &sensors.pose),
+            (Phase::Lines, Reaction::Gap) => {
+                self.cruise
+                    .follow_escape(reaction, sensors, self.driver.body_radius_m())
+            }
             (Phase::Lines, Reaction::Obstacle(o)) => {
                 // A new line, pointing away from the obstacle (±60° about the opposite direction).
                 let away = sensors.pose.heading + o.bearing + PI;

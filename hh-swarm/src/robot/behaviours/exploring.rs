@@ -83,7 +83,8 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Exploring {
             ),
         };
         let reaction = self.driver.drive_free(io, desired, rng);
-        self.cruise.follow_gap_escape(reaction, &sensors.pose);
+        self.cruise
+            .follow_escape(reaction, sensors, self.driver.body_radius_m());
     }
 }
 

@@ -8,8 +8,8 @@ use std::f64::consts::PI;
 
 use super::{BehaviourIo, Motion};
 use crate::robot::avoidance::{
-    Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist, obstacle_ahead,
-    travel_bearing,
+    Avoidance, AvoidanceParams, Exemptions, Reaction, SpeedLimits, Twist, away_from_contacts,
+    obstacle_ahead, travel_bearing,
 };
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{GripperCommand, Pose, Sensors};
@@ -93,6 +93,11 @@ impl Driver {
     /// Forgets any gap escape in progress (a behaviour's `begin`).
     pub fn reset(&mut self) {
         self.avoidance.reset();
+    }
+
+    /// The body radius the avoidance reads its sensors with, metres.
+    pub fn body_radius_m(&self) -> f64 {
+        self.avoidance.params.body_radius_m
     }
 
     /// Links left from a docked structure — a bridging chain caught over a gap by the end of its
@@ -228,13 +233,24 @@ impl Cruise {
     }
 
     /// After the avoidance turned the robot away from a gap, carry on the way it now faces rather
-    /// than steering back to the edge.
-    pub fn follow_gap_escape(&mut self, reaction: Reaction, pose: &Pose) {
-        if reaction == Reaction::Gap {
-            self.heading = pose.heading;
+    /// than steering back to the edge; when the obstacle law met a contact, head away from every
+    /// contact ([`away_from_contacts`]) rather than back between them.
+    pub fn follow_escape(&mut self, reaction: Reaction, sensors: &Sensors, body_radius_m: f64) {
+        match reaction {
+            Reaction::Gap => self.heading = sensors.pose.heading,
+            Reaction::Obstacle(o) if o.distance_m <= CONTACT_M => {
+                if let Some(away) = away_from_contacts(sensors, body_radius_m, CONTACT_M) {
+                    self.heading = away;
+                }
+            }
+            _ => {}
         }
     }
 }
+
+/// An obstacle reading this near, from the body's edge, metres, is a contact: the obstacle law
+/// has all but stopped the robot (`v_multi` 0.06).
+const CONTACT_M: f64 = 0.03;
 
 /// A uniform draw from `[lo, hi]` (just `lo` if the range is empty).
 pub fn random_in((lo, hi): (f64, f64), rng: &mut dyn Rng) -> f64 {
@@ -350,5 +366,45 @@ mod tests {
             "wraps across ±π"
         );
         assert!(steering().turn_to(&pose, 0.0, 0.1).is_some());
+    }
+
+    #[test]
+    fn a_cruise_that_met_contacts_heads_away_from_all_of_them() {
+        use crate::robot::behaviours::test_support::neighbour;
+        use crate::sim::controller::ObstacleReading;
+        // Facing +x between a robot touching ahead-left and one touching ahead-right: the obstacle
+        // law stalls it; the cruise turns its heading round, away from both.
+        let sensors = Sensors {
+            neighbours: vec![
+                neighbour(1, Vector2::new(0.2, 0.57), 0.0),
+                neighbour(2, Vector2::new(0.2, -0.57), 0.0),
+            ],
+            ..Sensors::default()
+        };
+        let contact = |distance_m| {
+            Reaction::Obstacle(ObstacleReading {
+                distance_m,
+                bearing: 0.0,
+            })
+        };
+        let mut cruise = Cruise {
+            heading: 0.0,
+            renew_at_s: 10.0,
+        };
+        cruise.follow_escape(contact(0.2), &sensors, 0.3);
+        assert_eq!(
+            cruise.heading, 0.0,
+            "an obstacle further off is the law's alone"
+        );
+        cruise.follow_escape(contact(0.0), &sensors, 0.3);
+        assert!(
+            (cruise.heading.abs() - PI).abs() < 1e-9,
+            "{}",
+            cruise.heading
+        );
+        let mut turned = Sensors::default();
+        turned.pose.heading = 2.0;
+        cruise.follow_escape(Reaction::Gap, &turned, 0.3);
+        assert_eq!(cruise.heading, 2.0, "after a gap, the way it now faces");
     }
 }
