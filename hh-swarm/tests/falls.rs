@@ -291,3 +291,38 @@ fn a_structure_pushed_aside_by_an_obstacle_does_not_sink_a_member_nothing_holds(
         "{hanging:?}"
     );
 }
+
+#[test]
+fn a_structure_at_an_edge_holds_its_ground_against_a_robot_driving_into_it() {
+    // Robot 1 stands at the gap's edge (support about 0.6), held by robot 0 behind it; robot 2
+    // drives into robot 0 from behind, along the pair's axis. The pair stands still, and a
+    // structure with a member at an edge holds its ground as that member does: robot 2 is the
+    // one to give way. (Shoved as equal masses, the pair goes over the edge within 2 s.)
+    let starts = [
+        Pose::new(2.83, 1.0, 0.0),
+        Pose::new(3.45, 1.0, 0.0),
+        Pose::new(2.1, 1.0, 0.0),
+    ];
+    let controllers = vec![
+        Scripted::default(),
+        Scripted {
+            dock: vec![RobotId(0)],
+            ..Scripted::default()
+        },
+        Scripted::driving(0.5, 0.0),
+    ];
+    let mut s = sim(gap_facade(0.6, vec![]), &starts, controllers);
+    s.step();
+    assert_eq!(s.links().count(), 1, "the pair docked");
+    let before = s.robot(RobotId(0)).unwrap().pose.position;
+    s.run(ticks(4.0), &mut ());
+    assert_eq!(s.lost_count(), 0);
+    let anchor = s.robot(RobotId(0)).unwrap();
+    assert!(
+        (anchor.pose.position - before).norm() < 0.01,
+        "shoved from {before} to {}",
+        anchor.pose.position
+    );
+    let pusher = s.robot(RobotId(2)).unwrap();
+    assert!(pusher.pose.position.x < 2.25, "{pusher:?}");
+}
