@@ -147,6 +147,29 @@ impl Links {
         self.structure[i] as usize
     }
 
+    /// Spreads `flags` (one per robot) over each docked structure: afterwards every robot for
+    /// which `docked` holds has its flag set if any docked member of its structure had (call
+    /// `relabel` first). Other robots keep theirs.
+    pub(crate) fn spread_over_structures(
+        &self,
+        docked: impl Fn(usize) -> bool,
+        flags: &mut [bool],
+    ) {
+        // First onto each structure's label (its smallest member index)...
+        for i in 0..flags.len() {
+            if flags[i] && docked(i) {
+                flags[self.structure(i)] = true;
+            }
+        }
+        // ...then from the label to the members, in place: a label is never above its members'
+        // indices, so its own entry is final when they read it.
+        for i in 0..flags.len() {
+            if docked(i) {
+                flags[i] |= flags[self.structure(i)];
+            }
+        }
+    }
+
     /// Link distance from each robot to the nearest robot with `source[i]` true, through links;
     /// `u32::MAX` where none is reachable. Written into `distance` (resized).
     pub(crate) fn hops_from(&mut self, source: impl Fn(usize) -> bool, distance: &mut Vec<u32>) {
@@ -397,5 +420,24 @@ mod tests {
         links.remove(1, 2);
         links.hops_from(|i| i == 0, &mut d);
         assert_eq!(d, vec![0, 1, u32::MAX, u32::MAX]);
+    }
+
+    #[test]
+    fn a_flag_spreads_over_its_docked_structure_only() {
+        // Structures 1-2-3 and 4-5; robot 0 alone.
+        let mut links = Links::new(6);
+        let key = crate::sim::physics::tests_support::joint_key();
+        links.add(1, 2, key);
+        links.add(2, 3, key);
+        links.add(4, 5, key);
+        links.relabel();
+        let docked = |i: usize| links.count(i) > 0;
+        let mut flags = vec![true, false, false, true, false, false];
+        links.spread_over_structures(docked, &mut flags);
+        assert_eq!(flags, vec![true, true, true, true, false, false]);
+        // A flag on a robot that is not docked stays its own.
+        let mut flags = vec![false, false, false, false, false, true];
+        links.spread_over_structures(|i| docked(i) && i != 5, &mut flags);
+        assert_eq!(flags, vec![false, false, false, false, false, true]);
     }
 }

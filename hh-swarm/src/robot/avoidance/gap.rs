@@ -228,10 +228,14 @@ mod tests {
         assert_eq!(escape.update(&params, &sensors, &mut rng), None);
     }
 
-    #[test]
-    fn a_robot_driving_off_an_edge_turns_on_if_its_overhang_grows() {
+    /// A robot at support `support` that saw a gap on its left, turned right, and at heading
+    /// −1.0 has its probes clear (it turns on to −1.5): the escape, its sensors and generator.
+    fn turning_away_from_the_left(
+        support: f64,
+        seed: u64,
+    ) -> (AvoidanceParams, GapEscape, Sensors, ChaCha8Rng) {
         let params = AvoidanceParams::default();
-        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut escape = GapEscape::default();
         let mut sensors = Sensors {
             cliff: CliffReading {
@@ -239,7 +243,7 @@ mod tests {
                 centre: false,
                 right: false,
             },
-            support: 0.8,
+            support,
             ..Sensors::default()
         };
         let turn = escape.update(&params, &sensors, &mut rng).unwrap();
@@ -247,6 +251,12 @@ mod tests {
         sensors.cliff = CliffReading::default();
         sensors.pose.heading = -1.0;
         assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        (params, escape, sensors, rng)
+    }
+
+    #[test]
+    fn a_robot_driving_off_an_edge_turns_on_if_its_overhang_grows() {
+        let (params, mut escape, mut sensors, mut rng) = turning_away_from_the_left(0.8, 2);
         sensors.pose.heading = -1.6;
         let off = escape.update(&params, &sensors, &mut rng).unwrap();
         assert!(off.linear_mps > 0.0, "{off:?}");
@@ -258,22 +268,7 @@ mod tests {
 
     #[test]
     fn a_robot_driving_off_an_edge_does_not_push_a_robot_in_contact_ahead() {
-        let params = AvoidanceParams::default();
-        let mut rng = ChaCha8Rng::seed_from_u64(4);
-        let mut escape = GapEscape::default();
-        let mut sensors = Sensors {
-            cliff: CliffReading {
-                left: true,
-                centre: false,
-                right: false,
-            },
-            support: 0.6,
-            ..Sensors::default()
-        };
-        escape.update(&params, &sensors, &mut rng).unwrap();
-        sensors.cliff = CliffReading::default();
-        sensors.pose.heading = -1.0;
-        assert!(escape.update(&params, &sensors, &mut rng).is_some());
+        let (params, mut escape, mut sensors, mut rng) = turning_away_from_the_left(0.6, 4);
         sensors.pose.heading = -1.6;
         // A robot touching it 30° left of straight ahead, where it would drive off.
         let towards = -1.6 + 30f64.to_radians();

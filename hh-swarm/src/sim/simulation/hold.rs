@@ -149,24 +149,19 @@ impl<C: Controller> Simulation<C> {
         let radius = self.params.radius_m;
         let docked = |i: usize| self.robots[i].alive && self.links.count(i) > 0;
         self.pushed.clear();
-        self.pushed.resize(self.robots.len(), false);
-        // First by structure label (the structure's smallest member index)...
-        for (i, s) in self.sensors.iter().enumerate().filter(|&(i, _)| docked(i)) {
-            // Linked now: a partner released this tick is a body like any other (and may drive
-            // into its old partner at once).
-            let robot = s
-                .neighbours
-                .iter()
-                .find(|n| !self.links.linked(i, n.id.index()));
-            let touching = robot.is_some_and(|n| n.distance_m - 2.0 * radius < TOUCHING_M)
-                || s.nearest_obstacle
-                    .is_some_and(|o| o.distance_m < TOUCHING_M);
-            self.pushed[self.links.structure(i)] |= touching;
-        }
-        // ...then per member, in place: a label is never above its members' indices, and the
-        // label's own entry, rewritten first, keeps its structure's mark.
-        for i in 0..self.robots.len() {
-            self.pushed[i] = docked(i) && self.pushed[self.links.structure(i)];
-        }
+        self.pushed
+            .extend(self.sensors.iter().enumerate().map(|(i, s)| {
+                // Linked now: a partner released this tick is a body like any other (and may
+                // drive into its old partner at once).
+                let robot = s
+                    .neighbours
+                    .iter()
+                    .find(|n| !self.links.linked(i, n.id.index()));
+                docked(i)
+                    && (robot.is_some_and(|n| n.distance_m - 2.0 * radius < TOUCHING_M)
+                        || s.nearest_obstacle
+                            .is_some_and(|o| o.distance_m < TOUCHING_M))
+            }));
+        self.links.spread_over_structures(docked, &mut self.pushed);
     }
 }

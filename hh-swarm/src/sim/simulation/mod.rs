@@ -133,8 +133,9 @@ pub struct Simulation<C: Controller> {
     brace_hops: Vec<u32>,
     /// Per docked robot: whether its structure touches a body it is not linked to.
     pushed: Vec<bool>,
-    /// Per structure label: whether a member stands at an edge (empty when no link exists).
-    structure_at_edge: Vec<bool>,
+    /// Per robot: whether it stands at an edge or in a structure with a member that does
+    /// (see `Simulation::mark_at_edge`).
+    at_edge: Vec<bool>,
     falling: Vec<usize>,
     /// Each robot's position for the radio this tick (`None`: fallen).
     radio_positions: Vec<Option<Point2<f64>>>,
@@ -219,7 +220,7 @@ impl<C: Controller> Simulation<C> {
             any_hanging: true,
             brace_hops: Vec::with_capacity(n),
             pushed: Vec::with_capacity(n),
-            structure_at_edge: Vec::with_capacity(n),
+            at_edge: Vec::with_capacity(n),
             falling: Vec::with_capacity(n),
             radio_positions: Vec::with_capacity(n),
             tick: 0,
@@ -453,7 +454,6 @@ impl<C: Controller> Simulation<C> {
             c.linear = r.forward * v;
             c.angular_radps = w;
         }
-        self.structure_at_edge.clear();
         if self.links.any() {
             self.links.relabel();
             let (links, robots) = (&self.links, &self.robots);
@@ -464,32 +464,30 @@ impl<C: Controller> Simulation<C> {
                 lambda,
             );
             self.brace_structures();
-            self.mark_structures_at_edge();
         }
+        self.mark_at_edge();
         for (i, (c, r)) in self.commands.iter().zip(&self.robots).enumerate() {
             if r.alive {
-                let at_edge = r.support < FULL_SUPPORT
-                    || (self.links.count(i) > 0
-                        && self
-                            .structure_at_edge
-                            .get(self.links.structure(i))
-                            .is_some_and(|&edge| edge));
                 self.physics
-                    .set_velocity(i, c.linear, c.angular_radps, at_edge);
+                    .set_velocity(i, c.linear, c.angular_radps, self.at_edge[i]);
             }
         }
     }
 
-    /// Marks in `structure_at_edge`, by structure label, every structure with a live member
-    /// that does not stand wholly on a surface: its members hold their ground as that member
-    /// does ([`Physics::set_velocity`]), or a robot driving into a member standing on the
-    /// surface would shove the structure, and the member at the edge with it, over the edge.
-    fn mark_structures_at_edge(&mut self) {
-        self.structure_at_edge.resize(self.robots.len(), false);
-        for (i, r) in self.robots.iter().enumerate() {
-            if r.alive && r.support < FULL_SUPPORT && self.links.count(i) > 0 {
-                self.structure_at_edge[self.links.structure(i)] = true;
-            }
+    /// Fills `at_edge`: each robot that does not stand wholly on a surface, and every member of
+    /// a structure with such a member. They hold their ground as that member does
+    /// ([`Physics::set_velocity`]), or a robot driving into a member standing on the surface
+    /// would shove the structure, and the member at the edge with it, over the edge.
+    fn mark_at_edge(&mut self) {
+        self.at_edge.clear();
+        self.at_edge
+            .extend(self.robots.iter().map(|r| r.support < FULL_SUPPORT));
+        if self.links.any() {
+            let (robots, links) = (&self.robots, &self.links);
+            links.spread_over_structures(
+                |i| robots[i].alive && links.count(i) > 0,
+                &mut self.at_edge,
+            );
         }
     }
 
