@@ -1,6 +1,6 @@
 //! How many surfaces a straight bridging chain could reach on a layout at all, from the facade's
-//! geometry alone: an estimate of the ceiling of `swarm-hh run --behaviours bridging` (issue 10),
-//! not a simulation, to set beside what the swarm reaches.
+//! geometry alone: an estimate of how far `swarm-hh run --behaviours bridging` could go (issue
+//! 10), not a simulation, to set beside what the swarm reaches.
 //!
 //! ```sh
 //! cargo run --release -p hh-swarm --example crossing_potential -- gaps-obstacles 1 300 [landing_m]
@@ -10,8 +10,8 @@
 //! where B lies across A's edge and the two share a span of that edge. A chain of `n` robots
 //! (spacing `2 r + slot_gap_m`) stands on A behind its leader at the edge — the tail at worst
 //! half over A's far side, where it does not fall, so A is at least `r + (n − 1)` spacings deep
-//! along the crossing; it crosses gaps up to 0.58 m with 3 robots and
-//! 0.91 m with 4 (`BridgingParams::min_chain_length`'s figures); B is at least a body deep; and
+//! along the crossing; it crosses gaps up to 0.58 m with 3 robots and 0.91 m with 4
+//! (`BridgingParams::min_chain_length`'s figures); B is at least a body deep; and
 //! at some point of the shared span the strip the chain sweeps (its width and 2 cm either side)
 //! is clear of every obstacle's bounding box from the chain's tail to `landing_m` (default 0.7)
 //! beyond the far edge, where the freed members drive off. The surfaces reachable by such
@@ -20,7 +20,7 @@
 //! obstacle, cross askew, start from a surface shallower than the chain — is out; so is
 //! everything that makes a real crossing fail (the time the chain takes to form, a landing on
 //! an obstacle the leader cannot see). It is an estimate, not a bound: the swarm sometimes does
-//! better (a chain of 3 over a 0.59 m gap, a chain formed across two surfaces).
+//! better (`gaps` seed 35: a chain of 3 over a 0.59 m gap).
 //!
 //! Seeds 1–300 (at 2ccdcc0): `gaps` 2.48 surfaces of 5 with chains of 3, 3.99 with chains of up
 //! to 4, where bridging alone reaches 3.79 (more than this estimate on 40 seeds, fewer on 86);
