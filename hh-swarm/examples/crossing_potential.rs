@@ -16,7 +16,9 @@
 //! is clear of every obstacle's bounding box from the chain's tail to `landing_m` (default 0.7)
 //! beyond the far edge, where the freed members drive off. The surfaces reachable by such
 //! crossings from the largest one (where `run` starts the swarm) are counted, with chains of 3
-//! alone and with chains of up to 4. Anything a straight chain cannot do — turn round an
+//! alone and with chains of up to 4; and, over every pair of surfaces, how often obstacles
+//! block such a crossing all along the shared span, and how much of the span is clear where
+//! they do not. Anything a straight chain cannot do — turn round an
 //! obstacle, cross askew, start from a surface shallower than the chain — is out; so is
 //! everything that makes a real crossing fail (the time the chain takes to form, a landing on
 //! an obstacle the leader cannot see). It is an estimate, not a bound: the swarm sometimes does
@@ -24,7 +26,11 @@
 //!
 //! Seeds 1–300 (at 2ccdcc0): `gaps` 2.48 surfaces of 5 with chains of 3, 3.99 with chains of up
 //! to 4, where bridging alone reaches 3.79 (more than this estimate on 40 seeds, fewer on 86);
-//! `gaps-obstacles` 2.10 and 3.09, where bridging alone reaches 2.05.
+//! `gaps-obstacles` 2.10 and 3.09, where bridging alone reaches 2.05. Of the 2,464 ways a chain
+//! of up to 4 could cross between surfaces on those 300 facades (the same surfaces for both
+//! layouts), obstacles block 1,056 all along on `gaps-obstacles`, and elsewhere leave a straight
+//! corridor at 22 % of the span's positions: a leader stopping where its search meets the edge
+//! finds one about one time in five.
 
 use hh_swarm::robot::behaviours::BehaviourParams;
 use hh_swarm::sim::body::RobotParams;
@@ -50,13 +56,28 @@ impl Chain {
     /// Whether a chain of at most `longest` robots crosses from `a` to `b` (see the module
     /// docs).
     fn crosses(&self, facade: &Facade, a: &Rect, b: &Rect, longest: usize) -> bool {
-        // Along x (axis 0) or y (axis 1), towards +1 or −1.
-        [(0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)]
-            .into_iter()
-            .any(|(axis, towards)| self.crosses_along(facade, a, b, longest, axis, towards))
+        self.clear_fractions(facade, a, b, longest)
+            .any(|fraction| fraction > 0.0)
     }
 
-    fn crosses_along(
+    /// For each way from `a` to `b` (along x or y, towards + or −) that is narrow and deep
+    /// enough for a chain of at most `longest` robots, the fraction of the shared span's
+    /// positions at which the chain's strip is clear of obstacles.
+    fn clear_fractions<'a>(
+        &'a self,
+        facade: &'a Facade,
+        a: &'a Rect,
+        b: &'a Rect,
+        longest: usize,
+    ) -> impl Iterator<Item = f64> + 'a {
+        [(0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)]
+            .into_iter()
+            .filter_map(move |(axis, towards)| {
+                self.clear_fraction(facade, a, b, longest, axis, towards)
+            })
+    }
+
+    fn clear_fraction(
         &self,
         facade: &Facade,
         a: &Rect,
@@ -64,7 +85,7 @@ impl Chain {
         longest: usize,
         axis: usize,
         towards: f64,
-    ) -> bool {
+    ) -> Option<f64> {
         let (a_lo, a_hi) = extent(a, axis);
         let (b_lo, b_hi) = extent(b, axis);
         let (edge, gap_m) = if towards > 0.0 {
@@ -72,18 +93,15 @@ impl Chain {
         } else {
             (a_lo, a_lo - b_hi)
         };
-        let Some(&(members, _)) = WIDEST_GAP_M
+        let &(members, _) = WIDEST_GAP_M
             .iter()
-            .find(|&&(n, widest)| n <= longest && gap_m > 0.0 && gap_m <= widest)
-        else {
-            return false;
-        };
+            .find(|&&(n, widest)| n <= longest && gap_m > 0.0 && gap_m <= widest)?;
         // From the leader's front at the edge to the tail's centre, which may stand on the far
         // edge of A behind it (half over, it does not fall); and to the tail's back.
         let tail_m = self.radius_m + (members - 1) as f64 * self.spacing_m;
         let chain_m = tail_m + self.radius_m;
         if a_hi - a_lo < tail_m || b_hi - b_lo < 2.0 * self.radius_m {
-            return false;
+            return None;
         }
         let (span_lo, span_hi) = {
             let (a_lo, a_hi) = extent(a, 1 - axis);
@@ -99,9 +117,12 @@ impl Chain {
         );
         let along = (from.min(to), from.max(to));
         let half_width_m = self.radius_m + CLEARANCE_M;
-        let steps = ((span_hi - span_lo) / SPAN_STEP_M).floor();
-        steps >= 0.0
-            && (0..=steps as usize).any(|k| {
+        if span_hi < span_lo {
+            return None;
+        }
+        let positions = ((span_hi - span_lo) / SPAN_STEP_M).floor() as usize + 1;
+        let clear = (0..positions)
+            .filter(|&k| {
                 let line = span_lo + k as f64 * SPAN_STEP_M;
                 let strip = corridor(axis, along, (line - half_width_m, line + half_width_m));
                 !facade
@@ -109,6 +130,8 @@ impl Chain {
                     .iter()
                     .any(|o| overlaps(&o.bounds(), &strip))
             })
+            .count();
+        Some(clear as f64 / positions as f64)
     }
 
     /// How many surfaces chains of at most `longest` robots reach from `start`.
@@ -167,6 +190,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         landing_m,
     };
     let (mut threes, mut fours, mut seeds) = (0, 0, 0);
+    // Over every pair of surfaces, the ways chains of up to 4 could cross: how many, how many
+    // obstacles block all along, and the clear fraction of the others.
+    let (mut ways, mut blocked, mut clear_sum) = (0, 0, 0.0);
     println!("seed chains_of_3 chains_of_up_to_4");
     for seed in first..first + count {
         let facade = layout.generate(seed)?;
@@ -176,6 +202,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             chain.reachable(&facade, start, 4),
         );
         println!("{seed} {three} {four}");
+        let surfaces = facade.surfaces();
+        for (a, b) in surfaces
+            .iter()
+            .flat_map(|a| surfaces.iter().map(move |b| (a, b)))
+        {
+            for fraction in chain.clear_fractions(&facade, a, b, 4) {
+                ways += 1;
+                if fraction > 0.0 {
+                    clear_sum += fraction;
+                } else {
+                    blocked += 1;
+                }
+            }
+        }
         (threes, fours, seeds) = (threes + three, fours + four, seeds + 1);
     }
     let mean = |sum: usize| sum as f64 / seeds.max(1) as f64;
@@ -184,6 +224,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         first + count - 1,
         mean(threes),
         mean(fours)
+    );
+    println!(
+        "ways a chain of up to 4 could cross (narrow and deep enough): {ways}; blocked by obstacles \
+         all along: {blocked}; elsewhere a straight corridor is clear at {:.0} % of the span",
+        100.0 * clear_sum / (ways - blocked).max(1) as f64
     );
     Ok(())
 }
