@@ -125,10 +125,7 @@ impl Chain {
             .filter(|&k| {
                 let line = span_lo + k as f64 * SPAN_STEP_M;
                 let strip = corridor(axis, along, (line - half_width_m, line + half_width_m));
-                !facade
-                    .obstacles()
-                    .iter()
-                    .any(|o| overlaps(&o.bounds(), &strip))
+                !facade.any_obstacle_near(&strip, |o| o.bounds().overlaps(&strip))
             })
             .count();
         Some(clear as f64 / positions as f64)
@@ -168,10 +165,6 @@ fn corridor(axis: usize, along: (f64, f64), across: (f64, f64)) -> Rect {
     } else {
         Rect::new(across.0, along.0, across.1, along.1)
     }
-}
-
-fn overlaps(a: &Rect, b: &Rect) -> bool {
-    a.x_min < b.x_max && b.x_min < a.x_max && a.y_min < b.y_max && b.y_min < a.y_max
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -220,13 +213,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let mean = |sum: usize| sum as f64 / seeds.max(1) as f64;
     println!(
-        "{layout}, seeds {first}-{}: surfaces a straight chain reaches, mean {:.2} (chains of 3) and {:.2} (up to 4)",
+        "{layout}, seeds {first}-{}: surfaces a straight chain reaches, mean {:.2} (chains of 3) \
+         and {:.2} (up to 4)",
         first + count - 1,
         mean(threes),
         mean(fours)
     );
     println!(
-        "ways a chain of up to 4 could cross (narrow and deep enough): {ways}; blocked by obstacles \
+        "ways a chain of up to 4 could cross (narrow, deep enough): {ways}; blocked by obstacles \
          all along: {blocked}; elsewhere a straight corridor is clear at {:.0} % of the span",
         100.0 * clear_sum / (ways - blocked).max(1) as f64
     );

@@ -346,6 +346,17 @@ impl TwistSolver {
 mod tests {
     use super::*;
 
+    /// `robots` robots joined by rigid links between each pair of `pairs`; joints are opaque
+    /// keys, so one serves for the bookkeeping.
+    fn joined(robots: usize, pairs: &[(usize, usize)]) -> Links {
+        let key = crate::sim::physics::tests_support::joint_key();
+        let mut links = Links::new(robots);
+        for &(a, b) in pairs {
+            links.add(a, b, key);
+        }
+        links
+    }
+
     #[test]
     fn identical_commands_give_a_pure_translation() {
         let mut cmds: Vec<Command> = (0..3)
@@ -386,12 +397,8 @@ mod tests {
 
     #[test]
     fn a_supported_robot_is_the_sole_support_of_a_hanging_robot_only_it_holds() {
-        let key = crate::sim::physics::tests_support::joint_key();
         // A chain 0-1-2-3: 0 and 3 supported, 1 and 2 hanging.
-        let mut links = Links::new(4);
-        links.add(0, 1, key);
-        links.add(1, 2, key);
-        links.add(2, 3, key);
+        let links = joined(4, &[(0, 1), (1, 2), (2, 3)]);
         let (mut buffers, mut sole) = (SoleSupports::default(), Vec::new());
         let supported = |i: usize| i == 0 || i == 3;
         links.sole_supports(supported, |i| i == 1 || i == 2, 2, &mut buffers, &mut sole);
@@ -406,12 +413,8 @@ mod tests {
 
     #[test]
     fn hops_count_links_from_the_sources() {
-        let mut links = Links::new(4);
-        // A chain 0-1-2-3; joints are opaque keys, reuse one for the bookkeeping test.
-        let key = crate::sim::physics::tests_support::joint_key();
-        links.add(0, 1, key);
-        links.add(1, 2, key);
-        links.add(2, 3, key);
+        // A chain 0-1-2-3.
+        let mut links = joined(4, &[(0, 1), (1, 2), (2, 3)]);
         let mut d = Vec::new();
         links.hops_from(|i| i == 0, &mut d);
         assert_eq!(d, vec![0, 1, 2, 3]);
@@ -425,11 +428,7 @@ mod tests {
     #[test]
     fn a_flag_spreads_over_its_docked_structure_only() {
         // Structures 1-2-3 and 4-5; robot 0 alone.
-        let mut links = Links::new(6);
-        let key = crate::sim::physics::tests_support::joint_key();
-        links.add(1, 2, key);
-        links.add(2, 3, key);
-        links.add(4, 5, key);
+        let mut links = joined(6, &[(1, 2), (2, 3), (4, 5)]);
         links.relabel();
         let docked = |i: usize| links.count(i) > 0;
         let mut flags = vec![true, false, false, true, false, false];

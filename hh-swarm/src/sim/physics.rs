@@ -194,10 +194,11 @@ impl Physics {
     /// Sets a robot's velocity for the next step: linear (m/s, facade frame) and angular (rad/s).
     ///
     /// A robot that stands at an edge (`at_edge`: not wholly on a surface, or docked in a
-    /// structure with a member that is not — the structure's brakes hold as one) and does not drive (no
-    /// linear velocity; it may turn on the spot) holds its ground: its suction cups and braked
-    /// wheels resist more than a driving robot's wheels can push, so in a contact between the
-    /// two only the driving one gives way (rapier's dominance groups; joints are not affected).
+    /// structure with a member that is not — the structure's brakes hold as one) and does not
+    /// drive (no linear velocity; it may turn on the spot) holds its ground: its suction cups
+    /// and braked wheels resist more than a driving robot's wheels can push, so in a contact
+    /// between the two only the driving one gives way (rapier's dominance groups; joints are not
+    /// affected).
     /// Anywhere else robots push each other as equal masses.
     pub(crate) fn set_velocity(
         &mut self,
