@@ -19,10 +19,18 @@ fn ticks(seconds: f64) -> u64 {
 }
 
 fn bridging(facade: Facade, starts: &[Pose], seed: u64) -> Simulation<FixedBehaviour> {
-    let params = BehaviourParams::default();
+    bridging_with(&BehaviourParams::default(), facade, starts, seed)
+}
+
+fn bridging_with(
+    params: &BehaviourParams,
+    facade: Facade,
+    starts: &[Pose],
+    seed: u64,
+) -> Simulation<FixedBehaviour> {
     let controllers = starts
         .iter()
-        .map(|_| FixedBehaviour::new(BehaviourKind::Bridging, &params))
+        .map(|_| FixedBehaviour::new(BehaviourKind::Bridging, params))
         .collect();
     let config = SimConfig {
         seed,
@@ -117,11 +125,16 @@ fn crosses(side: Side, gap_m: f64, seed: u64) {
 
 /// [`crosses`] with every robot's start heading turned by `askew_rad`.
 fn crosses_from(side: Side, gap_m: f64, askew_rad: f64, seed: u64) {
+    crosses_with(&BehaviourParams::default(), side, gap_m, askew_rad, seed);
+}
+
+/// [`crosses_from`] with the behaviours' parameters `params`.
+fn crosses_with(params: &BehaviourParams, side: Side, gap_m: f64, askew_rad: f64, seed: u64) {
     let (facade, far, mut starts) = two_surfaces(side, gap_m);
     for start in &mut starts {
         start.heading += askew_rad;
     }
-    let mut sim = bridging(facade, &starts, seed);
+    let mut sim = bridging_with(params, facade, &starts, seed);
     // Within 60 s every robot stands wholly on the far surface, the chain let go, and nobody
     // fell (later episodes form a new chain there).
     let across = |sim: &Simulation<FixedBehaviour>| {
@@ -163,6 +176,14 @@ fn a_chain_crosses_a_horizontal_gap_south_of_its_surface_and_disassembles() {
 #[test]
 fn a_chain_crosses_the_widest_default_gap() {
     crosses(Side::East, 0.9, 2);
+}
+
+#[test]
+fn a_pinned_chain_crosses_and_disassembles() {
+    let mut params = BehaviourParams::default();
+    params.bridging.pinned = true;
+    crosses_with(&params, Side::East, 0.6, 0.0, 2);
+    crosses_with(&params, Side::South, 0.9, 0.0, 2);
 }
 
 #[test]

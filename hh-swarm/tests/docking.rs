@@ -198,39 +198,55 @@ fn docked_chain_of_five_keeps_its_shape_while_turning() {
     );
 }
 
-#[test]
-fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
-    use hh_swarm::sim::controller::{Actuators, Controller, GripperCommand, Inbox, Sensors};
-    /// Robot 1 pins to robot 0 at once; robot 0 then drives ahead while turning left.
-    #[derive(Clone, Debug, Default)]
-    struct PinScript(u32);
-    impl Controller for PinScript {
-        type Message = ();
-        type DomainReading = ();
-        fn init(&mut self, id: RobotId, _seed: u64) {
-            self.0 = id.0;
-        }
-        fn control_step(&mut self, s: &Sensors, _: &(), _: Inbox<'_, ()>, a: &mut Actuators<()>) {
-            if self.0 == 1 && s.tick == 0 {
-                a.gripper = GripperCommand::Pin(RobotId(0));
-            }
-            if self.0 == 0 && s.tick > 0 {
-                a.set_velocity(0.2, 0.4);
-            }
-        }
-        fn reset(&mut self) {}
+/// Robot 1 pins to robot 0 at once; robot 0 then drives at `.1` m/s while turning left at
+/// `.2` rad/s.
+#[derive(Clone, Debug, Default)]
+struct PinScript(u32, f64, f64);
+
+impl hh_swarm::sim::controller::Controller for PinScript {
+    type Message = ();
+    type DomainReading = ();
+    fn init(&mut self, id: RobotId, _seed: u64) {
+        self.0 = id.0;
     }
+    fn control_step(
+        &mut self,
+        s: &hh_swarm::sim::controller::Sensors,
+        _: &(),
+        _: hh_swarm::sim::controller::Inbox<'_, ()>,
+        a: &mut hh_swarm::sim::controller::Actuators<()>,
+    ) {
+        if self.0 == 1 && s.tick == 0 {
+            a.gripper = hh_swarm::sim::controller::GripperCommand::Pin(RobotId(0));
+        }
+        if self.0 == 0 && s.tick > 0 {
+            a.set_velocity(self.1, self.2);
+        }
+    }
+    fn reset(&mut self) {}
+}
+
+/// Two robots 3.64 and 3.0 m along y = 3 m, robot 1 pinned to robot 0 after one tick, robot 0
+/// driving at `linear_mps` and turning at `angular_radps`.
+fn pinned_pair(linear_mps: f64, angular_radps: f64) -> hh_swarm::sim::Simulation<PinScript> {
     let starts = [Pose::new(3.64, 3.0, 0.0), Pose::new(3.0, 3.0, 0.0)];
+    let script = PinScript(0, linear_mps, angular_radps);
     let mut s = hh_swarm::sim::Simulation::new(
         flat_facade(8.0, 8.0, vec![]),
         hh_swarm::sim::body::RobotParams::default(),
         hh_swarm::sim::SimConfig::default(),
         &starts,
-        vec![PinScript::default(), PinScript::default()],
+        vec![script.clone(), script],
     )
     .unwrap();
     s.step();
     assert_eq!(s.docked_to(RobotId(0)), &[RobotId(1)]);
+    s
+}
+
+#[test]
+fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
+    let mut s = pinned_pair(0.2, 0.4);
     s.run(ticks(2.0), &mut ());
     let (a, b) = (
         s.robot(RobotId(0)).unwrap().pose,
@@ -242,6 +258,32 @@ fn a_pinned_pair_keeps_its_spacing_but_may_bend() {
     assert!(
         bend > 0.3,
         "the leader turned relative to its partner: {bend}"
+    );
+    assert!(s.docked_to(RobotId(1)).contains(&RobotId(0)));
+}
+
+#[test]
+fn a_pin_bends_only_until_the_bodies_touch() {
+    // Robot 0 spins on the spot: the pin stops it where the two bodies would meet.
+    let mut s = pinned_pair(0.0, 1.0);
+    let limit = hh_swarm::sim::controller::pin_limit_rad(0.3, 0.8 * 0.05);
+    let mut widest = 0.0_f64;
+    for _ in 0..ticks(4.0) {
+        s.step();
+        let (a, b) = (
+            s.robot(RobotId(0)).unwrap().pose,
+            s.robot(RobotId(1)).unwrap().pose,
+        );
+        let spacing = (a.position - b.position).norm();
+        assert!(
+            spacing > 0.6 - 0.003,
+            "the bodies overlap: centres {spacing} m apart"
+        );
+        widest = widest.max(hh_swarm::sim::angle::wrap_angle(a.heading - b.heading).abs());
+    }
+    assert!(
+        widest > 0.9 * limit && widest < limit + 0.05,
+        "bent {widest} rad against a limit of {limit}"
     );
     assert!(s.docked_to(RobotId(1)).contains(&RobotId(0)));
 }

@@ -29,6 +29,9 @@ pub(crate) struct Links {
     pinned: Vec<Vec<bool>>,
     /// Structure label of each robot (the smallest member index); valid after `relabel`.
     structure: Vec<u32>,
+    /// Assembly label of each robot: the smallest index of the robots it is joined to through
+    /// links of either kind; valid after `relabel`.
+    assembly: Vec<u32>,
     dirty: bool,
     queue: Vec<u32>,
     total: usize,
@@ -41,6 +44,7 @@ impl Links {
             joints: vec![Vec::new(); robots],
             pinned: vec![Vec::new(); robots],
             structure: (0..robots as u32).collect(),
+            assembly: (0..robots as u32).collect(),
             dirty: false,
             queue: Vec::new(),
             total: 0,
@@ -111,30 +115,40 @@ impl Links {
         })
     }
 
-    /// Recomputes structure labels if links changed since the last call. A structure is what
-    /// rigid links join (pins do not: pinned robots each drive themselves).
+    /// Recomputes the labels if links changed since the last call. A structure is what rigid
+    /// links join (pins do not: pinned robots each drive themselves); an assembly is what links
+    /// of either kind join (its members hold one another up, and brace as one).
     pub(crate) fn relabel(&mut self) {
         if !self.dirty {
             return;
         }
         self.dirty = false;
-        let n = self.partners.len();
-        self.structure.fill(u32::MAX);
-        for start in 0..n {
-            if self.structure[start] != u32::MAX {
+        let mut structure = std::mem::take(&mut self.structure);
+        let mut assembly = std::mem::take(&mut self.assembly);
+        self.label(&mut structure, false);
+        self.label(&mut assembly, true);
+        (self.structure, self.assembly) = (structure, assembly);
+    }
+
+    /// Labels each robot with the smallest index it is joined to, through rigid links only or
+    /// (`through_pins`) through every link.
+    fn label(&mut self, labels: &mut [u32], through_pins: bool) {
+        labels.fill(u32::MAX);
+        for start in 0..labels.len() {
+            if labels[start] != u32::MAX {
                 continue;
             }
-            self.structure[start] = start as u32;
+            labels[start] = start as u32;
             self.queue.clear();
             self.queue.push(start as u32);
             while let Some(i) = self.queue.pop() {
                 for k in 0..self.partners[i as usize].len() {
-                    if self.pinned[i as usize][k] {
+                    if self.pinned[i as usize][k] && !through_pins {
                         continue;
                     }
                     let j = self.partners[i as usize][k].index();
-                    if self.structure[j] == u32::MAX {
-                        self.structure[j] = start as u32;
+                    if labels[j] == u32::MAX {
+                        labels[j] = start as u32;
                         self.queue.push(j as u32);
                     }
                 }
@@ -147,25 +161,30 @@ impl Links {
         self.structure[i] as usize
     }
 
-    /// Spreads `flags` (one per robot) over each docked structure: afterwards every robot for
-    /// which `docked` holds has its flag set if any docked member of its structure had (call
+    /// The assembly label of robot `i` (call `relabel` first).
+    pub(crate) fn assembly(&self, i: usize) -> usize {
+        self.assembly[i] as usize
+    }
+
+    /// Spreads `flags` (one per robot) over each docked assembly: afterwards every robot for
+    /// which `docked` holds has its flag set if any docked member of its assembly had (call
     /// `relabel` first). Other robots keep theirs.
-    pub(crate) fn spread_over_structures(
+    pub(crate) fn spread_over_assemblies(
         &self,
         docked: impl Fn(usize) -> bool,
         flags: &mut [bool],
     ) {
-        // First onto each structure's label (its smallest member index)...
+        // First onto each assembly's label (its smallest member index)...
         for i in 0..flags.len() {
             if flags[i] && docked(i) {
-                flags[self.structure(i)] = true;
+                flags[self.assembly(i)] = true;
             }
         }
         // ...then from the label to the members, in place: a label is never above its members'
         // indices, so its own entry is final when they read it.
         for i in 0..flags.len() {
             if docked(i) {
-                flags[i] |= flags[self.structure(i)];
+                flags[i] |= flags[self.assembly(i)];
             }
         }
     }
@@ -426,17 +445,37 @@ mod tests {
     }
 
     #[test]
+    fn pins_join_assemblies_but_not_structures() {
+        // Rigid 0-1, pinned 1-2, rigid 2-3; robot 4 alone.
+        let mut links = joined(5, &[(0, 1), (2, 3)]);
+        links.add_pinned(1, 2, crate::sim::physics::tests_support::joint_key());
+        links.relabel();
+        let structures: Vec<usize> = (0..5).map(|i| links.structure(i)).collect();
+        let assemblies: Vec<usize> = (0..5).map(|i| links.assembly(i)).collect();
+        assert_eq!(structures, vec![0, 0, 2, 2, 4]);
+        assert_eq!(assemblies, vec![0, 0, 0, 0, 4]);
+        // A flag spreads across the pin, to the robots a pinned chain holds up.
+        let mut flags = vec![false, false, false, true, false];
+        links.spread_over_assemblies(|i| links.count(i) > 0, &mut flags);
+        assert_eq!(flags, vec![true, true, true, true, false]);
+        // Opening the pin splits the assembly again.
+        links.remove(1, 2);
+        links.relabel();
+        assert_eq!(links.assembly(2), 2);
+    }
+
+    #[test]
     fn a_flag_spreads_over_its_docked_structure_only() {
         // Structures 1-2-3 and 4-5; robot 0 alone.
         let mut links = joined(6, &[(1, 2), (2, 3), (4, 5)]);
         links.relabel();
         let docked = |i: usize| links.count(i) > 0;
         let mut flags = vec![true, false, false, true, false, false];
-        links.spread_over_structures(docked, &mut flags);
+        links.spread_over_assemblies(docked, &mut flags);
         assert_eq!(flags, vec![true, true, true, true, false, false]);
         // A flag on a robot that is not docked stays its own.
         let mut flags = vec![false, false, false, false, false, true];
-        links.spread_over_structures(|i| docked(i) && i != 5, &mut flags);
+        links.spread_over_assemblies(|i| docked(i) && i != 5, &mut flags);
         assert_eq!(flags, vec![false, false, false, false, false, true]);
     }
 }

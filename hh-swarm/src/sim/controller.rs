@@ -269,7 +269,7 @@ pub enum GripperCommand {
     /// Dock to this neighbour with a pin: a revolute link holding the bodies' edges 0.8 ×
     /// `RobotParams::dock_range_m` apart (within the gripper's reach), on the line between the
     /// two centres, about which the two robots may turn relative to each other — within
-    /// [`PIN_LIMIT_RAD`] of the relative heading they docked at: for structures that bend (the
+    /// [`pin_limit_rad`] of the relative heading they docked at: for structures that bend (the
     /// five behaviours' chains and lines are rigid); conditions as for `Dock`.
     Pin(RobotId),
     /// Release the link to this neighbour — unless the link bears a hanging robot's hold (a
@@ -279,9 +279,17 @@ pub enum GripperCommand {
     UndockAll,
 }
 
-/// How far two pinned robots may turn relative to each other, either way from the relative
-/// heading at which they docked, radians (60°: a chain bends, but does not fold on itself).
-pub const PIN_LIMIT_RAD: f64 = std::f64::consts::FRAC_PI_3;
+/// How far two pinned robots of radius `radius_m`, their edges `gap_m` apart on the line between
+/// their centres, may turn relative to each other, either way from the relative heading at which
+/// they docked, radians: until their bodies touch (the pin sits `radius_m + gap_m / 2` from each
+/// centre, so at a bend θ the centres are `(2 radius_m + gap_m) cos(θ/2)` apart; 40° at the
+/// defaults), and never beyond 60° (a chain bends, but does not fold on itself). The joint's
+/// limit stands in for the bodies' contact, which the link disables: past it they would overlap,
+/// and spring apart once released.
+pub fn pin_limit_rad(radius_m: f64, gap_m: f64) -> f64 {
+    let touching = 2.0 * (radius_m / (radius_m + 0.5 * gap_m)).clamp(0.0, 1.0).acos();
+    touching.min(std::f64::consts::FRAC_PI_3)
+}
 
 /// What a controller sets in one control step.
 #[derive(Clone, Debug, PartialEq)]

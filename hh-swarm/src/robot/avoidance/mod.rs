@@ -72,7 +72,7 @@ pub use field::{AvoidanceParams, DEAD_AHEAD_RAD};
 pub use gap::{DRIVE_OFF_LIMIT_S, GapEscape};
 pub use readings::{
     AHEAD_HALF_ANGLE_RAD, Exemptions, TIE_M, away_from_contacts, contact_ahead,
-    nearest_obstacle_ahead, obstacle_ahead, obstacle_readings, travel_bearing,
+    nearest_obstacle_ahead, obstacle_ahead, obstacle_readings, robot_ahead, travel_bearing,
 };
 pub use steer::{Avoidance, Reaction};
 pub use twist::{SpeedLimits, Twist};

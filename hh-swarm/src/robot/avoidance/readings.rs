@@ -191,6 +191,20 @@ pub fn obstacle_ahead(
     })
 }
 
+/// Whether another robot not `exempt` (range and bearing) lies within `within_m` of the body's
+/// edge and within [`AHEAD_HALF_ANGLE_RAD`] of `travel_bearing`: [`obstacle_ahead`] for robots
+/// alone.
+pub fn robot_ahead(
+    sensors: &Sensors,
+    body_radius_m: f64,
+    exempt: impl Fn(&Neighbour) -> bool,
+    within_m: f64,
+    travel_bearing: f64,
+) -> bool {
+    robot_readings(sensors, body_radius_m, within_m, exempt)
+        .any(|o| wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -10,9 +10,10 @@
 //!   spends least time over it, whichever way the robots first faced.
 //! - **Forming** ([`super::formation`]): the others dock in single file behind the leader, each
 //!   facing its heading, and wait their turn in single file on the chain's axis beyond its free
-//!   end (a crowd round the slot shoves robots over the edge). Nobody grips — or, on the final
-//!   approach, pushes — an anchor that has not stood still for [`ANCHOR_STILL_S`]: a leader
-//!   still searching would drag its chain along.
+//!   end (a crowd round the slot shoves robots over the edge). They dock with rigid links, or
+//!   with pins (`BridgingParams::pinned`: the chain bends while none of its members hangs).
+//!   Nobody grips — or, on the final approach, pushes — an anchor that has not stood still for
+//!   [`ANCHOR_STILL_S`]: a leader still searching would drag its chain along.
 //! - **Crossing**: once the chain holds at least `min_chain_length` robots that grip — robots
 //!   merely parked near a slot do not count — its leader at the edge sets off when one more has
 //!   joined or none has for `extra_member_wait_s`; a chain formed elsewhere (links left by an
@@ -22,7 +23,11 @@
 //!   members ignore gaps — the chain holds a member that has lost the surface — and reverse at
 //!   barriers, obstacles and other robots ([`super::shuttle`]), except a partner released in the
 //!   last few seconds, which drives off just ahead (until it stops: at the far edge of a shallow
-//!   surface it blocks the way again). A member also goes no further
+//!   surface it blocks the way again); a member with a partner ahead of it in its direction of
+//!   travel reverses at robots alone: barriers and obstacles ahead of the chain are its front
+//!   member's to meet, and one beside the chain's path does not send it back (on
+//!   `gaps-obstacles`, seeds 1–100, bridging alone: 2.36 of 5 surfaces against 2.16). A member
+//!   also goes no further
 //!   - when it hangs as far into a gap as the chain can hold it (two links' length) with no far
 //!     side under it yet, or its support rose over the far side and stopped short of full (a
 //!     corner: nowhere to land);
@@ -114,6 +119,11 @@ pub struct BridgingParams {
     /// member, seconds (default 15 s: a chain of 3 turns back from gaps over about 0.58 m, one
     /// of 4 crosses them, and a fourth robot still on its way takes a few seconds to dock).
     pub extra_member_wait_s: f64,
+    /// Whether joiners dock with pins (`GripperCommand::Pin`: the chain bends, within
+    /// `pin_limit_rad`, while none of its members hangs) rather than rigid links (default false:
+    /// over seeds 1–100 pinned chains reached as many surfaces, 3.79 of 5 on `gaps` against
+    /// 3.89 and 2.40 on `gaps-obstacles` against 2.36 — nothing steers the bend).
+    pub pinned: bool,
 }
 
 impl Default for BridgingParams {
@@ -135,6 +145,7 @@ impl Default for BridgingParams {
             episode_s: 40.0,
             disband_after_s: 30.0,
             extra_member_wait_s: 15.0,
+            pinned: false,
         }
     }
 }
@@ -679,6 +690,7 @@ impl Bridging {
             axis_heading,
             speed_mps: self.params.speed_mps,
             gaps_block: false,
+            trailing: trails_a_partner(sensors, self.shuttle.direction),
             unsafe_towards: &unsafe_towards[..ways],
             passing,
             heading_gain_per_s: self.driver.steering.heading_gain_per_s,
@@ -693,6 +705,17 @@ impl Bridging {
             released.map_or(GripperCommand::Hold, GripperCommand::Undock),
         );
     }
+}
+
+/// Whether a member has a partner ahead of it in its direction of travel (`direction`: +1
+/// forwards, −1 backwards): that partner meets the barriers and obstacles on the chain's way
+/// first, so this member leaves them to it ([`Leg::trailing`]) — an obstacle beside the chain's
+/// path, in the front half of a member's IR ring, no longer sends the whole chain back.
+fn trails_a_partner(sensors: &Sensors, direction: f64) -> bool {
+    let travel = sensors.pose.forward() * direction;
+    sensors
+        .partners_in_sight()
+        .any(|(n, _)| n.offset.dot(&travel) > 0.0)
 }
 
 /// For the sole support of a hanging robot (`Sensors::sole_support`), the direction (facade
@@ -848,6 +871,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                     role: &role,
                     structure: self.formation.occupants(),
                     may_grip: anchor_still,
+                    pin: self.params.pinned,
                 },
                 rng,
             ),
@@ -869,6 +893,30 @@ mod tests {
             speed_mps,
             ..Sensors::default()
         }
+    }
+
+    #[test]
+    fn a_member_trails_the_partner_ahead_of_it_in_its_direction_of_travel() {
+        // Facing +x, partners 0.62 m ahead (robot 1) and behind (robot 2): the middle member.
+        let mut sensors = Sensors {
+            neighbours: vec![
+                neighbour(1, Vector2::new(0.62, 0.0), 0.0),
+                neighbour(2, Vector2::new(-0.62, 0.0), 0.0),
+            ],
+            docked_to: vec![RobotId(1), RobotId(2)],
+            partner_support: vec![1.0, 1.0],
+            ..Sensors::default()
+        };
+        assert!(trails_a_partner(&sensors, 1.0));
+        assert!(trails_a_partner(&sensors, -1.0));
+        // The front member (only robot 2, behind it) leads forwards and trails backwards.
+        sensors.docked_to = vec![RobotId(2)];
+        sensors.partner_support = vec![1.0];
+        assert!(!trails_a_partner(&sensors, 1.0));
+        assert!(trails_a_partner(&sensors, -1.0));
+        // A robot ahead that is not a partner does not count.
+        sensors.neighbours.truncate(1);
+        assert!(!trails_a_partner(&sensors, 1.0));
     }
 
     #[test]

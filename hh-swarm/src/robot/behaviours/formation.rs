@@ -509,6 +509,9 @@ pub struct Approach<'a> {
     /// structure's members exactly (by the coarse IR ring alone, they would be shoved — over
     /// the edge the leader found).
     pub may_grip: bool,
+    /// Whether the claimant docks with a pin (`GripperCommand::Pin`: the structure bends)
+    /// rather than a rigid link.
+    pub pin: bool,
 }
 
 /// [`join_command`] through the avoidance (exempting the member it docks to on the final
@@ -536,6 +539,10 @@ pub fn drive_to_slot(
         ref role => {
             let (twist, gripper, docking_target) =
                 join_command(params, &driver.steering, sensors, body_radius_m, role);
+            let gripper = match gripper {
+                GripperCommand::Dock(end) if approach.pin => GripperCommand::Pin(end),
+                other => other,
+            };
             let exemptions = Exemptions {
                 docking_target,
                 ignore_gaps: false,

@@ -26,7 +26,7 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use crate::robot::avoidance::{Twist, obstacle_ahead};
+use crate::robot::avoidance::{Twist, obstacle_ahead, robot_ahead};
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{FULL_SUPPORT, Neighbour, RobotId, Sensors};
 
@@ -144,6 +144,10 @@ pub struct Leg<'a> {
     /// member hanging as far over a gap as its chain can hold it, say: it does not drive that
     /// way.
     pub unsafe_towards: &'a [Vector2<f64>],
+    /// Whether this member trails a partner ahead of it in its direction of travel through a
+    /// pin (a bending chain follows its front member): then only other robots block its way —
+    /// barriers and obstacles are for the front member to meet, and the way it went is clear.
+    pub trailing: bool,
     /// Turn rate per radian a member is off the axis, 1/s.
     pub heading_gain_per_s: f64,
     /// The member's top wheel speed, m/s: it brakes with it (see [`Shuttle::member_command`]).
@@ -187,14 +191,13 @@ impl Shuttle {
             (false, false)
         };
         let exempt = |n: &Neighbour| n.docked || Some(n.id) == leg.passing;
+        let within_m = params.reverse_distance_m;
         let barrier_at = |travel_bearing: f64| {
-            obstacle_ahead(
-                sensors,
-                body_radius_m,
-                exempt,
-                params.reverse_distance_m,
-                travel_bearing,
-            )
+            if leg.trailing {
+                robot_ahead(sensors, body_radius_m, exempt, within_m, travel_bearing)
+            } else {
+                obstacle_ahead(sensors, body_radius_m, exempt, within_m, travel_bearing)
+            }
         };
         let front_blocked = gap_front || barrier_at(0.0);
         let back_blocked = gap_back || barrier_at(PI);
@@ -284,6 +287,7 @@ mod tests {
             gaps_block: true,
             passing: None,
             unsafe_towards: &[],
+            trailing: false,
             heading_gain_per_s: 2.0,
             full_mps: 0.5,
         }
@@ -353,6 +357,44 @@ mod tests {
         assert_eq!(
             on.linear_mps, -0.3,
             "drifting the open way, at its speed: {on:?}"
+        );
+    }
+
+    #[test]
+    fn a_trailing_member_leaves_barriers_to_its_partner_ahead_but_not_robots() {
+        use crate::robot::behaviours::test_support::neighbour;
+        use crate::sim::controller::IrRay;
+        let barrier_ahead = Sensors {
+            ir: vec![IrRay {
+                bearing: 0.0,
+                distance_m: Some(0.1),
+            }],
+            support: 1.0,
+            ..Sensors::default()
+        };
+        let p = ShuttleParams::default();
+        let command = |sensors: &Sensors, trailing: bool| {
+            let leg = Leg { trailing, ..leg() };
+            Shuttle::start(0.0).member_command(&p, sensors, 0.3, leg)
+        };
+        assert!(
+            command(&barrier_ahead, false).linear_mps < 0.0,
+            "the front reverses"
+        );
+        assert_eq!(
+            command(&barrier_ahead, true).linear_mps,
+            0.5,
+            "a trailing member drives on"
+        );
+        // A robot (not in the chain) just ahead blocks a trailing member too.
+        let robot_ahead = Sensors {
+            neighbours: vec![neighbour(7, Vector2::new(0.65, 0.0), 0.0)],
+            support: 1.0,
+            ..Sensors::default()
+        };
+        assert!(
+            command(&robot_ahead, true).linear_mps < 0.0,
+            "{robot_ahead:?}"
         );
     }
 

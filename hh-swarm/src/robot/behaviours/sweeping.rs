@@ -160,6 +160,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     gaps_block: true,
                     passing: None,
                     unsafe_towards: &[],
+                    trailing: false,
                     heading_gain_per_s: self.driver.steering.heading_gain_per_s,
                     full_mps: self.driver.steering.limits.linear_mps,
                 };
@@ -184,6 +185,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                         role: &survey.role,
                         structure: self.formation.occupants(),
                         may_grip: true,
+                        pin: false,
                     },
                     rng,
                 );

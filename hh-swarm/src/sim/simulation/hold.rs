@@ -74,8 +74,31 @@ impl<C: Controller> Simulation<C> {
         })
     }
 
-    /// No structure drives a member to its fall: the whole structure stands still this tick —
-    /// its anchors' suction cups hold, and the hanging robot stays held — when this tick's twist
+    /// Fills `locked`: every docked member of an assembly with a member that hangs (support
+    /// below `fall_below_support` plus [`SOLE_SUPPORT_MARGIN`]). Its pins lock — a gripper that
+    /// bears a hanging robot's weight does not let its joint turn — and the whole assembly moves
+    /// as one rigid structure: otherwise the pins pass one member's motion to the next in ways
+    /// no member's own command foretells, and [`Simulation::brace_structures`], which predicts
+    /// each member's support from its command, let a pinned chain drag its anchors off their
+    /// surface.
+    pub(super) fn lock_hanging_assemblies(&mut self) {
+        self.locked.clear();
+        self.locked.resize(self.robots.len(), false);
+        if !self.any_hanging {
+            return;
+        }
+        let hang_below = hanging_below(&self.params);
+        let (robots, links) = (&self.robots, &self.links);
+        let docked = |i: usize| robots[i].alive && links.count(i) > 0;
+        for (i, r) in robots.iter().enumerate() {
+            self.locked[i] = docked(i) && r.support < hang_below;
+        }
+        links.spread_over_assemblies(docked, &mut self.locked);
+    }
+
+    /// No structure drives a member to its fall: the whole assembly (what links of either kind
+    /// join: pinned structures hold one another up) stands still this tick — its anchors'
+    /// suction cups hold, and the hanging robot stays held — when this tick's twist
     /// would leave a member that hangs (support below `fall_below_support` plus
     /// [`SOLE_SUPPORT_MARGIN`]) without an anchor within `max_unsupported_links` that it has now,
     /// or would lower the support of one that hangs with no anchor in reach (or might: a
@@ -128,23 +151,23 @@ impl<C: Controller> Simulation<C> {
                 && self.brace_hops[i] > max_links
                 && (self.hops[i] <= max_links || sinks);
             if dropped {
-                self.braced.push(self.links.structure(i));
+                self.braced.push(self.links.assembly(i));
             }
         }
         if self.braced.is_empty() {
             return;
         }
         for (i, c) in self.commands.iter_mut().enumerate() {
-            if docked(robots, &self.links, i) && self.braced.contains(&self.links.structure(i)) {
+            if docked(robots, &self.links, i) && self.braced.contains(&self.links.assembly(i)) {
                 c.linear = Vector2::zeros();
                 c.angular_radps = 0.0;
             }
         }
     }
 
-    /// Marks in `pushed` every docked robot whose structure has a member that touches a robot
-    /// it is not linked to, an obstacle or a barrier (within [`TOUCHING_M`]): the contact may
-    /// push the structure aside whatever its members command.
+    /// Marks in `pushed` every docked robot whose assembly (its links of either kind) has a
+    /// member that touches a robot it is not linked to, an obstacle or a barrier (within
+    /// [`TOUCHING_M`]): the contact may push the assembly aside whatever its members command.
     fn mark_pushed_structures(&mut self) {
         let radius = self.params.radius_m;
         let docked = |i: usize| self.robots[i].alive && self.links.count(i) > 0;
@@ -162,6 +185,6 @@ impl<C: Controller> Simulation<C> {
                         || s.nearest_obstacle
                             .is_some_and(|o| o.distance_m < TOUCHING_M))
             }));
-        self.links.spread_over_structures(docked, &mut self.pushed);
+        self.links.spread_over_assemblies(docked, &mut self.pushed);
     }
 }

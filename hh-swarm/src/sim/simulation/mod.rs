@@ -133,6 +133,8 @@ pub struct Simulation<C: Controller> {
     brace_hops: Vec<u32>,
     /// Per docked robot: whether its structure touches a body it is not linked to.
     pushed: Vec<bool>,
+    /// Per robot: whether its pins are locked (see `Simulation::lock_hanging_assemblies`).
+    locked: Vec<bool>,
     /// Per robot: whether it stands at an edge or in a structure with a member that does
     /// (see `Simulation::mark_at_edge`).
     at_edge: Vec<bool>,
@@ -220,6 +222,7 @@ impl<C: Controller> Simulation<C> {
             any_hanging: true,
             brace_hops: Vec::with_capacity(n),
             pushed: Vec::with_capacity(n),
+            locked: Vec::with_capacity(n),
             at_edge: Vec::with_capacity(n),
             falling: Vec::with_capacity(n),
             radio_positions: Vec::with_capacity(n),
@@ -417,10 +420,8 @@ impl<C: Controller> Simulation<C> {
         }
         if pinned {
             let (r, gap) = (self.params.radius_m, 0.8 * self.params.dock_range_m);
-            if let Some(joint) =
-                self.physics
-                    .pin(a, b, r, gap, crate::sim::controller::PIN_LIMIT_RAD)
-            {
+            let limit = crate::sim::controller::pin_limit_rad(r, gap);
+            if let Some(joint) = self.physics.pin(a, b, r, gap, limit) {
                 self.links.add_pinned(a, b, joint);
             }
         } else if let Some(joint) = self.physics.dock(a, b) {
@@ -456,11 +457,16 @@ impl<C: Controller> Simulation<C> {
         }
         if self.links.any() {
             self.links.relabel();
-            let (links, robots) = (&self.links, &self.robots);
+            self.lock_hanging_assemblies();
+            let (links, robots, locked) = (&self.links, &self.robots, &self.locked);
             let lambda = self.params.wheel_half_track_m * self.params.wheel_half_track_m;
+            let rigid_body = |i: usize| match locked[i] {
+                true => links.assembly(i),
+                false => links.structure(i),
+            };
             self.twist.resolve(
                 &mut self.commands,
-                |i| (robots[i].alive && links.count(i) > 0).then(|| links.structure(i)),
+                |i| (robots[i].alive && links.count(i) > 0).then(|| rigid_body(i)),
                 lambda,
             );
             self.brace_structures();
@@ -484,7 +490,7 @@ impl<C: Controller> Simulation<C> {
             .extend(self.robots.iter().map(|r| r.support < FULL_SUPPORT));
         if self.links.any() {
             let (robots, links) = (&self.robots, &self.links);
-            links.spread_over_structures(
+            links.spread_over_assemblies(
                 |i| robots[i].alive && links.count(i) > 0,
                 &mut self.at_edge,
             );
