@@ -3,10 +3,16 @@
 mod common;
 
 use common::{Scripted, gap_facade, sim, ticks};
+use hh_swarm::robot::avoidance::{AvoidanceParams, GapEscape, Twist};
 use hh_swarm::sim::body::RobotParams;
-use hh_swarm::sim::controller::{Pose, RobotId};
-use hh_swarm::sim::facade::Obstacle;
+use hh_swarm::sim::controller::{
+    Actuators, Controller, GripperCommand, Inbox, Pose, RobotId, Sensors,
+};
+use hh_swarm::sim::facade::{Facade, FacadeSpec, Obstacle, Rect};
 use hh_swarm::sim::{SimConfig, Simulation};
+use nalgebra::Vector2;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 #[test]
 fn lone_robot_falls_into_gap() {
@@ -325,4 +331,108 @@ fn a_structure_at_an_edge_holds_its_ground_against_a_robot_driving_into_it() {
     );
     let pusher = s.robot(RobotId(2)).unwrap();
     assert!(pusher.pose.position.x < 2.25, "{pusher:?}");
+}
+
+/// Robots that hold still, dock to `dock` at tick 0 if given, and, with `escape`, follow the gap
+/// rule of Sect. 4.3 alone (the avoidance's [`GapEscape`]).
+struct GapRuleOnly {
+    dock: Option<RobotId>,
+    escape: Option<GapEscape>,
+    rng: ChaCha8Rng,
+}
+
+impl GapRuleOnly {
+    fn new(dock: Option<RobotId>, escape: bool) -> Self {
+        Self {
+            dock,
+            escape: escape.then(GapEscape::default),
+            rng: ChaCha8Rng::seed_from_u64(0),
+        }
+    }
+}
+
+impl Controller for GapRuleOnly {
+    type Message = ();
+    type DomainReading = ();
+
+    fn init(&mut self, _id: RobotId, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
+    fn control_step(
+        &mut self,
+        sensors: &Sensors,
+        _domain: &(),
+        _inbox: Inbox<'_, ()>,
+        actuators: &mut Actuators<()>,
+    ) {
+        if let (0, Some(partner)) = (sensors.tick, self.dock) {
+            actuators.gripper = GripperCommand::Dock(partner);
+        }
+        let params = AvoidanceParams::default();
+        let turn = self
+            .escape
+            .as_mut()
+            .and_then(|e| e.update(&params, sensors, &mut self.rng));
+        let twist = turn.unwrap_or(Twist::new(0.0, 0.0));
+        actuators.set_velocity(twist.linear_mps, twist.angular_radps);
+    }
+
+    fn reset(&mut self) {}
+}
+
+#[test]
+fn a_robot_wedged_between_an_edge_and_a_robot_holds_still_rather_than_turn_against_it() {
+    // Robot 2 stands at the bottom edge of a 1.25 m strip (y = 5.058), its centre 1.4 mm onto
+    // the surface; a docked pair touches it from the surface side, 9.4° off the way away from the
+    // gap. Every heading that leads off the edge points at that pair and every other one sees
+    // the gap, so the gap rule cannot drive off. Turning on the spot in contact (the rule
+    // before: it turns on past a body ahead) it went round and round, and where the pair pressed
+    // on it the turns rubbed it over the edge (seed 91 of `gaps`, bridging alone: support 0.50292
+    // → 0.50036 in one turn, a fall 64 s on). Now it waits, facing the pair.
+    let at_edge = Pose::new(1.198, 5.0594, 0.25);
+    let towards_pair = std::f64::consts::FRAC_PI_2 + 9.4f64.to_radians();
+    let touching = at_edge.position + 0.6001 * Vector2::new(towards_pair.cos(), towards_pair.sin());
+    let starts = [
+        Pose::new(touching.x, touching.y, towards_pair),
+        Pose::new(touching.x - 0.1, touching.y + 0.612, towards_pair),
+        at_edge,
+    ];
+    let controllers = vec![
+        GapRuleOnly::new(None, false),
+        GapRuleOnly::new(Some(RobotId(0)), false),
+        GapRuleOnly::new(None, true),
+    ];
+    let strip = FacadeSpec {
+        width_m: 8.0,
+        height_m: 8.0,
+        surfaces: vec![
+            Rect::new(0.0, 0.0, 5.32, 4.3),
+            Rect::new(0.0, 5.058, 4.04, 6.307),
+            Rect::new(0.0, 6.79, 8.0, 8.0),
+        ],
+        obstacles: vec![],
+        barrier_thickness_m: 0.2,
+        barriers: Default::default(),
+    };
+    let mut s = Simulation::new(
+        Facade::from_spec(strip).unwrap(),
+        RobotParams::default(),
+        SimConfig::default(),
+        &starts,
+        controllers,
+    )
+    .unwrap();
+    s.run(ticks(10.0), &mut ());
+    let waiting = s.robot(RobotId(2)).unwrap().pose;
+    s.run(ticks(60.0), &mut ());
+    assert_eq!(s.lost_count(), 0);
+    let after = s.robot(RobotId(2)).unwrap();
+    assert!(after.support > 0.5, "{after:?}");
+    assert!(
+        (after.pose.heading - waiting.heading).abs() < 1e-3
+            && (after.pose.position - waiting.position).norm() < 1e-4,
+        "turned or moved from {waiting:?} to {:?}",
+        after.pose
+    );
 }

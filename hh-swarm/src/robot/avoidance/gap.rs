@@ -4,7 +4,7 @@
 use rand::{Rng, RngExt};
 use std::f64::consts::{FRAC_PI_3, PI};
 
-use super::{AvoidanceParams, Twist, contact_ahead};
+use super::{AvoidanceParams, Twist, contact_ahead, robot_ahead};
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{FULL_SUPPORT, Sensors};
 
@@ -22,13 +22,16 @@ use crate::sim::controller::{FULL_SUPPORT, Sensors};
 ///   turn always finds an edge the body hangs over), then escapes as above. A scan that finds
 ///   nothing in a full turn gives up.
 /// - **Driving off**: a robot that has turned away but still hangs over the edge (support below
-///   full) drives straight on, away from it, until its support is full again — without the
-///   obstacle law, which would stall it against a robot pressing on it from the surface side
-///   (robots turning on the spot in contact at an edge otherwise rub each other over it). It
-///   does not push a body in contact within 60° of straight ahead, though: it turns on instead
-///   (pushing a structure that holds still, it is the one to give way, sideways and over the
-///   edge). If its overhang grows meanwhile it turns on, the same way; it gives up after
-///   [`DRIVE_OFF_LIMIT_S`] (a static obstacle in the way).
+///   full) drives straight on, away from it, until its support is full again — without the obstacle
+///   law, which would stall it against a robot pressing on it from the surface side (robots turning
+///   on the spot in contact at an edge otherwise rub each other over it). It does not push a body
+///   in contact ahead, though (pushing a structure that holds still, it is the one to give way,
+///   sideways and over the edge): a robot in its way (within 50° of straight ahead) it waits for,
+///   holding still — wedged between the gap and a robot, the only way off is the way that robot
+///   blocks, and turning on the spot in contact with it the robot would rub itself over the edge, a
+///   few millimetres a minute; for any other body in contact within 60° of straight ahead it turns
+///   on instead. If its overhang grows meanwhile it turns on, the same way; it gives up after
+///   [`DRIVE_OFF_LIMIT_S`] (a static obstacle in the way, a robot that stays).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GapEscape {
     state: Option<Escape>,
@@ -53,11 +56,14 @@ struct Escape {
 }
 
 impl Escape {
-    /// The drive straight off the edge — or, with a body in contact ahead, a turn on: pushing
-    /// it, the robot would be the one to give way, sideways, and a robot wedged between the gap
-    /// and a structure that holds still creeps over the edge a few millimetres a push.
+    /// The drive straight off the edge — or, with a body in contact ahead, a wait for a robot
+    /// and a turn on past an obstacle: pushing either, the robot would be the one to give way,
+    /// sideways, and a robot wedged between the gap and a structure that holds still creeps over
+    /// the edge a few millimetres a push (or, turning on the spot against it, a turn).
     fn drive_off(&self, params: &AvoidanceParams, sensors: &Sensors) -> Twist {
-        if contact_ahead(sensors, params.body_radius_m, CONTACT_M, FRAC_PI_3) {
+        if robot_ahead(sensors, params.body_radius_m, |n| n.docked, CONTACT_M, 0.0) {
+            Twist::new(0.0, 0.0)
+        } else if contact_ahead(sensors, params.body_radius_m, CONTACT_M, FRAC_PI_3) {
             Twist::new(0.0, self.direction * params.gap_turn_radps)
         } else {
             Twist::new(0.5 * params.cruise_speed_mps, 0.0)
@@ -153,7 +159,7 @@ impl GapEscape {
 mod tests {
     use super::*;
     use crate::robot::avoidance::test_support::neighbour;
-    use crate::sim::controller::{CliffReading, Pose};
+    use crate::sim::controller::{CliffReading, IrRay, Pose};
     use nalgebra::Vector2;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
@@ -267,23 +273,40 @@ mod tests {
     }
 
     #[test]
-    fn a_robot_driving_off_an_edge_does_not_push_a_robot_in_contact_ahead() {
+    fn a_robot_driving_off_an_edge_waits_for_a_robot_in_contact_ahead() {
         let (params, mut escape, mut sensors, mut rng) = turning_away_from_the_left(0.6, 4);
         sensors.pose.heading = -1.6;
         // A robot touching it 30° left of straight ahead, where it would drive off.
         let towards = -1.6 + 30f64.to_radians();
-        let touching = |heading: f64| {
-            let mut n = neighbour(1, Vector2::new(towards.cos(), towards.sin()) * 0.605, false);
-            n.bearing = wrap_angle(towards - heading);
-            vec![n]
+        let mut touching = neighbour(1, Vector2::new(towards.cos(), towards.sin()) * 0.605, false);
+        touching.bearing = wrap_angle(towards - sensors.pose.heading);
+        sensors.neighbours = vec![touching];
+        let wedged = escape.update(&params, &sensors, &mut rng).unwrap();
+        assert_eq!(wedged, Twist::new(0.0, 0.0), "holds still");
+        // That robot gone, the way is clear: it drives off.
+        sensors.time_s += 1.0;
+        sensors.neighbours.clear();
+        let off = escape.update(&params, &sensors, &mut rng).unwrap();
+        assert!(off.linear_mps > 0.0 && off.angular_radps == 0.0, "{off:?}");
+    }
+
+    #[test]
+    fn a_robot_driving_off_an_edge_turns_past_an_obstacle_in_contact_ahead() {
+        let (params, mut escape, mut sensors, mut rng) = turning_away_from_the_left(0.6, 4);
+        sensors.pose.heading = -1.6;
+        let obstacle_at = |bearing: f64| {
+            vec![IrRay {
+                bearing,
+                distance_m: Some(0.01),
+            }]
         };
-        sensors.neighbours = touching(sensors.pose.heading);
+        // An obstacle touching it 30° left of straight ahead.
+        sensors.ir = obstacle_at(30f64.to_radians());
         let wedged = escape.update(&params, &sensors, &mut rng).unwrap();
         assert_eq!(wedged.linear_mps, 0.0, "{wedged:?}");
         assert!(wedged.angular_radps < 0.0, "turns on the same way");
-        // Turned on until that robot is 75° to the left, the way is clear: it drives off.
-        sensors.pose.heading = towards - 75f64.to_radians();
-        sensors.neighbours = touching(sensors.pose.heading);
+        // Turned on until the obstacle is 75° to the left, the way is clear: it drives off.
+        sensors.ir = obstacle_at(75f64.to_radians());
         let off = escape.update(&params, &sensors, &mut rng).unwrap();
         assert!(off.linear_mps > 0.0 && off.angular_radps == 0.0, "{off:?}");
     }
