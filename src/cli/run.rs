@@ -148,11 +148,17 @@ pub fn execute(args: RunArgs) -> Result<(), CliError> {
     write_outputs(&args.out, &outcome)?;
     let s = &outcome.summary;
     println!(
-        "{} robots on {} ({} selector, learning {}): {:.2} unit areas in {} iterations, {} robots lost, {}/{} surfaces reached, {:.1} s → {}",
+        "{} robots on {} ({}): {:.2} unit areas in {} iterations, {} robots lost, {}/{} surfaces reached, {:.1} s → {}",
         s.robots,
         s.layout,
-        s.selector,
-        if s.learning { "on" } else { "off" },
+        match s.behaviours.as_slice() {
+            [only] => format!("{only} alone, the fixed-behaviour baseline"),
+            _ => format!(
+                "{} selector, learning {}",
+                s.selector,
+                if s.learning { "on" } else { "off" }
+            ),
+        },
         s.total_area_cleaned,
         s.iterations,
         s.robots_lost,
