@@ -86,7 +86,7 @@ impl ReproduceArgs {
         }
         if template.placement.is_some() {
             return Err(CliError::Input(
-            "reproduce starts every run as Sect. 5 does, on the largest surface: remove `placement` from the scenario".into(),
+            "reproduce starts every run as Sect. 5 does, on the largest surface with room for its robots: remove `placement` from the scenario".into(),
         ));
         }
         let config = ProtocolConfig {

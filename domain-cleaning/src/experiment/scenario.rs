@@ -1,7 +1,9 @@
 use hh_swarm::run::{SwarmConfig, check_robot_count};
 use hh_swarm::sim::controller::Pose;
 use hh_swarm::sim::derive_seed;
-use hh_swarm::sim::facade::{Facade, FacadeSpec, Layout, Placement, place_robots};
+use hh_swarm::sim::facade::{
+    Facade, FacadeSpec, Layout, Placement, place_on_largest_with_room, place_robots,
+};
 use serde::{Deserialize, Serialize};
 
 use super::{RunError, toml_shape};
@@ -48,7 +50,8 @@ pub struct Scenario {
     pub robots: usize,
     /// Seed of the run: facade generation, start placement, robots, radio.
     pub seed: u64,
-    /// Where robots start (default: all on the largest surface, as in Sect. 5).
+    /// Where robots start (default: all on the largest surface with room for them, as in
+    /// Sect. 5).
     pub placement: Option<Placement>,
     pub swarm: SwarmConfig,
     pub cleaning: CleaningParams,
@@ -138,21 +141,28 @@ impl Scenario {
     }
 
     /// The whole set-up of the run, checked: the facade ([`Self::build_facade`]) and the robots'
-    /// start poses on it (by default all on the largest surface, as in Sect. 5). Everything a
-    /// run can refuse is refused here, before anything runs.
+    /// start poses on it (by default all on the largest surface with room for them, as in
+    /// Sect. 5). Everything a run can refuse is refused here, before anything runs.
     pub fn prepare(&self) -> Result<(Facade, Vec<Pose>), RunError> {
         let facade = self.build_facade()?;
-        let placement = self
-            .placement
-            .unwrap_or(Placement::OnSurface(facade.largest_surface()));
-        let starts = place_robots(
-            &facade,
-            self.robots,
+        let (radius_m, seed) = (
             self.swarm.robot.radius_m,
-            START_CLEARANCE_M,
-            placement,
             derive_seed(self.seed, PLACEMENT_STREAM),
-        )?;
+        );
+        let starts = match self.placement {
+            Some(placement) => place_robots(
+                &facade,
+                self.robots,
+                radius_m,
+                START_CLEARANCE_M,
+                placement,
+                seed,
+            )?,
+            None => {
+                place_on_largest_with_room(&facade, self.robots, radius_m, START_CLEARANCE_M, seed)?
+                    .1
+            }
+        };
         Ok((facade, starts))
     }
 

@@ -18,7 +18,7 @@ mod placement;
 pub use barriers::{Barriers, Side, SurfaceEdge};
 pub use geometry::{Obstacle, Rect, disk_rect_area};
 pub use layout::{Layout, LayoutError, LayoutParams, ParseLayoutError};
-pub use placement::{Placement, PlacementError, place_robots};
+pub use placement::{Placement, PlacementError, place_on_largest_with_room, place_robots};
 
 use nalgebra::Point2;
 use occupancy::Occupancy;

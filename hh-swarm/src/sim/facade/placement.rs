@@ -126,6 +126,45 @@ pub fn place_robots(
     Ok(poses)
 }
 
+/// Every robot on one surface, as the cleaning task starts (Sect. 5): the largest surface that
+/// holds them all ([`place_robots`] with [`Placement::OnSurface`], surfaces tried by decreasing
+/// area, the first of equals first), and which one that was. On a generated facade whose
+/// largest surface is a strip crowded with obstacles (seed 102 of `gaps-obstacles`: 8 m ×
+/// 1.43 m, room for 7 robots), the next largest; anywhere else the largest. When none holds
+/// them, the error names the largest.
+pub fn place_on_largest_with_room(
+    facade: &Facade,
+    count: usize,
+    radius_m: f64,
+    clearance_m: f64,
+    seed: u64,
+) -> Result<(usize, Vec<Pose>), PlacementError> {
+    let mut by_area: Vec<usize> = (0..facade.surfaces().len()).collect();
+    by_area.sort_by(|&a, &b| {
+        let area = |i: usize| facade.surfaces()[i].area_m2();
+        area(b).total_cmp(&area(a))
+    });
+    let place = |i: usize| {
+        place_robots(
+            facade,
+            count,
+            radius_m,
+            clearance_m,
+            Placement::OnSurface(i),
+            seed,
+        )
+    };
+    let largest = by_area.first().copied().unwrap_or(0);
+    let first_error = match place(largest) {
+        Ok(poses) => return Ok((largest, poses)),
+        Err(e) => e,
+    };
+    by_area[1..]
+        .iter()
+        .find_map(|&i| place(i).ok().map(|poses| (i, poses)))
+        .ok_or(first_error)
+}
+
 /// One placement to make: `count` robots of `radius_m`, `clearance_m` apart (metres), on the
 /// `usable` surfaces of `facade` (those at least a robot across).
 struct Request<'a> {
@@ -275,6 +314,43 @@ mod tests {
                 assert!((p.position - q.position).norm() >= 0.7);
             }
         }
+    }
+
+    #[test]
+    fn robots_start_on_the_largest_surface_with_room_for_them() {
+        // Seed 102 of gaps-obstacles: the largest surface, a strip among obstacles, holds 10
+        // robots for few placement seeds (7 on the packing lattice).
+        let facade = Layout::GapsObstacles.generate(102).unwrap();
+        let largest = facade.largest_surface();
+        let on_largest =
+            |seed| place_robots(&facade, 10, 0.3, 0.1, Placement::OnSurface(largest), seed);
+        let seed = (0..100)
+            .find(|&s| on_largest(s).is_err())
+            .expect("a seed with no room");
+        let (surface, poses) = place_on_largest_with_room(&facade, 10, 0.3, 0.1, seed).unwrap();
+        assert_ne!(surface, largest);
+        assert_eq!(poses.len(), 10);
+        assert!(
+            poses
+                .iter()
+                .all(|p| facade.surfaces()[surface].contains_disk(p.position, 0.3))
+        );
+        // Where the largest has room, it is the one, with the same poses as placing there.
+        let facade = Layout::GapsObstacles.generate(3).unwrap();
+        let largest = facade.largest_surface();
+        assert_eq!(
+            place_on_largest_with_room(&facade, 10, 0.3, 0.1, 5).unwrap(),
+            (
+                largest,
+                place_robots(&facade, 10, 0.3, 0.1, Placement::OnSurface(largest), 5).unwrap()
+            )
+        );
+        // No surface with room: the error names the largest.
+        let err = place_on_largest_with_room(&facade, 500, 0.3, 0.1, 5).unwrap_err();
+        assert!(
+            err.to_string().contains(&format!("surface {largest} ")),
+            "{err}"
+        );
     }
 
     #[test]
