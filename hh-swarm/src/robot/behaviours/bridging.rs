@@ -121,8 +121,8 @@ pub struct BridgingParams {
     pub extra_member_wait_s: f64,
     /// Whether joiners dock with pins (`GripperCommand::Pin`: the chain bends, within
     /// `pin_limit_rad`, while none of its members hangs) rather than rigid links (default false:
-    /// over seeds 1–100 pinned chains reached as many surfaces, 3.79 of 5 on `gaps` against
-    /// 3.89 and 2.40 on `gaps-obstacles` against 2.36 — nothing steers the bend).
+    /// over seeds 1–100, bridging alone, pinned chains reached fewer surfaces, 3.70 of 5 on
+    /// `gaps` against 3.86 and 2.28 on `gaps-obstacles` against 2.35 — nothing steers the bend).
     pub pinned: bool,
 }
 

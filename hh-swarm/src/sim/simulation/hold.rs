@@ -3,13 +3,14 @@
 //! structure whose motion would drop a hanging member, or sink one that nothing holds, stands
 //! still (Sect. 4: a robot with less than half its footprint on a surface falls unless held).
 
-use nalgebra::Vector2;
+use nalgebra::{Point2, Vector2};
 
 #[cfg(doc)]
 use super::SOLE_SUPPORT_MARGIN;
 use super::{Simulation, hanging_below, hops_from_anchors};
 use crate::sim::assembly::Links;
 use crate::sim::controller::Controller;
+use crate::sim::facade::Rect;
 use crate::sim::state::RobotState;
 
 /// Support above `anchor_support` by which a robot that loses support this tick still anchors
@@ -17,10 +18,9 @@ use crate::sim::state::RobotState;
 /// anchor would stop holding, not at the threshold.
 const BRACE_MARGIN: f64 = 0.01;
 
-/// A robot this close (metres, edge to edge) to another robot it is not linked to, or whose IR
-/// ring reads an obstacle or barrier this close, touches it, for
-/// `Simulation::brace_structures` (a ray half the default ring's spacing off a wall's normal
-/// meets it 2.5 cm from the edge).
+/// A robot this close (metres, edge to edge) to another robot it is not linked to, an obstacle
+/// or a barrier touches it, for `Simulation::brace_structures` (the margin is the IR ring's: a
+/// ray half the default ring's spacing off a wall's normal meets it 2.5 cm from the edge).
 const TOUCHING_M: f64 = 0.03;
 
 impl<C: Controller> Simulation<C> {
@@ -168,9 +168,23 @@ impl<C: Controller> Simulation<C> {
     /// Marks in `pushed` every docked robot whose assembly (its links of either kind) has a
     /// member that touches a robot it is not linked to, an obstacle or a barrier (within
     /// [`TOUCHING_M`]): the contact may push the assembly aside whatever its members command.
+    /// Obstacles and barriers are measured on the facade, not read from the IR ring: a disk a
+    /// quarter of a metre across touching a robot between two rays reads several centimetres
+    /// off, and a pinned chain driving into one slid along it, its anchor off its surface.
     fn mark_pushed_structures(&mut self) {
         let radius = self.params.radius_m;
         let docked = |i: usize| self.robots[i].alive && self.links.count(i) > 0;
+        let reach = radius + TOUCHING_M;
+        let touches_facade = |p: Point2<f64>| {
+            let around = Rect::new(p.x - reach, p.y - reach, p.x + reach, p.y + reach);
+            self.facade
+                .any_obstacle_near(&around, |o| o.distance_to(p) < reach)
+                || self
+                    .facade
+                    .barriers()
+                    .iter()
+                    .any(|b| b.distance_to(p) < reach)
+        };
         self.pushed.clear();
         self.pushed
             .extend(self.sensors.iter().enumerate().map(|(i, s)| {
@@ -182,9 +196,62 @@ impl<C: Controller> Simulation<C> {
                     .find(|n| !self.links.linked(i, n.id.index()));
                 docked(i)
                     && (robot.is_some_and(|n| n.distance_m - 2.0 * radius < TOUCHING_M)
-                        || s.nearest_obstacle
-                            .is_some_and(|o| o.distance_m < TOUCHING_M))
+                        || touches_facade(self.robots[i].pose.position))
             }));
         self.links.spread_over_assemblies(docked, &mut self.pushed);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::wander::WanderAvoid;
+    use crate::sim::SimConfig;
+    use crate::sim::body::RobotParams;
+    use crate::sim::controller::Pose;
+    use crate::sim::facade::{Facade, FacadeSpec, Obstacle};
+
+    /// A docked pair on one surface, robot 0 facing +x with a disk of 0.13 m touching it (1 cm
+    /// off) at `bearing`: whether the pair counts as pushed.
+    fn pushed_with_a_disk_at(bearing: f64) -> bool {
+        let (p0, p1) = (Point2::new(3.0, 2.0), Point2::new(3.0, 1.38));
+        let towards = Vector2::new(bearing.cos(), bearing.sin());
+        let disk = p0 + towards * (0.3 + 0.13 + 0.01);
+        let spec = FacadeSpec {
+            width_m: 8.0,
+            height_m: 4.0,
+            surfaces: vec![Rect::new(0.0, 0.0, 8.0, 4.0)],
+            obstacles: vec![Obstacle::Disk {
+                x: disk.x,
+                y: disk.y,
+                radius_m: 0.13,
+            }],
+            barrier_thickness_m: 0.2,
+            barriers: Default::default(),
+        };
+        let starts = [Pose::new(p0.x, p0.y, 0.0), Pose::new(p1.x, p1.y, 0.0)];
+        let mut s = Simulation::new(
+            Facade::from_spec(spec).unwrap(),
+            RobotParams::default(),
+            SimConfig::default(),
+            &starts,
+            vec![WanderAvoid::default(), WanderAvoid::default()],
+        )
+        .unwrap();
+        s.dock(1, 0, false);
+        s.links.relabel();
+        s.sense();
+        s.mark_pushed_structures();
+        s.pushed[0] && s.pushed[1]
+    }
+
+    #[test]
+    fn a_small_obstacle_between_two_ir_rays_touches_the_structure() {
+        // The default ring has eight rays, 45° apart: at 22.5° a disk of 0.13 m touching the
+        // body lies between two of them (each passes it by 3.4 cm) and the ring reads nothing
+        // near; on a ray, it reads 1 cm.
+        for bearing in [0.0, 22.5f64.to_radians(), 67.5f64.to_radians()] {
+            assert!(pushed_with_a_disk_at(bearing), "{bearing}");
+        }
     }
 }
