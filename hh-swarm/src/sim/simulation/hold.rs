@@ -205,11 +205,31 @@ impl<C: Controller> Simulation<C> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::wander::WanderAvoid;
     use crate::sim::SimConfig;
     use crate::sim::body::RobotParams;
-    use crate::sim::controller::Pose;
+    use crate::sim::controller::{Actuators, Inbox, Pose, RobotId, Sensors};
     use crate::sim::facade::{Facade, FacadeSpec, Obstacle};
+
+    /// A robot that stands still.
+    struct Still;
+
+    impl Controller for Still {
+        type Message = ();
+        type DomainReading = ();
+
+        fn init(&mut self, _id: RobotId, _seed: u64) {}
+
+        fn control_step(
+            &mut self,
+            _sensors: &Sensors,
+            _domain: &(),
+            _inbox: Inbox<'_, ()>,
+            _actuators: &mut Actuators<()>,
+        ) {
+        }
+
+        fn reset(&mut self) {}
+    }
 
     /// A docked pair on one surface, robot 0 facing +x with a disk of 0.13 m touching it (1 cm
     /// off) at `bearing`: whether the pair counts as pushed.
@@ -235,7 +255,7 @@ mod tests {
             RobotParams::default(),
             SimConfig::default(),
             &starts,
-            vec![WanderAvoid::default(), WanderAvoid::default()],
+            vec![Still, Still],
         )
         .unwrap();
         s.dock(1, 0, false);
