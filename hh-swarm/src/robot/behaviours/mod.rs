@@ -200,6 +200,13 @@ pub enum BehaviourParamsError {
     NotAFraction { field: &'static str, value: f64 },
     #[error("behaviours.bridging.min_chain_length must be at least 2, got {0}")]
     ChainTooShort(usize),
+    #[error(
+        "behaviours.bridging.disband_after_s must be less than behaviours.bridging.episode_s ({episode_s:?} s), got {disband_after_s:?}: a chain still forming when the next episode begins starts over and never disbands"
+    )]
+    DisbandsAfterEpisode {
+        disband_after_s: f64,
+        episode_s: f64,
+    },
 }
 
 /// The heading controller every behaviour steers with.
@@ -369,6 +376,13 @@ impl BehaviourParams {
                 self.bridging.min_chain_length,
             ));
         }
+        let (disband_after_s, episode_s) = (self.bridging.disband_after_s, self.bridging.episode_s);
+        if disband_after_s >= episode_s {
+            return Err(BehaviourParamsError::DisbandsAfterEpisode {
+                disband_after_s,
+                episode_s,
+            });
+        }
         Ok(())
     }
 
@@ -443,6 +457,15 @@ mod tests {
         let mut p = BehaviourParams::default();
         p.sweeping.shuttle.follow_fraction = 2.0;
         assert!(p.validate().is_err());
+        // A chain still forming when the next episode begins starts over: with 45 s of 40 it
+        // never disbands, and bridging alone cleaned 2.6 unit areas on gaps-obstacles, not 18.6.
+        let mut p = BehaviourParams::default();
+        p.bridging.disband_after_s = p.bridging.episode_s + 5.0;
+        let message = p.validate().unwrap_err().to_string();
+        assert!(
+            message.contains("bridging.disband_after_s") && message.contains("episode_s"),
+            "{message}"
+        );
     }
 
     #[test]
