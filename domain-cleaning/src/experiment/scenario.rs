@@ -160,7 +160,6 @@ impl Scenario {
             )?,
             None => {
                 place_on_largest_with_room(&facade, self.robots, radius_m, START_CLEARANCE_M, seed)?
-                    .1
             }
         };
         Ok((facade, starts))

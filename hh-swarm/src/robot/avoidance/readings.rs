@@ -185,10 +185,8 @@ pub fn obstacle_ahead(
     within_m: f64,
     travel_bearing: f64,
 ) -> bool {
-    obstacle_readings(sensors, body_radius_m, exempt).any(|o| {
-        o.distance_m <= within_m
-            && wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
-    })
+    obstacle_readings(sensors, body_radius_m, exempt)
+        .any(|o| o.distance_m <= within_m && lies_ahead(&o, travel_bearing))
 }
 
 /// Whether another robot not `exempt` (range and bearing) lies within `within_m` of the body's
@@ -201,8 +199,12 @@ pub fn robot_ahead(
     within_m: f64,
     travel_bearing: f64,
 ) -> bool {
-    robot_readings(sensors, body_radius_m, within_m, exempt)
-        .any(|o| wrap_angle(o.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD)
+    robot_readings(sensors, body_radius_m, within_m, exempt).any(|o| lies_ahead(&o, travel_bearing))
+}
+
+/// Whether `reading` lies within [`AHEAD_HALF_ANGLE_RAD`] of `travel_bearing`.
+fn lies_ahead(reading: &ObstacleReading, travel_bearing: f64) -> bool {
+    wrap_angle(reading.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
 }
 
 #[cfg(test)]

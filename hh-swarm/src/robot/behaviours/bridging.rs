@@ -26,7 +26,7 @@
 //!   surface it blocks the way again); a member with a partner ahead of it in its direction of
 //!   travel reverses at robots alone: barriers and obstacles ahead of the chain are its front
 //!   member's to meet, and one beside the chain's path does not send it back (on
-//!   `gaps-obstacles`, seeds 1–100, bridging alone: 2.36 of 5 surfaces against 2.16). A member
+//!   `gaps-obstacles`, seeds 1–100, bridging alone: 2.35 of 5 surfaces against 2.16). A member
 //!   also goes no further
 //!   - when it hangs as far into a gap as the chain can hold it (two links' length) with no far
 //!     side under it yet, or its support rose over the far side and stopped short of full (a

@@ -144,9 +144,9 @@ pub struct Leg<'a> {
     /// member hanging as far over a gap as its chain can hold it, say: it does not drive that
     /// way.
     pub unsafe_towards: &'a [Vector2<f64>],
-    /// Whether this member trails a partner ahead of it in its direction of travel through a
-    /// pin (a bending chain follows its front member): then only other robots block its way —
-    /// barriers and obstacles are for the front member to meet, and the way it went is clear.
+    /// Whether this member trails a partner ahead of it in its direction of travel: then only
+    /// other robots block its way — barriers and obstacles on the chain's way are for the front
+    /// member to meet.
     pub trailing: bool,
     /// Turn rate per radian a member is off the axis, 1/s.
     pub heading_gain_per_s: f64,

@@ -128,41 +128,30 @@ pub fn place_robots(
 
 /// Every robot on one surface, as the cleaning task starts (Sect. 5): the largest surface that
 /// holds them all ([`place_robots`] with [`Placement::OnSurface`], surfaces tried by decreasing
-/// area, the first of equals first), and which one that was. On a generated facade whose
-/// largest surface is a strip crowded with obstacles (seed 102 of `gaps-obstacles`: 8 m ×
-/// 1.43 m, room for 7 robots), the next largest; anywhere else the largest. When none holds
-/// them, the error names the largest.
+/// area, the first of equals first). On a generated facade whose largest surface is a strip
+/// crowded with obstacles (seed 102 of `gaps-obstacles`: 8 m × 1.43 m, room for 7 robots), the
+/// next largest; anywhere else the largest. When none holds them, the error names the largest.
 pub fn place_on_largest_with_room(
     facade: &Facade,
     count: usize,
     radius_m: f64,
     clearance_m: f64,
     seed: u64,
-) -> Result<(usize, Vec<Pose>), PlacementError> {
-    let mut by_area: Vec<usize> = (0..facade.surfaces().len()).collect();
-    by_area.sort_by(|&a, &b| {
-        let area = |i: usize| facade.surfaces()[i].area_m2();
-        area(b).total_cmp(&area(a))
-    });
-    let place = |i: usize| {
-        place_robots(
-            facade,
-            count,
-            radius_m,
-            clearance_m,
-            Placement::OnSurface(i),
-            seed,
-        )
-    };
-    let largest = by_area.first().copied().unwrap_or(0);
-    let first_error = match place(largest) {
-        Ok(poses) => return Ok((largest, poses)),
-        Err(e) => e,
-    };
-    by_area[1..]
-        .iter()
-        .find_map(|&i| place(i).ok().map(|poses| (i, poses)))
-        .ok_or(first_error)
+) -> Result<Vec<Pose>, PlacementError> {
+    let surfaces = facade.surfaces();
+    let mut by_area: Vec<usize> = (0..surfaces.len()).collect();
+    by_area.sort_by(|&a, &b| surfaces[b].area_m2().total_cmp(&surfaces[a].area_m2()));
+    let mut largest_error = None;
+    for i in by_area {
+        let on = Placement::OnSurface(i);
+        match place_robots(facade, count, radius_m, clearance_m, on, seed) {
+            Ok(poses) => return Ok(poses),
+            Err(e) => {
+                largest_error.get_or_insert(e);
+            }
+        }
+    }
+    Err(largest_error.unwrap_or(PlacementError::NoSuchSurface { index: 0, count: 0 }))
 }
 
 /// One placement to make: `count` robots of `radius_m`, `clearance_m` apart (metres), on the
@@ -327,9 +316,10 @@ mod tests {
         let seed = (0..100)
             .find(|&s| on_largest(s).is_err())
             .expect("a seed with no room");
-        let (surface, poses) = place_on_largest_with_room(&facade, 10, 0.3, 0.1, seed).unwrap();
-        assert_ne!(surface, largest);
+        let poses = place_on_largest_with_room(&facade, 10, 0.3, 0.1, seed).unwrap();
         assert_eq!(poses.len(), 10);
+        let surface = facade.surface_at(poses[0].position).unwrap();
+        assert_ne!(surface, largest);
         assert!(
             poses
                 .iter()
@@ -340,10 +330,7 @@ mod tests {
         let largest = facade.largest_surface();
         assert_eq!(
             place_on_largest_with_room(&facade, 10, 0.3, 0.1, 5).unwrap(),
-            (
-                largest,
-                place_robots(&facade, 10, 0.3, 0.1, Placement::OnSurface(largest), 5).unwrap()
-            )
+            place_robots(&facade, 10, 0.3, 0.1, Placement::OnSurface(largest), 5).unwrap()
         );
         // No surface with room: the error names the largest.
         let err = place_on_largest_with_room(&facade, 500, 0.3, 0.1, 5).unwrap_err();

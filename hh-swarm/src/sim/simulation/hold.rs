@@ -19,8 +19,7 @@ use crate::sim::state::RobotState;
 const BRACE_MARGIN: f64 = 0.01;
 
 /// A robot this close (metres, edge to edge) to another robot it is not linked to, an obstacle
-/// or a barrier touches it, for `Simulation::brace_structures` (the margin is the IR ring's: a
-/// ray half the default ring's spacing off a wall's normal meets it 2.5 cm from the edge).
+/// or a barrier touches it, for `Simulation::brace_structures`.
 const TOUCHING_M: f64 = 0.03;
 
 impl<C: Controller> Simulation<C> {
@@ -268,7 +267,7 @@ mod tests {
     #[test]
     fn a_small_obstacle_between_two_ir_rays_touches_the_structure() {
         // The default ring has eight rays, 45° apart: at 22.5° a disk of 0.13 m touching the
-        // body lies between two of them (each passes it by 3.4 cm) and the ring reads nothing
+        // body lies between two of them (each passes it by 3.8 cm) and the ring reads nothing
         // near; on a ray, it reads 1 cm.
         for bearing in [0.0, 22.5f64.to_radians(), 67.5f64.to_radians()] {
             assert!(pushed_with_a_disk_at(bearing), "{bearing}");
