@@ -139,10 +139,10 @@ fn neighbours_are_reported_nearest_first_with_relative_geometry() {
         vec![RobotId(2), RobotId(1)],
         "robot 3 is beyond 3 m"
     );
-    assert!((n[0].distance_m - 1.0).abs() < 1e-12 && n[0].bearing.abs() < 1e-12);
+    assert!((n[0].distance_m - 1.0).abs() < 1e-12 && n[0].bearing().abs() < 1e-12);
     assert!((n[1].offset - nalgebra::Vector2::new(2.0, 0.0)).norm() < 1e-12);
     assert!(
-        (n[1].bearing + FRAC_PI_2).abs() < 1e-12,
+        (n[1].bearing() + FRAC_PI_2).abs() < 1e-12,
         "to the right of a robot facing up"
     );
     assert_eq!(n[1].heading, 0.3);

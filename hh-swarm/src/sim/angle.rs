@@ -7,7 +7,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 /// `atan(x)` for 0 ≤ x ≤ 0.66 (Cephes `atan.c`, P/Q of degree 4/5).
 #[inline(always)]
-pub(crate) fn atan_small(x: f64) -> f64 {
+fn atan_small(x: f64) -> f64 {
     const P: [f64; 5] = [
         -8.750_608_600_031_904e-1,
         -1.615_753_718_733_365e1,

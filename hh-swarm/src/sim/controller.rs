@@ -92,12 +92,20 @@ pub struct Neighbour {
     pub offset: Vector2<f64>,
     /// Centre-to-centre distance, metres.
     pub distance_m: f64,
-    /// Bearing relative to own heading, radians in (−π, π].
-    pub bearing: f64,
+    /// The same offset in this robot's own frame: `x` straight ahead, `y` to the left, metres.
+    pub local: Vector2<f64>,
     /// The neighbour's heading in the facade frame, radians.
     pub heading: f64,
     /// Whether this robot and the neighbour are joined by a gripper link.
     pub docked: bool,
+}
+
+impl Neighbour {
+    /// Bearing relative to own heading, radians in (−π, π]: the angle of [`Neighbour::local`].
+    /// Computed when asked, since a controller reads the bearings of a few neighbours only.
+    pub fn bearing(&self) -> f64 {
+        crate::sim::angle::atan2(self.local.y, self.local.x)
+    }
 }
 
 /// Everything one robot's own body senses in one tick (a domain's sensor comes beside it, typed

@@ -279,7 +279,8 @@ mod tests {
         // A robot touching it 30° left of straight ahead, where it would drive off.
         let towards = -1.6 + 30f64.to_radians();
         let mut touching = neighbour(1, Vector2::new(towards.cos(), towards.sin()) * 0.605, false);
-        touching.bearing = wrap_angle(towards - sensors.pose.heading);
+        let bearing = wrap_angle(towards - sensors.pose.heading);
+        touching.local = Vector2::new(bearing.cos(), bearing.sin()) * 0.605;
         sensors.neighbours = vec![touching];
         let wedged = escape.update(&params, &sensors, &mut rng).unwrap();
         assert_eq!(wedged, Twist::new(0.0, 0.0), "holds still");

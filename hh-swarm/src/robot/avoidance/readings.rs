@@ -74,9 +74,9 @@ fn robot_readings<'a>(
 ) -> impl Iterator<Item = ObstacleReading> + 'a {
     sensors.neighbours.iter().filter_map(move |n| {
         let distance_m = (n.distance_m - 2.0 * body_radius_m).max(0.0);
-        (!exempt(n) && distance_m <= range_m).then_some(ObstacleReading {
+        (!exempt(n) && distance_m <= range_m).then(|| ObstacleReading {
             distance_m,
-            bearing: n.bearing,
+            bearing: n.bearing(),
         })
     })
 }

@@ -18,7 +18,7 @@ pub(crate) fn neighbour(id: u32, offset: Vector2<f64>, docked: bool) -> Neighbou
         id: RobotId(id),
         offset,
         distance_m: offset.norm(),
-        bearing: offset.y.atan2(offset.x),
+        local: offset,
         heading: 0.0,
         docked,
     }

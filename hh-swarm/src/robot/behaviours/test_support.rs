@@ -13,7 +13,7 @@ pub fn neighbour(id: u32, offset: Vector2<f64>, heading: f64) -> Neighbour {
         id: RobotId(id),
         offset,
         distance_m: offset.norm(),
-        bearing: offset.y.atan2(offset.x),
+        local: offset,
         heading,
         docked: false,
     }

@@ -13,7 +13,6 @@
 //! Candidates come from uniform grids (robots: rebuilt each tick; obstacles and barriers: built
 //! once); ray casts against them are exact.
 
-mod bearing;
 mod cache;
 mod grid;
 mod ray;
@@ -42,12 +41,8 @@ struct NeighbourQuery {
     /// Indices into `candidates` of those in neighbour range and of those the IR ring may see.
     in_range: Vec<u32>,
     in_ir: Vec<u32>,
-    /// The neighbours in candidate order, with their offsets in the robot's frame (left,
-    /// ahead) and their bearings.
+    /// The neighbours in candidate order.
     found: Vec<Neighbour>,
-    lefts: Vec<f64>,
-    aheads: Vec<f64>,
-    bearings: Vec<f64>,
     ranks: Vec<u32>,
 }
 
@@ -408,6 +403,14 @@ fn own_state(
         .extend(links.partners(i).iter().map(|p| robots[p.index()].support));
 }
 
+/// `offset` (facade frame) in the frame of a robot heading along `(cos_h, sin_h)`: ahead, left.
+fn own_frame(offset: Vector2<f64>, cos_h: f64, sin_h: f64) -> Vector2<f64> {
+    Vector2::new(
+        cos_h * offset.x + sin_h * offset.y,
+        cos_h * offset.y - sin_h * offset.x,
+    )
+}
+
 /// One robot's neighbour query: the grid of robots, their compact bodies, the robot and the
 /// tick's distances.
 struct NeighbourSearch<'a> {
@@ -418,8 +421,7 @@ struct NeighbourSearch<'a> {
 }
 
 impl NeighbourSearch<'_> {
-    /// The neighbour search for a few robots: their distances and bearings change little from
-    /// tick to tick, so the branches are predicted well. Fills `s.neighbours` nearest first (ties
+    /// The neighbour search for a few robots: their distances change little from tick to tick, so the branches are predicted well. Fills `s.neighbours` nearest first (ties
     /// by id) and puts the robots the IR ring may see into `near`.
     fn branchy(&self, near: &mut Candidates, s: &mut Sensors) {
         let (me, reach, bodies) = (self.me, self.reach, self.bodies);
@@ -437,14 +439,11 @@ impl NeighbourSearch<'_> {
                 near.disks.push([-offset.x, -offset.y, d2 - r * r]);
             }
             if d2 <= reach.neighbour_range2 {
-                // Bearing in the robot's frame: atan2 of the rotated offset.
-                let ahead = cos_h * offset.x + sin_h * offset.y;
-                let left = cos_h * offset.y - sin_h * offset.x;
                 s.neighbours.push(Neighbour {
                     id: RobotId(j as u32),
                     offset,
                     distance_m: d2.sqrt(),
-                    bearing: crate::sim::angle::atan2(left, ahead),
+                    local: own_frame(offset, cos_h, sin_h),
                     heading,
                     docked,
                 });
@@ -455,8 +454,8 @@ impl NeighbourSearch<'_> {
     }
 
     /// The neighbour search for many robots: the outcomes are as good as random, so the
-    /// candidates in range are picked without branching on their distances, bearings come from
-    /// a branch-free batch atan2 and short lists are sorted by rank. Gives the same lists as
+    /// candidates in range are picked without branching on their distances and short lists
+    /// are sorted by rank. Gives the same lists as
     /// [`NeighbourSearch::branchy`], bit for bit; `q` is its scratch.
     fn branch_free(&self, q: &mut NeighbourQuery, near: &mut Candidates, s: &mut Sensors) {
         let (me, reach, bodies) = (self.me, self.reach, self.bodies);
@@ -484,29 +483,18 @@ impl NeighbourSearch<'_> {
             let (offset, d2) = q.offsets[k as usize];
             near.disks.push([-offset.x, -offset.y, d2 - r * r]);
         }
-        q.lefts.clear();
-        q.aheads.clear();
         q.found.clear();
         for &k in &q.in_range[..in_range] {
             let (offset, d2) = q.offsets[k as usize];
             let j = q.candidates[k as usize];
-            // The offset in the robot's frame; its bearing is filled in below.
-            q.aheads.push(cos_h * offset.x + sin_h * offset.y);
-            q.lefts.push(cos_h * offset.y - sin_h * offset.x);
             q.found.push(Neighbour {
                 id: RobotId(j),
                 offset,
                 distance_m: d2.sqrt(),
-                bearing: 0.0,
+                local: own_frame(offset, cos_h, sin_h),
                 heading: bodies[j as usize][2],
                 docked: me.docked_to(j),
             });
-        }
-        // Bearing in the robot's frame: atan2 of the rotated offset, in (−π, π].
-        q.bearings.resize(in_range, 0.0);
-        bearing::atan2_batch(&q.lefts, &q.aheads, &mut q.bearings);
-        for (n, &b) in q.found.iter_mut().zip(&q.bearings) {
-            n.bearing = b;
         }
         q.sort_into(&mut s.neighbours);
     }
@@ -609,7 +597,7 @@ mod tests {
                     assert_eq!(na.id, nb.id);
                     assert_eq!(na.docked, nb.docked);
                     assert_eq!(na.distance_m.to_bits(), nb.distance_m.to_bits());
-                    assert_eq!(na.bearing.to_bits(), nb.bearing.to_bits());
+                    assert_eq!(na.local, nb.local);
                     assert_eq!(na.heading.to_bits(), nb.heading.to_bits());
                 }
                 let bits = |s: &Sensors| -> Vec<Option<u64>> {
