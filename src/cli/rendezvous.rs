@@ -401,7 +401,7 @@ impl Batch for CleaningRuns<'_> {
         let own = done.seed == scenario.seed
             && done.robots == scenario.robots
             && done.iterations == scenario.swarm.iterations
-            && done.selector == scenario.swarm.agent.selector.name()
+            && done.selector == scenario.swarm.effective_agent().selector.name()
             && done.layout == layout.to_string();
         if own {
             Ok(Some(done))

@@ -20,8 +20,11 @@ pub struct CleaningSummary {
     pub layout: String,
     pub robots: usize,
     pub seed: u64,
-    /// The selector the robots ran (`random` without learning).
+    /// The selector the robots ran (`random` without learning, and for a single behaviour,
+    /// which leaves nothing to choose).
     pub selector: String,
+    /// Whether the robots learned ([`hh_swarm::run::SwarmConfig::learns`]: off for a single
+    /// behaviour).
     pub learning: bool,
     /// The behaviour repository the swarm chose from, in order.
     #[serde(default)]
@@ -96,7 +99,10 @@ fn run(
     let (facade, starts) = scenario.prepare()?;
     let config = scenario.swarm_config();
     let mut dirt = CleaningLoop::new(scenario.cleaning, &facade, &starts)?;
-    let selector = config.effective_agent().selector.name().to_owned();
+    let (selector, learning) = (
+        config.effective_agent().selector.name().to_owned(),
+        config.learns(),
+    );
     let mut run = SwarmRun::new(
         facade.clone(),
         &starts,
@@ -163,7 +169,7 @@ fn run(
         robots: scenario.robots,
         seed: scenario.seed,
         selector,
-        learning: scenario.swarm.learning,
+        learning,
         behaviours: report.heuristic_names.clone(),
         iterations: scenario.swarm.iterations,
         total_area_cleaned: scenario.cleaning.unit_areas(tally.total_area_m2),

@@ -82,9 +82,17 @@ impl Default for SwarmConfig {
 }
 
 impl SwarmConfig {
-    /// The agent configuration robots actually run: `agent`, or simple random without learning.
+    /// Whether the robots learn: `learning` is on and the repository holds more than one
+    /// behaviour (with one there is nothing to choose: the fixed-behaviour baseline, in which
+    /// neither a selector nor learning plays any part).
+    pub fn learns(&self) -> bool {
+        self.learning && self.repository.len() > 1
+    }
+
+    /// The agent configuration robots actually run: `agent` if they learn ([`SwarmConfig::learns`]),
+    /// else simple random.
     pub fn effective_agent(&self) -> AgentConfig {
-        if self.learning {
+        if self.learns() {
             self.agent.clone()
         } else {
             AgentConfig {
@@ -101,7 +109,7 @@ impl SwarmConfig {
             vote: self.vote,
             repository: self.repository.clone(),
             behaviours: self.behaviour_params(),
-            learning: self.learning,
+            learning: self.learns(),
             iterations: self.iterations,
             interval_s: self.interval_s,
             ticks_per_interval: self.ticks_per_interval(),
@@ -330,5 +338,16 @@ mod tests {
             ..SwarmConfig::default()
         };
         assert_eq!(c.effective_agent().selector, AnySelector::Random);
+    }
+
+    #[test]
+    fn one_behaviour_has_nothing_to_learn_or_choose() {
+        use crate::robot::behaviours::{BehaviourKind, Repository};
+        let mut c = SwarmConfig::default();
+        assert!(c.learns());
+        c.repository = Repository::of(&[BehaviourKind::Bridging]);
+        assert!(c.learning && !c.learns());
+        assert_eq!(c.effective_agent().selector, AnySelector::Random);
+        assert!(!c.robot_settings(10).learning);
     }
 }
