@@ -463,7 +463,8 @@ impl NeighbourSearch<'_> {
         q.candidates.clear();
         self.grid.extend_near(p, reach.query_m, &mut q.candidates);
         let count = q.candidates.len();
-        q.offsets.clear();
+        // Written by index, not pushed: a push per candidate reloads and stores the length.
+        q.offsets.resize(count, (Vector2::zeros(), 0.0));
         q.in_range.resize(count, 0);
         q.in_ir.resize(count, 0);
         let (mut in_range, mut in_ir) = (0, 0);
@@ -471,7 +472,7 @@ impl NeighbourSearch<'_> {
             let [x, y, _] = bodies[j as usize];
             let offset = Vector2::new(x - p.x, y - p.y);
             let d2 = offset.norm_squared();
-            q.offsets.push((offset, d2));
+            q.offsets[k] = (offset, d2);
             let other = j as usize != i;
             let docked = me.docked_to(j);
             q.in_range[in_range] = k as u32;
