@@ -265,6 +265,13 @@ impl Facade {
         self.obstacles_near.any_near(area, |i| pred(&obstacles[i]))
     }
 
+    /// Whether an obstacle or a barrier lies nearer than `reach_m` to `p`.
+    pub fn static_within(&self, p: Point2<f64>, reach_m: f64) -> bool {
+        let around = Rect::new(p.x, p.y, p.x, p.y).inflated(reach_m);
+        self.any_obstacle_near(&around, |o| o.distance_to(p) < reach_m)
+            || self.barriers().iter().any(|b| b.distance_to(p) < reach_m)
+    }
+
     /// Checks that a robot of `radius_m` fits on every surface: each is at least a robot's
     /// diameter wide and tall (the error names the surface and the fields).
     pub fn check_fits(&self, radius_m: f64) -> Result<(), FacadeError> {

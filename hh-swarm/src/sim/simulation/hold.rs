@@ -3,14 +3,13 @@
 //! structure whose motion would drop a hanging member, or sink one that nothing holds, stands
 //! still (Sect. 4: a robot with less than half its footprint on a surface falls unless held).
 
-use nalgebra::{Point2, Vector2};
+use nalgebra::Vector2;
 
 #[cfg(doc)]
 use super::SOLE_SUPPORT_MARGIN;
 use super::{Simulation, hanging_below, hops_from_anchors};
 use crate::sim::assembly::Links;
 use crate::sim::controller::Controller;
-use crate::sim::facade::Rect;
 use crate::sim::state::RobotState;
 
 /// Support above `anchor_support` by which a robot that loses support this tick still anchors
@@ -174,16 +173,6 @@ impl<C: Controller> Simulation<C> {
         let radius = self.params.radius_m;
         let docked = |i: usize| self.robots[i].alive && self.links.count(i) > 0;
         let reach = radius + TOUCHING_M;
-        let touches_facade = |p: Point2<f64>| {
-            let around = Rect::new(p.x - reach, p.y - reach, p.x + reach, p.y + reach);
-            self.facade
-                .any_obstacle_near(&around, |o| o.distance_to(p) < reach)
-                || self
-                    .facade
-                    .barriers()
-                    .iter()
-                    .any(|b| b.distance_to(p) < reach)
-        };
         self.pushed.clear();
         self.pushed
             .extend(self.sensors.iter().enumerate().map(|(i, s)| {
@@ -195,7 +184,9 @@ impl<C: Controller> Simulation<C> {
                     .find(|n| !self.links.linked(i, n.id.index()));
                 docked(i)
                     && (robot.is_some_and(|n| n.distance_m - 2.0 * radius < TOUCHING_M)
-                        || touches_facade(self.robots[i].pose.position))
+                        || self
+                            .facade
+                            .static_within(self.robots[i].pose.position, reach))
             }));
         self.links.spread_over_assemblies(docked, &mut self.pushed);
     }
@@ -207,7 +198,8 @@ mod tests {
     use crate::sim::SimConfig;
     use crate::sim::body::RobotParams;
     use crate::sim::controller::{Actuators, Inbox, Pose, RobotId, Sensors};
-    use crate::sim::facade::{Facade, FacadeSpec, Obstacle};
+    use crate::sim::facade::{Facade, FacadeSpec, Obstacle, Rect};
+    use nalgebra::Point2;
 
     /// A robot that stands still.
     struct Still;

@@ -64,7 +64,7 @@ use crate::sim::body::RobotParams;
 use crate::sim::controller::{
     Actuators, Controller, FULL_SUPPORT, GripperCommand, Pose, RobotId, Sensors,
 };
-use crate::sim::facade::{Facade, Rect};
+use crate::sim::facade::Facade;
 use crate::sim::parallel::{BLOCK, on_threads};
 use crate::sim::physics::Physics;
 use crate::sim::radio::{Radio, RadioStats};
@@ -460,9 +460,12 @@ impl<C: Controller> Simulation<C> {
             self.lock_hanging_assemblies();
             let (links, robots, locked) = (&self.links, &self.robots, &self.locked);
             let lambda = self.params.wheel_half_track_m * self.params.wheel_half_track_m;
-            let rigid_body = |i: usize| match locked[i] {
-                true => links.assembly(i),
-                false => links.structure(i),
+            let rigid_body = |i: usize| {
+                if locked[i] {
+                    links.assembly(i)
+                } else {
+                    links.structure(i)
+                }
             };
             self.twist.resolve(
                 &mut self.commands,
@@ -679,13 +682,7 @@ fn check_starts(facade: &Facade, params: &RobotParams, starts: &[Pose]) -> Resul
                 needed: params.fall_below_support,
             });
         }
-        let around = Rect::new(x, y, x, y).inflated(r);
-        let blocked = facade.any_obstacle_near(&around, |o| o.distance_to(s.position) < r)
-            || facade
-                .barriers()
-                .iter()
-                .any(|b| b.distance_to(s.position) < r);
-        if blocked {
+        if facade.static_within(s.position, r) {
             return Err(SimError::StartOnObstacle { index, x, y });
         }
     }
