@@ -712,10 +712,9 @@ impl Bridging {
 /// first, so this member leaves them to it ([`Leg::trailing`]) — an obstacle beside the chain's
 /// path, in the front half of a member's IR ring, no longer sends the whole chain back.
 fn trails_a_partner(sensors: &Sensors, direction: f64) -> bool {
-    let travel = sensors.pose.forward() * direction;
     sensors
         .partners_in_sight()
-        .any(|(n, _)| n.offset.dot(&travel) > 0.0)
+        .any(|(n, _)| n.local.x * direction > 0.0)
 }
 
 /// For the sole support of a hanging robot (`Sensors::sole_support`), the direction (facade
