@@ -145,7 +145,7 @@ fn irace_reads_the_parameter_file_as_the_space_states_it() {
         "alpha r 0,1 -",
         "beta r 0,1 -",
         "gamma r 0,2 -",
-        "reward_scale c raw,running-max -",
+        "reward_scale c raw,running-max,recent-mean -",
         "selector c roulette,greedy,epsilon-greedy,softmax -",
         "epsilon r 0.01,0.5 expression(selector == \"epsilon-greedy\")",
         "temperature r 0.01,2 expression(selector == \"softmax\")",

@@ -258,8 +258,8 @@ impl<S: Selector, C: CreditAssignment, D: ChangeDetector> Agent<S, C, D> {
             });
         }
         let ran = self.current;
-        self.credit.record(ran, self.previous, value);
-        self.table.count_run(ran, value);
+        let credited = self.table.count_run(ran, value);
+        self.credit.record(ran, self.previous, credited);
         if self.detector.observe(value) {
             self.restarts += 1;
             self.credit.reset();
@@ -385,6 +385,52 @@ mod tests {
         }
         let counts = agent.counts();
         assert!(counts[1] > counts[0] + counts[2], "{counts:?}");
+    }
+
+    /// How often greedy runs heuristic 0 in 40 decisions when it always earns 1.1 times what
+    /// heuristic 1 does, while the objective falls by a tenth every iteration for both (a
+    /// surface whose dirt is being cleaned away).
+    fn share_of_the_better_heuristic_on_a_falling_objective(scale: RewardScale) -> f64 {
+        const RATIO: f64 = 1.1;
+        const DECAY: f64 = 0.9;
+        let config = AgentConfig {
+            learning: LearningParams {
+                theta: 1.0,
+                gamma: 1e-3,
+                reward_scale: scale,
+                ..LearningParams::PAPER
+            },
+            credit: CreditConfig::ChoiceFunction {
+                alpha: 1.0,
+                beta: 0.0,
+            },
+            ..AgentConfig::default()
+        }
+        .with_selector(AnySelector::Greedy);
+        let mut agent = Agent::new(2, &config, 1).unwrap().with_initial(0).unwrap();
+        let mut level = 10.0;
+        let mut better = 0;
+        for _ in 0..40 {
+            let ran = agent.current();
+            better += usize::from(ran == 0);
+            agent.observe(level * [RATIO, 1.0][ran]).unwrap();
+            let next = agent.propose();
+            agent.commit(next).unwrap();
+            level *= DECAY;
+        }
+        better as f64 / 40.0
+    }
+
+    #[test]
+    fn the_recent_mean_keeps_greedy_on_the_better_heuristic_while_the_objective_falls() {
+        // Under the running max the value remembered for the heuristic that ran longest ago is
+        // the highest: greedy alternates although heuristic 0 is always better.
+        let running_max =
+            share_of_the_better_heuristic_on_a_falling_objective(RewardScale::RunningMax);
+        assert!(running_max <= 0.55, "{running_max}");
+        let recent_mean =
+            share_of_the_better_heuristic_on_a_falling_objective(RewardScale::RecentMean);
+        assert!(recent_mean >= 0.9, "{recent_mean}");
     }
 
     #[test]

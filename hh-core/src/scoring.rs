@@ -67,7 +67,33 @@ pub enum RewardScale {
     /// f divided by the running maximum of |f| (1 until a non-zero value is seen).
     #[default]
     RunningMax,
+    /// f divided by the recent mean of |f|: an exponential moving average, at rate
+    /// [`RECENT_MEAN_RATE`], of the values observed before it, whichever heuristic earned them
+    /// (while that mean is 0, as before the first value, f is divided by |f|). Credit becomes relative to the level the
+    /// objective has lately been at. Under the running max, an objective that falls for every
+    /// heuristic alike (a facade's dirt cleaned away) makes the values remembered from early on
+    /// look better than any heuristic can do now: the heuristic that has just run always looks
+    /// worst, and even greedy selection rotates through the repository.
+    RecentMean,
 }
+
+impl RewardScale {
+    /// Every scale.
+    pub const ALL: [Self; 3] = [Self::Raw, Self::RunningMax, Self::RecentMean];
+
+    /// Its name in scenario files (`reward_scale = "…"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Raw => "raw",
+            Self::RunningMax => "running-max",
+            Self::RecentMean => "recent-mean",
+        }
+    }
+}
+
+/// The weight of the newest value in [`RewardScale::RecentMean`]'s moving average (its memory is
+/// about 1 / rate = 4 observations).
+pub const RECENT_MEAN_RATE: f64 = 0.25;
 
 impl LearningParams {
     /// Table 1: θ 0.29, γ 0.9; ĥ_0 = 0, margin 1, rewards on the running-max scale.
@@ -124,6 +150,8 @@ pub struct ScoreTable {
     visible: Vec<f64>,
     /// The largest |f| observed so far (for [`RewardScale::RunningMax`]).
     largest_reward: f64,
+    /// The moving average of |f| (for [`RewardScale::RecentMean`]); `None` before any value.
+    recent_mean: Option<f64>,
 }
 
 impl ScoreTable {
@@ -142,6 +170,7 @@ impl ScoreTable {
             learned: vec![h0; k],
             visible: vec![h0; k],
             largest_reward: 0.0,
+            recent_mean: None,
         })
     }
 
@@ -160,11 +189,20 @@ impl ScoreTable {
         &self.counts
     }
 
-    /// Counts one more run of `heuristic`, which earned the finite objective value `value`.
-    pub fn count_run(&mut self, heuristic: usize, value: f64) {
+    /// Counts one more run of `heuristic`, which earned the finite objective value `value`;
+    /// returns the value the credit assignment records: `value` itself, or under
+    /// [`RewardScale::RecentMean`] `value` over the recent mean before it.
+    pub fn count_run(&mut self, heuristic: usize, value: f64) -> f64 {
         self.counts[heuristic] += 1;
         self.total += 1;
         self.largest_reward = self.largest_reward.max(value.abs());
+        let magnitude = value.abs();
+        let mean = self.recent_mean.filter(|&m| m > 0.0).unwrap_or(magnitude);
+        self.recent_mean = Some(saturate(mean + RECENT_MEAN_RATE * (magnitude - mean)));
+        match self.params.reward_scale {
+            RewardScale::RecentMean if mean > 0.0 => saturate(value / mean),
+            _ => value,
+        }
     }
 
     /// What the performance term is divided by before Eq. 1 (see [`RewardScale`]).
@@ -203,6 +241,7 @@ impl ScoreTable {
         self.counts.fill(0);
         self.total = 0;
         self.largest_reward = 0.0;
+        self.recent_mean = None;
         self.learned.fill(self.params.initial_score);
         self.visible.fill(self.params.initial_score);
     }
@@ -237,8 +276,8 @@ mod tests {
     }
 
     fn run(t: &mut ScoreTable, cf: &mut ChoiceFunction, i: usize, prev: Option<usize>, f: f64) {
-        cf.record(i, prev, f);
-        t.count_run(i, f);
+        let credited = t.count_run(i, f);
+        cf.record(i, prev, credited);
         t.update(cf, i);
     }
 
@@ -254,6 +293,45 @@ mod tests {
         // Σn = 1 so M = sqrt(2 ln 1 / 1) = 0; h = 0.99·2 + 0.01·2; ĥ = 0.29 h + 0.71 · 0.
         let expect = 0.29 * (0.99 * 2.0 + 0.01 * 2.0);
         assert!((t.scores()[0] - expect).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_recent_mean_divides_each_value_by_the_mean_of_those_before_it() {
+        let recent = LearningParams {
+            reward_scale: RewardScale::RecentMean,
+            ..LearningParams::PAPER
+        };
+        let mut t = ScoreTable::new(2, recent).unwrap();
+        assert_eq!(
+            t.count_run(0, -8.0),
+            -1.0,
+            "the first value is divided by its own size"
+        );
+        assert_eq!(t.count_run(1, 4.0), 0.5);
+        // The mean is now 8 + 0.25 (4 − 8) = 7.
+        assert_eq!(t.count_run(0, 14.0), 2.0);
+        assert_eq!(
+            t.reward_divisor(),
+            1.0,
+            "Eq. 1 takes the recorded values as they are"
+        );
+        t.reset();
+        assert_eq!(t.count_run(0, 3.0), 1.0, "a reset forgets the mean");
+        let mut zero = ScoreTable::new(1, recent).unwrap();
+        assert_eq!(zero.count_run(0, 0.0), 0.0);
+        assert_eq!(
+            zero.count_run(0, 5.0),
+            1.0,
+            "a mean of zero is no level yet"
+        );
+    }
+
+    #[test]
+    fn every_reward_scale_is_named_as_scenario_files_name_it() {
+        for scale in RewardScale::ALL {
+            let json = serde_json::to_string(&scale).unwrap();
+            assert_eq!(json, format!("\"{}\"", scale.name()));
+        }
     }
 
     #[test]

@@ -353,21 +353,15 @@ pub static SPACE: [Parameter; 15] = [
     },
     Parameter {
         name: "reward_scale",
-        doc: "how f enters Eq. 1: raw, or divided by its running maximum (the project's default)",
+        doc: "how f enters Eq. 1: raw, divided by its running maximum (the project's default) or by its recent mean",
         domain: Domain::Choice {
-            options: &["raw", "running-max"],
-            get: |s| {
-                Some(match s.swarm.agent.learning.reward_scale {
-                    RewardScale::Raw => "raw",
-                    RewardScale::RunningMax => "running-max",
-                })
-            },
+            options: &["raw", "running-max", "recent-mean"],
+            get: |s| Some(s.swarm.agent.learning.reward_scale.name()),
             set: |s, v| {
-                s.swarm.agent.learning.reward_scale = if v == "raw" {
-                    RewardScale::Raw
-                } else {
-                    RewardScale::RunningMax
-                }
+                s.swarm.agent.learning.reward_scale = RewardScale::ALL
+                    .into_iter()
+                    .find(|scale| scale.name() == v)
+                    .unwrap_or_default()
             },
         },
         condition: None,

@@ -55,7 +55,11 @@ pub fn learning() -> impl Strategy<Value = LearningParams> {
         prop_oneof![Just(0.0), 0.0..5.0f64, Just(f64::MAX)],
         prop_oneof![3 => -10.0..10.0f64, 1 => any_finite()],
         prop_oneof![3 => 1e-3..10.0f64, 1 => Just(f64::MAX)],
-        prop_oneof![Just(RewardScale::RunningMax), Just(RewardScale::Raw)],
+        prop_oneof![
+            Just(RewardScale::RunningMax),
+            Just(RewardScale::Raw),
+            Just(RewardScale::RecentMean)
+        ],
     )
         .prop_map(
             |(theta, gamma, initial_score, unexplored_margin, reward_scale)| LearningParams {

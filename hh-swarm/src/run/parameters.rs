@@ -102,13 +102,7 @@ impl HyperParameters {
             ("β (Eq. 1)", opt(self.beta)),
             ("γ (Eq. 1)", format!("{}", self.gamma)),
             ("δ (group acceptance)", format!("{}", self.delta)),
-            (
-                "reward scale",
-                match self.reward_scale {
-                    RewardScale::Raw => "raw".to_owned(),
-                    RewardScale::RunningMax => "running-max".to_owned(),
-                },
-            ),
+            ("reward scale", self.reward_scale.name().to_owned()),
             ("selector of the learning arm", self.selector.clone()),
             ("vote max_rounds", self.vote_max_rounds.to_string()),
             ("S_x (m)", format!("{}", self.s_x_m)),
