@@ -26,7 +26,7 @@ pub struct HyperParameters {
     pub gamma: f64,
     /// δ, the group acceptance threshold.
     pub delta: f64,
-    /// How f is scaled before Eq. 1 (`raw` or `running-max`).
+    /// How f is scaled before Eq. 1 (`raw`, `running-max` or `recent-mean`).
     pub reward_scale: RewardScale,
     /// The selector of the learning arm.
     pub selector: String,
