@@ -69,11 +69,15 @@ pub enum RewardScale {
     RunningMax,
     /// f divided by the recent mean of |f|: an exponential moving average, at rate
     /// [`RECENT_MEAN_RATE`], of the values observed before it, whichever heuristic earned them
-    /// (while that mean is 0, as before the first value, f is divided by |f|). Credit becomes relative to the level the
-    /// objective has lately been at. Under the running max, an objective that falls for every
-    /// heuristic alike (a facade's dirt cleaned away) makes the values remembered from early on
-    /// look better than any heuristic can do now: the heuristic that has just run always looks
-    /// worst, and even greedy selection rotates through the repository.
+    /// (while that mean is 0, as before the first value, f is divided by |f|). Credit becomes
+    /// relative to the level the objective has lately been at. Under the running max, an
+    /// objective that falls for every heuristic alike (a facade's dirt cleaned away) makes the
+    /// values remembered from early on look better than any heuristic can do now: the heuristic
+    /// that has just run always looks worst, and even greedy selection rotates through the
+    /// repository. For a falling objective, not a stationary one: `swarm-hh bench` over 20
+    /// seeds with [`crate::AgentConfig::default`]'s other settings, cleaning 24.75 unit areas
+    /// against 23.42 with the running max, rendezvous 6.57 m against 6.66, bin packing 4000
+    /// bins against 3970, MAX-SAT 1.10 unsatisfied clauses against 1.00.
     RecentMean,
 }
 
