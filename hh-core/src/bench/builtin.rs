@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::agent::AgentConfig;
+use crate::scoring::RewardScale;
 use crate::select::AnySelector;
 
 /// An agent configuration under the name reports and command lines give it.
@@ -16,12 +17,17 @@ pub struct NamedConfig {
 
 impl NamedConfig {
     /// The built-in configurations' names and what each is, in their report order: the
-    /// engine's default, the paper's Table 1 and Table 1 with each other selector (only the
-    /// selection rule differs), then the two bandits.
-    pub const BUILTIN: [(&'static str, &'static str); 8] = [
+    /// engine's default and the default with rewards relative to their recent mean, the paper's
+    /// Table 1 and Table 1 with each other selector (only the selection rule differs), then the
+    /// two bandits.
+    pub const BUILTIN: [(&'static str, &'static str); 9] = [
         (
             "default",
             "AgentConfig::default(): choice function, roulette wheel, γ 0.1",
+        ),
+        (
+            "recent-mean",
+            "AgentConfig::default() with RewardScale::RecentMean: f over its recent mean, for objectives that fall as a run goes on",
         ),
         (
             "paper",
@@ -57,6 +63,11 @@ impl NamedConfig {
         let paper = AgentConfig::paper();
         let config = match name {
             "default" => AgentConfig::default(),
+            "recent-mean" => {
+                let mut config = AgentConfig::default();
+                config.learning.reward_scale = RewardScale::RecentMean;
+                config
+            }
             "paper" => paper,
             "greedy" => paper.with_selector(AnySelector::Greedy),
             "random" => paper.with_selector(AnySelector::Random),
@@ -92,7 +103,12 @@ mod tests {
             Agent::new(4, &named.config, 0).unwrap();
         }
         assert_eq!(all[0].config, AgentConfig::default());
-        assert_eq!(all[1].config, AgentConfig::paper());
+        assert_eq!(all[1].config.learning.reward_scale, RewardScale::RecentMean);
+        assert_eq!(
+            all[1].config.learning.gamma,
+            AgentConfig::default().learning.gamma
+        );
+        assert_eq!(all[2].config, AgentConfig::paper());
         assert!(NamedConfig::builtin("Paper").is_none());
         assert!(NamedConfig::builtin("roulette").is_none());
     }

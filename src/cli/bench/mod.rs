@@ -68,8 +68,13 @@ pub struct BenchArgs {
 
 fn after_help() -> String {
     let mut text = String::from("Built-in configurations:\n");
+    let width = NamedConfig::BUILTIN
+        .iter()
+        .map(|(name, _)| name.len())
+        .max()
+        .unwrap_or(0);
     for (name, what) in NamedConfig::BUILTIN {
-        text.push_str(&format!("  {name:<9} {what}\n"));
+        text.push_str(&format!("  {name:<width$} {what}\n"));
     }
     text.push_str(
         "\nThe report ranks the configurations in every domain by their median score (CHeSC's \
@@ -375,7 +380,9 @@ mod tests {
         assert_eq!(names, ["rendezvous", "maxsat"]);
         let e = parse_configs("paper,roulette").unwrap_err().to_string();
         assert!(e.contains("unknown configuration `roulette`"), "{e}");
-        let all = parse_configs("default,paper,greedy,random,epsilon,softmax,ucb1,dmab").unwrap();
+        let all =
+            parse_configs("default,recent-mean,paper,greedy,random,epsilon,softmax,ucb1,dmab")
+                .unwrap();
         assert_eq!(all, NamedConfig::builtins());
     }
 
