@@ -27,7 +27,7 @@ fn runs_are_the_same_whatever_the_thread_count() {
         seeds: vec![3, 1, 4, 1, 5],
     };
     let one = bench.run(1).unwrap();
-    assert_eq!(one.len(), 2 * 8 * 5);
+    assert_eq!(one.len(), 2 * NamedConfig::BUILTIN.len() * 5);
     for threads in [2, 3, 8] {
         assert_eq!(bench.run(threads).unwrap(), one, "{threads} threads");
     }
