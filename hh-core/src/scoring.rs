@@ -279,6 +279,15 @@ mod tests {
         )
     }
 
+    /// A table of Table 1's parameters with another reward scale.
+    fn scaled_table(k: usize, reward_scale: RewardScale) -> ScoreTable {
+        let params = LearningParams {
+            reward_scale,
+            ..LearningParams::PAPER
+        };
+        ScoreTable::new(k, params).unwrap()
+    }
+
     fn run(t: &mut ScoreTable, cf: &mut ChoiceFunction, i: usize, prev: Option<usize>, f: f64) {
         let credited = t.count_run(i, f);
         cf.record(i, prev, credited);
@@ -287,11 +296,7 @@ mod tests {
 
     #[test]
     fn first_update_follows_eq_1_to_3() {
-        let raw = LearningParams {
-            reward_scale: RewardScale::Raw,
-            ..LearningParams::PAPER
-        };
-        let mut t = ScoreTable::new(3, raw).unwrap();
+        let mut t = scaled_table(3, RewardScale::Raw);
         let mut cf = ChoiceFunction::new(3, 0.99, 0.01).unwrap();
         run(&mut t, &mut cf, 0, None, 2.0);
         // Σn = 1 so M = sqrt(2 ln 1 / 1) = 0; h = 0.99·2 + 0.01·2; ĥ = 0.29 h + 0.71 · 0.
@@ -301,11 +306,7 @@ mod tests {
 
     #[test]
     fn the_recent_mean_divides_each_value_by_the_mean_of_those_before_it() {
-        let recent = LearningParams {
-            reward_scale: RewardScale::RecentMean,
-            ..LearningParams::PAPER
-        };
-        let mut t = ScoreTable::new(2, recent).unwrap();
+        let mut t = scaled_table(2, RewardScale::RecentMean);
         assert_eq!(
             t.count_run(0, -8.0),
             -1.0,
@@ -321,7 +322,7 @@ mod tests {
         );
         t.reset();
         assert_eq!(t.count_run(0, 3.0), 1.0, "a reset forgets the mean");
-        let mut zero = ScoreTable::new(1, recent).unwrap();
+        let mut zero = scaled_table(1, RewardScale::RecentMean);
         assert_eq!(zero.count_run(0, 0.0), 0.0);
         assert_eq!(
             zero.count_run(0, 5.0),

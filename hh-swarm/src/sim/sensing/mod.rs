@@ -421,8 +421,9 @@ struct NeighbourSearch<'a> {
 }
 
 impl NeighbourSearch<'_> {
-    /// The neighbour search for a few robots: their distances change little from tick to tick, so the branches are predicted well. Fills `s.neighbours` nearest first (ties
-    /// by id) and puts the robots the IR ring may see into `near`.
+    /// The neighbour search for a few robots: their distances change little from tick to tick,
+    /// so the branches are predicted well. Fills `s.neighbours` nearest first (ties by id) and
+    /// puts the robots the IR ring may see into `near`.
     fn branchy(&self, near: &mut Candidates, s: &mut Sensors) {
         let (me, reach, bodies) = (self.me, self.reach, self.bodies);
         let (i, p, (cos_h, sin_h), r) = (me.index, me.position, me.cos_sin, reach.radius_m);
@@ -455,8 +456,8 @@ impl NeighbourSearch<'_> {
 
     /// The neighbour search for many robots: the outcomes are as good as random, so the
     /// candidates in range are picked without branching on their distances and short lists
-    /// are sorted by rank. Gives the same lists as
-    /// [`NeighbourSearch::branchy`], bit for bit; `q` is its scratch.
+    /// are sorted by rank. Gives the same lists as [`NeighbourSearch::branchy`], bit for bit;
+    /// `q` is its scratch.
     fn branch_free(&self, q: &mut NeighbourQuery, near: &mut Candidates, s: &mut Sensors) {
         let (me, reach, bodies) = (self.me, self.reach, self.bodies);
         let (i, p, (cos_h, sin_h), r) = (me.index, me.position, me.cos_sin, reach.radius_m);
