@@ -263,19 +263,15 @@ fn a_structure_with_no_anchor_does_not_drive_a_member_further_over_an_edge() {
 }
 
 #[test]
-fn a_structure_pushed_aside_by_an_obstacle_does_not_sink_a_member_nothing_holds() {
+fn a_structure_rides_over_an_obstacle_rather_than_being_pushed_towards_the_gap() {
     // The pair of `pair_along_an_edge` faces along the edge, 0.15 rad away from the gap, and
-    // drives on: its command would raise every support, but a disk ahead and to the left of
-    // robot 1 pushes robot 1 towards the gap. The contact, not the command, sinks robot 1 (no
-    // anchor holds it), so the pair stands still from the moment robot 1 hangs (without the
-    // rule for structures that touch a body, robot 1 falls within 0.4 s).
+    // drives on, its command raising every support; a disk ahead and to the left of robot 1
+    // would push robot 1 towards the gap, where no anchor holds it. Docked robots ride over
+    // obstacles: the pair drives on over the disk, and robot 1's support rises.
     let heading = std::f64::consts::FRAC_PI_2 + 0.15;
     let starts = [Pose::new(3.4, 0.7, heading), Pose::new(3.46, 1.32, heading)];
-    let disk = Obstacle::Disk {
-        x: 3.135,
-        y: 1.645,
-        radius_m: 0.15,
-    };
+    let (x, y, radius_m) = (3.135, 1.645, 0.15);
+    let disk = Obstacle::Disk { x, y, radius_m };
     let drive = |dock| Scripted {
         linear_mps: 0.3,
         start_tick: 1,
@@ -289,13 +285,17 @@ fn a_structure_pushed_aside_by_an_obstacle_does_not_sink_a_member_nothing_holds(
     );
     s.step();
     assert_eq!(s.links().count(), 1, "the pair docked");
-    s.run(ticks(4.0), &mut ());
-    assert_eq!(s.lost_count(), 0, "pushed off the edge");
-    let hanging = s.robot(RobotId(1)).unwrap();
-    assert!(
-        hanging.support > 0.5 && hanging.support < 0.55,
-        "{hanging:?}"
-    );
+    let start = s.robot(RobotId(1)).unwrap().support;
+    let mut nearest = f64::INFINITY;
+    for _ in 0..ticks(4.0) {
+        s.step();
+        let p = s.robot(RobotId(1)).unwrap().pose.position;
+        nearest = nearest.min((p.x - x).hypot(p.y - y));
+    }
+    assert_eq!(s.lost_count(), 0);
+    assert!(nearest < 0.3, "robot 1 passed over the disk: {nearest}");
+    let end = s.robot(RobotId(1)).unwrap().support;
+    assert!(end > start, "{start} → {end}");
 }
 
 #[test]

@@ -124,6 +124,10 @@ pub struct Sensors {
     pub speed_mps: f64,
     /// The IR ring, one entry per ray.
     pub ir: Vec<IrRay>,
+    /// The wall ring: the IR ring's bearings, seen from above small obstacles and robots, so
+    /// only barriers reflect (metres from the body's edge). Filled for a robot holding a gripper
+    /// link, which rides over obstacles and stops at walls; empty for any other.
+    pub walls: Vec<IrRay>,
     /// The nearest IR reading, if any ray hit something.
     pub nearest_obstacle: Option<ObstacleReading>,
     /// The gap sensors.

@@ -7,6 +7,16 @@
 //! within the step, so obstacles, barriers and other robots push back. A robot standing at an
 //! edge holds its ground against a driving one ([`Physics::set_velocity`]).
 //!
+//! # Riding over obstacles
+//!
+//! Robots, barriers and obstacles are three collision groups. A robot that a gripper link holds
+//! meets robots and barriers but not obstacles: its partners lift it over a small obstacle as
+//! they hold it over a gap (Sect. 4.3, "to cross gaps and small obstacles"); a robot on its own
+//! drives round them. Once its last link opens it rides on until no obstacle lies under its
+//! footprint ([`Physics::ride_over_obstacles`]). Support is the footprint over surfaces as
+//! before: the obstacles are smaller than a robot (radius 0.1–0.2 m against 0.3 m in the
+//! paper's layouts), and the suction cups round one still grip.
+//!
 //! # The hybrid: free robots skip the solver
 //!
 //! rapier finds a step's contacts at the poses the step starts from, between colliders closer
@@ -49,8 +59,9 @@
 use nalgebra::{Point2, Vector2};
 use rapier2d::math::{Pose as RapierPose, Rotation, Vector};
 use rapier2d::prelude::{
-    ColliderBuilder, FixedJointBuilder, ImpulseJointHandle, PhysicsWorld, RevoluteJointBuilder,
-    RigidBodyBuilder, RigidBodyHandle,
+    ColliderBuilder, ColliderHandle, FixedJointBuilder, Group, ImpulseJointHandle,
+    InteractionGroups, InteractionTestMode, PhysicsWorld, RevoluteJointBuilder, RigidBodyBuilder,
+    RigidBodyHandle,
 };
 
 use crate::sim::body::RobotParams;
@@ -76,6 +87,21 @@ const STANDING_DOMINANCE: i8 = 1;
 /// Slack added to the free margin for f32 rounding of poses, metres.
 const FREE_SLACK_M: f64 = 1e-3;
 
+/// Collision groups: robots, barriers and obstacles each their own, so that a robot riding
+/// over obstacles ([`Physics::ride_over_obstacles`]) leaves out the obstacles alone.
+const ROBOTS: Group = Group::GROUP_1;
+const BARRIERS: Group = Group::GROUP_2;
+const OBSTACLES: Group = Group::GROUP_3;
+
+/// What a collider of `memberships` meets: everything.
+fn meets_all(memberships: Group) -> InteractionGroups {
+    InteractionGroups::new(memberships, Group::ALL, InteractionTestMode::And)
+}
+
+/// What a robot riding over obstacles meets: robots and barriers.
+const RIDING: InteractionGroups =
+    InteractionGroups::new(ROBOTS, ROBOTS.union(BARRIERS), InteractionTestMode::And);
+
 pub(crate) struct Physics {
     world: PhysicsWorld,
     /// Each robot by index.
@@ -92,6 +118,10 @@ pub(crate) struct Physics {
 struct Robot {
     /// Its body; `None` once the robot is removed.
     body: Option<RigidBodyHandle>,
+    /// Its body's one collider.
+    collider: ColliderHandle,
+    /// Rides over obstacles ([`Physics::ride_over_obstacles`]): meets robots and barriers only.
+    rides: bool,
     /// Integrated here, its body disabled; `translation` and `rotation` hold its pose.
     free: bool,
     translation: Vector,
@@ -126,7 +156,8 @@ impl Physics {
             let collider =
                 ColliderBuilder::cuboid(0.5 * b.width_m() as f32, 0.5 * b.height_m() as f32)
                     .translation(Vector::new(c.x as f32, c.y as f32))
-                    .friction(BODY_FRICTION);
+                    .friction(BODY_FRICTION)
+                    .collision_groups(meets_all(BARRIERS));
             world.insert_collider(collider, None);
         }
         for o in facade.obstacles() {
@@ -141,7 +172,10 @@ impl Physics {
                 } => ColliderBuilder::cuboid(half_width_m as f32, half_height_m as f32)
                     .translation(Vector::new(x as f32, y as f32)),
             };
-            world.insert_collider(collider.friction(BODY_FRICTION), None);
+            let collider = collider
+                .friction(BODY_FRICTION)
+                .collision_groups(meets_all(OBSTACLES));
+            world.insert_collider(collider, None);
         }
         Self {
             world,
@@ -161,13 +195,16 @@ impl Physics {
             .angular_damping(0.0);
         let collider = ColliderBuilder::ball(params.radius_m as f32)
             .mass(params.mass_kg as f32)
-            .friction(BODY_FRICTION);
-        let (handle, _) = self.world.insert(body, collider);
+            .friction(BODY_FRICTION)
+            .collision_groups(meets_all(ROBOTS));
+        let (handle, collider) = self.world.insert(body, collider);
         let index = self.robots.len();
         self.world.bodies[handle].user_data = index as u128;
         let b = &self.world.bodies[handle];
         self.robots.push(Robot {
             body: Some(handle),
+            collider,
+            rides: false,
             free: false,
             translation: b.translation(),
             rotation: *b.rotation(),
@@ -331,6 +368,7 @@ impl Physics {
     ) {
         #[cfg(test)]
         let _inside = crate::sim::allocation_tests::InsidePhysics::enter();
+        self.ride_over_obstacles(facade, &position);
         self.classify(facade, position, nearest_robot_m);
         let params = &self.world.integration_parameters;
         let substeps = params.num_solver_iterations;
@@ -371,6 +409,29 @@ impl Physics {
         }
         if any_stepped {
             self.world.step();
+        }
+    }
+
+    /// Docked robots ride over obstacles (Sect. 4.3: bridging carries the swarm "across gaps and
+    /// small obstacles"): a robot that a gripper link holds meets robots and barriers but not
+    /// obstacles — its partners lift it over one, as they hold it over a gap — while a robot on
+    /// its own drives round them. A robot whose last link opened over an obstacle rides on until
+    /// no obstacle lies under its footprint, so that it is never set down inside one. (On a
+    /// facade without obstacles nothing changes: rapier re-pairs a collider whose groups
+    /// change, which would perturb the contacts' order for nothing.)
+    fn ride_over_obstacles(&mut self, facade: &Facade, position: &impl Fn(usize) -> Point2<f64>) {
+        if facade.obstacles().is_empty() {
+            return;
+        }
+        let r = self.radius_m;
+        for (index, robot) in self.robots.iter_mut().enumerate() {
+            let rides =
+                robot.joints > 0 || (robot.rides && facade.obstacle_within(position(index), r));
+            if rides != robot.rides && robot.body.is_some() {
+                robot.rides = rides;
+                let groups = if rides { RIDING } else { meets_all(ROBOTS) };
+                self.world.colliders[robot.collider].set_collision_groups(groups);
+            }
         }
     }
 

@@ -73,6 +73,7 @@ pub use gap::{DRIVE_OFF_LIMIT_S, GapEscape};
 pub use readings::{
     AHEAD_HALF_ANGLE_RAD, Exemptions, TIE_M, away_from_contacts, contact_ahead,
     nearest_obstacle_ahead, obstacle_ahead, obstacle_readings, robot_ahead, travel_bearing,
+    wall_ahead,
 };
 pub use steer::{Avoidance, Reaction};
 pub use twist::{SpeedLimits, Twist};

@@ -189,6 +189,17 @@ pub fn obstacle_ahead(
         .any(|o| o.distance_m <= within_m && lies_ahead(&o, travel_bearing))
 }
 
+/// Whether the wall ring (`Sensors::walls`: barriers alone, for a robot in a structure) reads a
+/// barrier within `within_m` of the body's edge and within [`AHEAD_HALF_ANGLE_RAD`] of
+/// `travel_bearing`: [`obstacle_ahead`] for a structure that rides over obstacles.
+pub fn wall_ahead(sensors: &Sensors, within_m: f64, travel_bearing: f64) -> bool {
+    sensors.walls.iter().any(|ray| {
+        ray.distance_m.is_some_and(|d| {
+            d <= within_m && wrap_angle(ray.bearing - travel_bearing).abs() <= AHEAD_HALF_ANGLE_RAD
+        })
+    })
+}
+
 /// Whether another robot not `exempt` (range and bearing) lies within `within_m` of the body's
 /// edge and within [`AHEAD_HALF_ANGLE_RAD`] of `travel_bearing`: [`obstacle_ahead`] for robots
 /// alone.

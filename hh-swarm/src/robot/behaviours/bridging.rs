@@ -26,8 +26,15 @@
 //!   surface it blocks the way again); a member with a partner ahead of it in its direction of
 //!   travel reverses at robots alone: barriers and obstacles ahead of the chain are its front
 //!   member's to meet, and one beside the chain's path does not send it back (on
-//!   `gaps-obstacles`, seeds 1–100, bridging alone: 2.35 of 5 surfaces against 2.16). A member
-//!   also goes no further
+//!   `gaps-obstacles`, seeds 1–100, bridging alone: 2.35 of 5 surfaces against 2.16). Docked
+//!   robots ride over obstacles (Sect. 4.3: the chain crosses "gaps and small obstacles"; see
+//!   `sim::physics`), so a member that has lost support over a gap, and kept track of it since,
+//!   meets walls (the wall ring, `Sensors::walls`) and robots alone: the chain rides over the
+//!   obstacles on its landing instead of backing into the gap. On its start surface obstacles
+//!   still turn the chain back: one that rode over them there ran on to the walls, time a
+//!   40-second episode cannot spare (`gaps-obstacles`, Table 1, seeds 1–100: 1.25 surfaces
+//!   reached against 1.73 before riding; 1.80 with the rule as it is). A member also goes no
+//!   further
 //!   - when it hangs as far into a gap as the chain can hold it (two links' length) with no far
 //!     side under it yet, or its support rose over the far side and stopped short of full (a
 //!     corner: nowhere to land);
@@ -80,7 +87,7 @@ use super::scout::{Scout, ScoutParams, grid_heading};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
 use super::{BehaviourIo, BehaviourParams};
-use crate::robot::avoidance::{Exemptions, Twist, obstacle_ahead, travel_bearing};
+use crate::robot::avoidance::{Exemptions, Twist, travel_bearing, wall_ahead};
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{FULL_SUPPORT, GripperCommand, RobotId, Sensors};
 use hh_core::Heuristic;
@@ -619,11 +626,9 @@ impl Bridging {
         // A member across that meets a barrier lets go of a partner behind it that stands
         // wholly on the far surface too, short of its line: the far surface is too shallow for
         // the chain to go on.
-        // A barrier or obstacle (not a robot) just ahead the way the member travels.
-        let walled = obstacle_ahead(
+        // A barrier (the chain rides over obstacles) just ahead the way the member travels.
+        let walled = wall_ahead(
             sensors,
-            self.body_radius_m,
-            |_| true,
             self.params.shuttle.reverse_distance_m,
             travel_bearing(sensors.speed_mps),
         );
@@ -690,6 +695,7 @@ impl Bridging {
             axis_heading,
             speed_mps: self.params.speed_mps,
             gaps_block: false,
+            obstacles_block: self.crossing == Crossing::Before,
             trailing: trails_a_partner(sensors, self.shuttle.direction),
             unsafe_towards: &unsafe_towards[..ways],
             passing,

@@ -5,8 +5,9 @@
 //! Docked robots are joined by fixed joints, and the simulation moves a structure with the
 //! least-squares twist of its members' wheel commands, so a member that reverses alone only slows
 //! the structure. Each member therefore reverses
-//! 1. at once whenever its own sensors see the way blocked: a barrier within
-//!    `reverse_distance_m`, or a gap, ahead in its direction of travel — seen by the cliff
+//! 1. at once whenever its own sensors see the way blocked: a barrier (or obstacle, unless the
+//!    member rides over them: [`Leg::obstacles_block`]) within `reverse_distance_m`, or a gap,
+//!    ahead in its direction of travel — seen by the cliff
 //!    probes when it drives forwards, felt by the suction cups when it backs: support below full
 //!    that the probes do not explain (they see no gap ahead), or that grows as it backs. After
 //!    reversing, the reading is behind it; if both ways are blocked the member stands (wheels
@@ -26,7 +27,7 @@ use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-use crate::robot::avoidance::{Twist, obstacle_ahead, robot_ahead};
+use crate::robot::avoidance::{Twist, obstacle_ahead, robot_ahead, wall_ahead};
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::{FULL_SUPPORT, Neighbour, RobotId, Sensors};
 
@@ -137,6 +138,10 @@ pub struct Leg<'a> {
     pub speed_mps: f64,
     /// Whether a gap ahead blocks the way (sweeping) or is to be crossed (bridging).
     pub gaps_block: bool,
+    /// Whether an obstacle ahead blocks the way (sweeping) or is ridden over (bridging: docked
+    /// robots ride over obstacles, and only walls, which the wall ring `Sensors::walls` sees,
+    /// and other robots block the chain).
+    pub obstacles_block: bool,
     /// A robot that does not block the way: a partner just released, driving off just ahead of
     /// the chain. Every other robot does (a structure must not shove free robots into gaps).
     pub passing: Option<RobotId>,
@@ -195,8 +200,11 @@ impl Shuttle {
         let barrier_at = |travel_bearing: f64| {
             if leg.trailing {
                 robot_ahead(sensors, body_radius_m, exempt, within_m, travel_bearing)
-            } else {
+            } else if leg.obstacles_block {
                 obstacle_ahead(sensors, body_radius_m, exempt, within_m, travel_bearing)
+            } else {
+                robot_ahead(sensors, body_radius_m, exempt, within_m, travel_bearing)
+                    || wall_ahead(sensors, within_m, travel_bearing)
             }
         };
         let front_blocked = gap_front || barrier_at(0.0);
@@ -251,6 +259,7 @@ impl Shuttle {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sim::controller::IrRay;
 
     #[test]
     fn reverses_at_once_when_blocked_even_just_after_reversing() {
@@ -285,6 +294,7 @@ mod tests {
             axis_heading: 0.0,
             speed_mps: 0.5,
             gaps_block: true,
+            obstacles_block: true,
             passing: None,
             unsafe_towards: &[],
             trailing: false,
@@ -295,7 +305,7 @@ mod tests {
 
     /// A gap ahead, a barrier just behind.
     fn blocked_both_ways() -> Sensors {
-        use crate::sim::controller::{CliffReading, IrRay};
+        use crate::sim::controller::CliffReading;
         Sensors {
             cliff: CliffReading {
                 left: false,
@@ -395,6 +405,47 @@ mod tests {
         assert!(
             command(&robot_ahead, true).linear_mps < 0.0,
             "{robot_ahead:?}"
+        );
+    }
+
+    #[test]
+    fn a_member_that_rides_over_obstacles_reverses_at_walls_alone() {
+        let p = ShuttleParams::default();
+        let ray = |distance_m: Option<f64>| IrRay {
+            bearing: 0.0,
+            distance_m,
+        };
+        // The IR ring reads something 0.1 m ahead; the wall ring, mounted above obstacles,
+        // reads nothing there: an obstacle.
+        let obstacle_ahead = Sensors {
+            ir: vec![ray(Some(0.1))],
+            walls: vec![ray(None)],
+            support: 1.0,
+            ..Sensors::default()
+        };
+        let command = |sensors: &Sensors, obstacles_block: bool| {
+            let leg = Leg {
+                obstacles_block,
+                ..leg()
+            };
+            Shuttle::start(0.0).member_command(&p, sensors, 0.3, leg)
+        };
+        assert!(
+            command(&obstacle_ahead, true).linear_mps < 0.0,
+            "sweeping reverses"
+        );
+        assert_eq!(
+            command(&obstacle_ahead, false).linear_mps,
+            0.5,
+            "rides over it"
+        );
+        let wall_ahead = Sensors {
+            walls: vec![ray(Some(0.1))],
+            ..obstacle_ahead
+        };
+        assert!(
+            command(&wall_ahead, false).linear_mps < 0.0,
+            "a wall blocks"
         );
     }
 

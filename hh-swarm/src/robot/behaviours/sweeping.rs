@@ -158,6 +158,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     axis_heading: 0.0,
                     speed_mps: self.params.speed_mps,
                     gaps_block: true,
+                    obstacles_block: true,
                     passing: None,
                     unsafe_towards: &[],
                     trailing: false,

@@ -267,9 +267,18 @@ impl Facade {
 
     /// Whether an obstacle or a barrier lies nearer than `reach_m` to `p`.
     pub fn static_within(&self, p: Point2<f64>, reach_m: f64) -> bool {
+        self.obstacle_within(p, reach_m) || self.barrier_within(p, reach_m)
+    }
+
+    /// Whether an obstacle lies nearer than `reach_m` to `p`.
+    pub fn obstacle_within(&self, p: Point2<f64>, reach_m: f64) -> bool {
         let around = Rect::new(p.x, p.y, p.x, p.y).inflated(reach_m);
         self.any_obstacle_near(&around, |o| o.distance_to(p) < reach_m)
-            || self.barriers().iter().any(|b| b.distance_to(p) < reach_m)
+    }
+
+    /// Whether a barrier lies nearer than `reach_m` to `p`.
+    pub fn barrier_within(&self, p: Point2<f64>, reach_m: f64) -> bool {
+        self.barriers().iter().any(|b| b.distance_to(p) < reach_m)
     }
 
     /// Checks that a robot of `radius_m` fits on every surface: each is at least a robot's

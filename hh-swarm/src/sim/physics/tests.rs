@@ -207,3 +207,87 @@ fn the_hybrid_is_deterministic() {
     assert!(a.1 > 0, "some robot-ticks free");
     assert_eq!(a, b);
 }
+
+/// Steps `physics` one tick, its `n` robots every one driven at `v`.
+fn step_driven(physics: &mut Physics, facade: &Facade, n: usize, v: Vector2<f64>) {
+    for i in 0..n {
+        physics.set_velocity(i, v, 0.0, false);
+    }
+    let now: Vec<Point2<f64>> = (0..n)
+        .map(|i| physics.pose(i).expect("live").0.position)
+        .collect();
+    physics.step(facade, |i| now[i], |_| 0.0);
+}
+
+#[test]
+fn docked_robots_ride_over_an_obstacle_and_a_robot_let_go_over_one_rides_until_clear() {
+    let obstacle = Obstacle::Disk {
+        x: 5.0,
+        y: 5.0,
+        radius_m: 0.15,
+    };
+    let facade = facade(vec![obstacle]);
+    let params = RobotParams::default();
+    let mut physics = Physics::new(&facade, TICK_S, 2);
+    // A docked pair heading for the obstacle, nose to tail.
+    for start in [pose(3.0, 5.0, 0.0), pose(2.36, 5.0, 0.0)] {
+        physics.add_robot(&start, &params);
+    }
+    let link = physics.dock(0, 1).expect("both live");
+    let x = |physics: &Physics, i: usize| physics.pose(i).expect("live").0.position.x;
+    // 0.3 m/s for 8 s, 2.4 m: the front's centre passes the obstacle's by 0.4 m, the rear
+    // robot stands over it.
+    for _ in 0..250 {
+        step_driven(&mut physics, &facade, 2, Vector2::new(0.3, 0.0));
+    }
+    assert!(
+        x(&physics, 0) > 5.35,
+        "the front rode over: {}",
+        x(&physics, 0)
+    );
+    let rear = physics.pose(1).expect("live").0.position;
+    assert!(
+        obstacle.distance_to(rear) < 0.3,
+        "the rear is over it: {rear}"
+    );
+    // Let go there: the rear robot rides on until clear of the obstacle, then meets obstacles
+    // again.
+    physics.undock(link);
+    step_driven(&mut physics, &facade, 2, Vector2::new(0.3, 0.0));
+    assert!(physics.robots[1].rides, "over the obstacle: still riding");
+    for _ in 0..100 {
+        step_driven(&mut physics, &facade, 2, Vector2::new(0.3, 0.0));
+    }
+    assert!(
+        !physics.robots[1].rides,
+        "clear of it: meets obstacles again"
+    );
+    // Driven back, alone now, it stops at the obstacle.
+    for _ in 0..200 {
+        step_driven(&mut physics, &facade, 2, Vector2::new(-0.3, 0.0));
+    }
+    let gap = obstacle.distance_to(physics.pose(1).expect("live").0.position) - 0.3;
+    assert!(gap.abs() < 0.01, "held at the obstacle: gap {gap}");
+}
+
+#[test]
+fn a_lone_robot_does_not_ride_over_an_obstacle() {
+    let obstacle = Obstacle::Box {
+        x: 5.0,
+        y: 5.0,
+        half_width_m: 0.15,
+        half_height_m: 0.15,
+    };
+    let facade = facade(vec![obstacle]);
+    let mut physics = Physics::new(&facade, TICK_S, 2);
+    physics.add_robot(&pose(3.0, 5.0, 0.0), &RobotParams::default());
+    for _ in 0..300 {
+        step_driven(&mut physics, &facade, 1, Vector2::new(0.3, 0.0));
+    }
+    let p = physics.pose(0).expect("live").0.position;
+    assert!(!physics.robots[0].rides);
+    assert!(
+        (obstacle.distance_to(p) - 0.3).abs() < 0.01,
+        "held at it: {p}"
+    );
+}

@@ -4,6 +4,10 @@
 //!   distance from the body's edge to the first obstacle, barrier or robot within `ir_range_m`.
 //!   Robots this one is docked to are masked (the gripper holds them at the body's edge; a ray
 //!   would always read 0 and stall the avoidance law of every structure).
+//! - **Wall ring**: the IR ring's rays from a second ring mounted above small obstacles and
+//!   other robots, which only barriers reach: how a robot in a structure, which rides over
+//!   obstacles, tells a wall from an obstacle. Cast for robots with a gripper link only (the
+//!   others never read it; their list is empty).
 //! - **Cliff probes**: three points `cliff_probe_ahead_m` beyond the body's edge, straight ahead
 //!   and at ±`cliff_probe_bearing_rad`; a probe reads `true` when no surface is under it.
 //! - **Range and bearing**: every robot within `neighbour_range_m`, centre to centre, with its
@@ -259,6 +263,7 @@ impl SensedWorld {
                 .near
                 .add_statics(me.position, reach.ir_reach_m, shapes);
             self.ir_ring(&me, reach, scratch, s);
+            self.wall_ring(frame.facade, &me, reach, s);
             s.cliff = self.cliff_probes(frame.facade, state);
         }
     }
@@ -306,6 +311,29 @@ impl SensedWorld {
             }
         }
         s.nearest_obstacle = nearest;
+    }
+
+    /// The wall ring (module docs): the IR ring's rays against the barriers alone, for a robot
+    /// with a gripper link; empty for any other.
+    fn wall_ring(&self, facade: &Facade, me: &Me<'_>, reach: &Reach, s: &mut Sensors) {
+        s.walls.clear();
+        if me.partners.is_empty() {
+            return;
+        }
+        let (p, (cos_h, sin_h)) = (me.position, me.cos_sin);
+        let (r, ir_reach) = (reach.radius_m, reach.ir_reach_m);
+        s.walls.extend(self.rays.iter().map(|&(cb, sb, bearing)| {
+            let dir = Vector2::new(cos_h * cb - sin_h * sb, sin_h * cb + cos_h * sb);
+            let t = facade
+                .barriers()
+                .iter()
+                .filter_map(|b| ray::ray_box(p, dir, b))
+                .fold(ir_reach, f64::min);
+            IrRay {
+                bearing,
+                distance_m: (t < ir_reach).then(|| (t - r).max(0.0)),
+            }
+        }));
     }
 
     /// The cliff probes: `true` where no surface is under a probe.
@@ -541,6 +569,58 @@ mod tests {
             }
         }
         (t < reach).then(|| (t - r).max(0.0))
+    }
+
+    #[test]
+    fn the_wall_ring_of_a_docked_robot_sees_barriers_not_obstacles() {
+        use crate::sim::facade::{FacadeSpec, Obstacle, Rect};
+        use std::f64::consts::PI;
+        let facade = Facade::from_spec(FacadeSpec {
+            width_m: 10.0,
+            height_m: 10.0,
+            surfaces: vec![Rect::new(0.0, 0.0, 10.0, 10.0)],
+            obstacles: vec![Obstacle::Disk {
+                x: 1.2,
+                y: 5.6,
+                radius_m: 0.15,
+            }],
+            barrier_thickness_m: 0.2,
+            barriers: Default::default(),
+        })
+        .unwrap();
+        let state = |x: f64| RobotState {
+            pose: crate::sim::controller::Pose::new(x, 5.0, 0.0),
+            forward: Vector2::new(1.0, 0.0),
+            alive: true,
+            odometry_m: 0.0,
+            speed_mps: 0.0,
+            support: 1.0,
+            sole_support: false,
+        };
+        // Robot 0, 0.3 m from the left barrier, the obstacle 45° to its left; robot 1 docked
+        // to it; robot 2 on its own.
+        let robots = vec![state(0.6), state(1.24), state(5.0)];
+        let mut links = Links::new(robots.len());
+        links.add(0, 1, crate::sim::physics::tests_support::joint_key());
+        let mut sensing = Sensing::new(&facade, &RobotParams::default());
+        let mut sensors = vec![Sensors::default(); robots.len()];
+        sensing.sense(&facade, &robots, &links, 0, 0.0, &mut sensors);
+        let reading = |rays: &[IrRay], bearing: f64| {
+            rays.iter()
+                .find(|r| (wrap_angle(r.bearing - bearing)).abs() < 1e-9)
+                .and_then(|r| r.distance_m)
+        };
+        let (ir, walls) = (&sensors[0].ir, &sensors[0].walls);
+        let behind = reading(walls, PI).expect("the barrier behind");
+        assert!((behind - 0.3).abs() < 1e-9, "{behind}");
+        assert_eq!(reading(ir, PI), Some(behind));
+        assert!(
+            reading(ir, PI / 4.0).is_some(),
+            "the IR ring sees the obstacle"
+        );
+        assert_eq!(reading(walls, PI / 4.0), None, "the wall ring does not");
+        assert_eq!(sensors[1].walls.len(), sensors[1].ir.len());
+        assert!(sensors[2].walls.is_empty(), "no link, no wall ring");
     }
 
     /// `n` robots scattered over the gaps-and-obstacles layout of `seed`, fully supported.

@@ -3,9 +3,7 @@
 //! A ray is `origin + t · dir` with `dir` a unit vector and `t ≥ 0` in metres. Each cast returns
 //! the smallest `t` at which the ray is inside the shape (0 if the origin already is).
 
-use nalgebra::Point2;
-#[cfg(test)]
-use nalgebra::Vector2;
+use nalgebra::{Point2, Vector2};
 
 use crate::sim::facade::Rect;
 
@@ -136,9 +134,8 @@ impl RayScratch {
     }
 }
 
-/// Where the ray first meets the box, if it does (slab method); the reference for
-/// [`RayScratch::cast_box`].
-#[cfg(test)]
+/// Where the ray first meets the box, if it does (slab method): the wall ring's cast, and the
+/// reference for [`RayScratch::cast_box`].
 pub(crate) fn ray_box(origin: Point2<f64>, dir: Vector2<f64>, rect: &Rect) -> Option<f64> {
     let mut t_enter: f64 = 0.0;
     let mut t_exit = f64::INFINITY;

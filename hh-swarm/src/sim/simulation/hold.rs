@@ -17,8 +17,8 @@ use crate::sim::state::RobotState;
 /// anchor would stop holding, not at the threshold.
 const BRACE_MARGIN: f64 = 0.01;
 
-/// A robot this close (metres, edge to edge) to another robot it is not linked to, an obstacle
-/// or a barrier touches it, for `Simulation::brace_structures`.
+/// A docked robot this close (metres, edge to edge) to another robot it is not linked to or a
+/// barrier touches it, for `Simulation::brace_structures`.
 const TOUCHING_M: f64 = 0.03;
 
 impl<C: Controller> Simulation<C> {
@@ -164,11 +164,12 @@ impl<C: Controller> Simulation<C> {
     }
 
     /// Marks in `pushed` every docked robot whose assembly (its links of either kind) has a
-    /// member that touches a robot it is not linked to, an obstacle or a barrier (within
-    /// [`TOUCHING_M`]): the contact may push the assembly aside whatever its members command.
-    /// Obstacles and barriers are measured on the facade, not read from the IR ring: a disk a
-    /// quarter of a metre across touching a robot between two rays reads several centimetres
-    /// off, and a pinned chain driving into one slid along it, its anchor off its surface.
+    /// member that touches a robot it is not linked to or a barrier (within [`TOUCHING_M`];
+    /// docked robots ride over obstacles, `Physics`): the contact may push the assembly aside
+    /// whatever its members command. Barriers are measured on the facade, not read from the IR
+    /// ring: a box touching a robot between two rays reads several centimetres off, and a
+    /// pinned chain driving into an obstacle (when they still stopped chains) slid along it,
+    /// its anchor off its surface.
     fn mark_pushed_structures(&mut self) {
         let radius = self.params.radius_m;
         let docked = |i: usize| self.robots[i].alive && self.links.count(i) > 0;
@@ -186,7 +187,7 @@ impl<C: Controller> Simulation<C> {
                     && (robot.is_some_and(|n| n.distance_m - 2.0 * radius < TOUCHING_M)
                         || self
                             .facade
-                            .static_within(self.robots[i].pose.position, reach))
+                            .barrier_within(self.robots[i].pose.position, reach))
             }));
         self.links.spread_over_assemblies(docked, &mut self.pushed);
     }
@@ -224,19 +225,15 @@ mod tests {
 
     /// A docked pair on one surface, robot 0 facing +x with a disk of 0.13 m touching it (1 cm
     /// off) at `bearing`: whether the pair counts as pushed.
-    fn pushed_with_a_disk_at(bearing: f64) -> bool {
-        let (p0, p1) = (Point2::new(3.0, 2.0), Point2::new(3.0, 1.38));
-        let towards = Vector2::new(bearing.cos(), bearing.sin());
-        let disk = p0 + towards * (0.3 + 0.13 + 0.01);
+    /// Whether a docked pair, the upper robot at `(3, y0)` and its partner 0.62 m below, counts
+    /// as pushed with `obstacles` on an 8 m × 4 m facade with barriers round it.
+    fn pair_pushed(y0: f64, obstacles: Vec<Obstacle>) -> bool {
+        let (p0, p1) = (Point2::new(3.0, y0), Point2::new(3.0, y0 - 0.62));
         let spec = FacadeSpec {
             width_m: 8.0,
             height_m: 4.0,
             surfaces: vec![Rect::new(0.0, 0.0, 8.0, 4.0)],
-            obstacles: vec![Obstacle::Disk {
-                x: disk.x,
-                y: disk.y,
-                radius_m: 0.13,
-            }],
+            obstacles,
             barrier_thickness_m: 0.2,
             barriers: Default::default(),
         };
@@ -253,16 +250,24 @@ mod tests {
         s.links.relabel();
         s.sense();
         s.mark_pushed_structures();
-        s.pushed[0] && s.pushed[1]
+        assert_eq!(s.pushed[0], s.pushed[1], "the whole structure or none");
+        s.pushed[0]
     }
 
     #[test]
-    fn a_small_obstacle_between_two_ir_rays_touches_the_structure() {
-        // The default ring has eight rays, 45° apart: at 22.5° a disk of 0.13 m touching the
-        // body lies between two of them (each passes it by 3.8 cm) and the ring reads nothing
-        // near; on a ray, it reads 1 cm.
+    fn a_barrier_touching_a_structure_pushes_it_and_an_obstacle_does_not() {
+        // 2 cm from the top barrier, whichever IR ray passes it.
+        assert!(pair_pushed(4.0 - 0.32, Vec::new()));
+        assert!(!pair_pushed(2.0, Vec::new()));
+        // An obstacle 1 cm off the upper robot's edge: docked robots ride over obstacles.
         for bearing in [0.0, 22.5f64.to_radians(), 67.5f64.to_radians()] {
-            assert!(pushed_with_a_disk_at(bearing), "{bearing}");
+            let disk = Point2::new(3.0, 2.0) + Vector2::new(bearing.cos(), bearing.sin()) * 0.44;
+            let obstacle = Obstacle::Disk {
+                x: disk.x,
+                y: disk.y,
+                radius_m: 0.13,
+            };
+            assert!(!pair_pushed(2.0, vec![obstacle]), "{bearing}");
         }
     }
 }
