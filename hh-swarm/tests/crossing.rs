@@ -9,7 +9,7 @@
 use hh_swarm::robot::behaviours::{BehaviourKind, BehaviourParams, FixedBehaviour};
 use hh_swarm::sim::body::RobotParams;
 use hh_swarm::sim::controller::Pose;
-use hh_swarm::sim::facade::{Facade, FacadeSpec, Layout, Placement, Rect, place_robots};
+use hh_swarm::sim::facade::{Facade, FacadeSpec, Layout, Obstacle, Placement, Rect, place_robots};
 use hh_swarm::sim::{SimConfig, Simulation};
 use nalgebra::{Point2, Vector2};
 
@@ -63,7 +63,8 @@ impl Side {
 /// A 9 m × 3 m facade (3 m × 9 m for a horizontal gap) of two surfaces: the start surface, 3.5 m
 /// deep, and across a gap of `gap_m` on `side` of it the far surface. Returns the facade, the
 /// far surface and four starts: robot 0 1 m from the gap facing it, the others behind it.
-fn two_surfaces(side: Side, gap_m: f64) -> (Facade, Rect, Vec<Pose>) {
+/// `disks` are obstacles `(along, across, radius)` in the frame of a gap to the east.
+fn two_surfaces(side: Side, gap_m: f64, disks: &[(f64, f64, f64)]) -> (Facade, Rect, Vec<Pose>) {
     let (long, short) = (9.0, 3.0);
     // Built for a gap east of the start surface, then mirrored / transposed.
     let start = (0.0, 3.5);
@@ -90,7 +91,13 @@ fn two_surfaces(side: Side, gap_m: f64) -> (Facade, Rect, Vec<Pose>) {
         width_m,
         height_m,
         surfaces: vec![start_rect, far_rect],
-        obstacles: vec![],
+        obstacles: disks
+            .iter()
+            .map(|&(along, across, radius_m)| {
+                let (x, y) = map(along, across);
+                Obstacle::Disk { x, y, radius_m }
+            })
+            .collect(),
         barrier_thickness_m: 0.2,
         barriers: Default::default(),
     })
@@ -128,12 +135,24 @@ fn crosses_from(side: Side, gap_m: f64, askew_rad: f64, seed: u64) {
     crosses_with(&BehaviourParams::default(), side, gap_m, askew_rad, seed);
 }
 
+/// [`crosses`] with obstacles `disks` (see [`two_surfaces`]).
+fn crosses_among(side: Side, gap_m: f64, disks: &[(f64, f64, f64)], seed: u64) {
+    let (facade, far, starts) = two_surfaces(side, gap_m, disks);
+    crosses_to(&BehaviourParams::default(), facade, far, starts, seed);
+}
+
 /// [`crosses_from`] with the behaviours' parameters `params`.
 fn crosses_with(params: &BehaviourParams, side: Side, gap_m: f64, askew_rad: f64, seed: u64) {
-    let (facade, far, mut starts) = two_surfaces(side, gap_m);
+    let (facade, far, mut starts) = two_surfaces(side, gap_m, &[]);
     for start in &mut starts {
         start.heading += askew_rad;
     }
+    crosses_to(params, facade, far, starts, seed);
+}
+
+/// Bridging from `starts`: within 60 s every robot stands wholly on `far`, undocked, and none
+/// fell.
+fn crosses_to(params: &BehaviourParams, facade: Facade, far: Rect, starts: Vec<Pose>, seed: u64) {
     let mut sim = bridging_with(params, facade, &starts, seed);
     // Within 60 s every robot stands wholly on the far surface, the chain let go, and nobody
     // fell (later episodes form a new chain there).
@@ -145,11 +164,11 @@ fn crosses_with(params: &BehaviourParams, side: Side, gap_m: f64, askew_rad: f64
         sim.run(8, &mut ());
         elapsed += 8;
     }
-    assert_eq!(sim.lost_count(), 0, "{side:?}: robots fell");
+    assert_eq!(sim.lost_count(), 0, "towards {far:?}: robots fell");
     let poses: Vec<_> = sim.live_robots().map(|r| (r.id, r.pose)).collect();
     assert!(
         across(&sim) && poses.len() == starts.len(),
-        "{side:?}: not all across and undocked after 60 s: {poses:?}"
+        "towards {far:?}: not all across and undocked after 60 s: {poses:?}"
     );
 }
 
@@ -171,6 +190,13 @@ fn a_chain_crosses_a_horizontal_gap_north_of_its_surface_and_disassembles() {
 #[test]
 fn a_chain_crosses_a_horizontal_gap_south_of_its_surface_and_disassembles() {
     crosses(Side::South, 0.6, 2);
+}
+
+#[test]
+fn a_chain_rides_over_an_obstacle_on_its_landing() {
+    // A disk on the far surface just beyond the gap, in the leader's path (robot 0 heads for
+    // the gap at across = 1.5 m): the chain's front lands on it and rides over it.
+    crosses_among(Side::East, 0.6, &[(3.5 + 0.6 + 0.5, 1.5, 0.15)], 2);
 }
 
 #[test]
