@@ -263,7 +263,7 @@ impl SensedWorld {
                 .near
                 .add_statics(me.position, reach.ir_reach_m, shapes);
             self.ir_ring(&me, reach, scratch, s);
-            self.wall_ring(frame.facade, &me, reach, s);
+            self.wall_ring(frame.facade, &me, reach, &scratch.ray_scratch, s);
             s.cliff = self.cliff_probes(frame.facade, state);
         }
     }
@@ -313,27 +313,41 @@ impl SensedWorld {
         s.nearest_obstacle = nearest;
     }
 
-    /// The wall ring (module docs): the IR ring's rays against the barriers alone, for a robot
-    /// with a gripper link; empty for any other.
-    fn wall_ring(&self, facade: &Facade, me: &Me<'_>, reach: &Reach, s: &mut Sensors) {
+    /// The wall ring (module docs): the IR ring's rays (their directions as [`Self::ir_ring`]
+    /// left them in `rays`) against the barriers alone, for a robot with a gripper link; empty
+    /// for any other.
+    fn wall_ring(
+        &self,
+        facade: &Facade,
+        me: &Me<'_>,
+        reach: &Reach,
+        rays: &RayScratch,
+        s: &mut Sensors,
+    ) {
         s.walls.clear();
         if me.partners.is_empty() {
             return;
         }
-        let (p, (cos_h, sin_h)) = (me.position, me.cos_sin);
+        let p = me.position;
         let (r, ir_reach) = (reach.radius_m, reach.ir_reach_m);
-        s.walls.extend(self.rays.iter().map(|&(cb, sb, bearing)| {
-            let dir = Vector2::new(cos_h * cb - sin_h * sb, sin_h * cb + cos_h * sb);
-            let t = facade
-                .barriers()
+        let directions = rays.dx.iter().zip(&rays.dy);
+        s.walls.extend(
+            self.rays
                 .iter()
-                .filter_map(|b| ray::ray_box(p, dir, b))
-                .fold(ir_reach, f64::min);
-            IrRay {
-                bearing,
-                distance_m: (t < ir_reach).then(|| (t - r).max(0.0)),
-            }
-        }));
+                .zip(directions)
+                .map(|(&(_, _, bearing), (&dx, &dy))| {
+                    let dir = Vector2::new(dx, dy);
+                    let t = facade
+                        .barriers()
+                        .iter()
+                        .filter_map(|b| ray::ray_box(p, dir, b))
+                        .fold(ir_reach, f64::min);
+                    IrRay {
+                        bearing,
+                        distance_m: (t < ir_reach).then(|| (t - r).max(0.0)),
+                    }
+                }),
+        );
     }
 
     /// The cliff probes: `true` where no surface is under a probe.

@@ -167,9 +167,7 @@ impl<C: Controller> Simulation<C> {
     /// member that touches a robot it is not linked to or a barrier (within [`TOUCHING_M`];
     /// docked robots ride over obstacles, `Physics`): the contact may push the assembly aside
     /// whatever its members command. Barriers are measured on the facade, not read from the IR
-    /// ring: a box touching a robot between two rays reads several centimetres off, and a
-    /// pinned chain driving into an obstacle (when they still stopped chains) slid along it,
-    /// its anchor off its surface.
+    /// ring, which reads a body touching the robot between two rays several centimetres off.
     fn mark_pushed_structures(&mut self) {
         let radius = self.params.radius_m;
         let docked = |i: usize| self.robots[i].alive && self.links.count(i) > 0;
@@ -223,8 +221,6 @@ mod tests {
         fn reset(&mut self) {}
     }
 
-    /// A docked pair on one surface, robot 0 facing +x with a disk of 0.13 m touching it (1 cm
-    /// off) at `bearing`: whether the pair counts as pushed.
     /// Whether a docked pair, the upper robot at `(3, y0)` and its partner 0.62 m below, counts
     /// as pushed with `obstacles` on an 8 m × 4 m facade with barriers round it.
     fn pair_pushed(y0: f64, obstacles: Vec<Obstacle>) -> bool {
