@@ -31,10 +31,10 @@
 //!   `sim::physics`), so a member that has lost support over a gap, and kept track of it since,
 //!   meets walls (the wall ring, `Sensors::walls`) and robots alone: the chain rides over the
 //!   obstacles on its landing instead of backing into the gap. On its start surface obstacles
-//!   still turn the chain back: one that rode over them there ran on to the walls, time a
-//!   40-second episode cannot spare (`gaps-obstacles`, Table 1, seeds 1–100: 1.25 surfaces
-//!   reached against 1.73 before riding; 1.80 with the rule as it is). A member also goes no
-//!   further
+//!   still turn the chain back: with members riding over them everywhere, a learning swarm
+//!   crossed less (`gaps-obstacles`, Table 1, seeds 1–100: 1.25 surfaces reached against 1.73
+//!   before riding; 1.80 with the rule as it is), perhaps since a chain that rides on runs to
+//!   the walls, time a 40-second episode cannot spare. A member also goes no further
 //!   - when it hangs as far into a gap as the chain can hold it (two links' length) with no far
 //!     side under it yet, or its support rose over the far side and stopped short of full (a
 //!     corner: nowhere to land);
