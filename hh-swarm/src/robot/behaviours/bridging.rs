@@ -7,7 +7,10 @@
 //!   robots it sees) until its centre cliff probe finds an edge square ahead, turning a right
 //!   angle at barriers, obstacles and edges beside its path; there it stops, facing across. Gaps
 //!   are stripes along x or z, so the chain that grows behind it meets its gap head on, where it
-//!   spends least time over it, whichever way the robots first faced.
+//!   spends least time over it, whichever way the robots first faced. At an edge whose column
+//!   behind holds an obstacle it has seen, it side-steps along the edge first: the chain cannot
+//!   grow through one (`gaps-obstacles`, seeds 1–200, bridging alone: 2.55 surfaces reached
+//!   against 2.46).
 //! - **Forming** ([`super::formation`]): the others dock in single file behind the leader, each
 //!   facing its heading, and wait their turn in single file on the chain's axis beyond its free
 //!   end (a crowd round the slot shoves robots over the edge). They dock with rigid links, or
@@ -567,7 +570,9 @@ impl Bridging {
 
     /// Whether this robot is a leader still searching for an edge.
     fn searching(&self) -> bool {
-        self.scout.is_none_or(|s| s.at_edge_since_s().is_none())
+        self.scout
+            .as_ref()
+            .is_none_or(|s| s.at_edge_since_s().is_none())
     }
 
     fn set_free(&mut self, sensors: &Sensors, rng: &mut dyn Rng) {
@@ -775,7 +780,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         if !leads || self.phase != Phase::Forming {
             self.scout = None;
         }
-        self.leader_heading = match (self.leader_heading, self.scout) {
+        self.leader_heading = match (self.leader_heading, self.scout.as_ref()) {
             _ if !leads || self.phase != Phase::Forming => None,
             (_, Some(scout)) => Some(scout.heading()),
             (Some(heading), None) => Some(heading),

@@ -13,17 +13,26 @@
 //!   to the side away from the robots it sees (the chain grows back towards them), or back if it
 //!   has just turned from the other side; a robot ahead first gets `robot_wait_s` to pass.
 //!
+//! - **a column blocked**: at an edge, the scout looks back along the column its chain will
+//!   take (`clear_column_m` behind it, a body wide) for the obstacles and barriers its IR ring
+//!   has shown it during the search. A chain forms in single file behind its leader and cannot
+//!   grow through an obstacle; docked robots ride over one, joiners do not. So where it
+//!   remembers one in the column it side-steps: turns along the edge, to the side whose column
+//!   holds nothing it remembers (the side away from the robots it sees first), drives
+//!   `side_step_m` and faces the edge again, at most `max_side_steps` times in one search. Where
+//!   both sides are blocked too it stays.
+//!
 //! The scout turns on the spot before it drives, so it never drives askew; it drives slowly
 //! enough that the robots queueing behind it keep up. A scout pushed over an edge (support below
 //! full) is the avoidance's to save, not the search's (see `Bridging`).
 
-use nalgebra::Vector2;
+use nalgebra::{Point2, Vector2};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::steering::Steering;
-use crate::robot::avoidance::{Twist, obstacle_ahead};
+use crate::robot::avoidance::{Twist, obstacle_ahead, obstacle_readings};
 use crate::sim::angle::wrap_angle;
 use crate::sim::controller::Sensors;
 
@@ -37,6 +46,15 @@ pub struct ScoutParams {
     pub blocked_distance_m: f64,
     /// How long the scout waits for a robot ahead to pass before turning, seconds (default 2).
     pub robot_wait_s: f64,
+    /// How far behind a scout at an edge its chain's column must hold none of the obstacles it
+    /// remembers, metres (default 1.2 m: the two slots behind the leader, 0.64 m apart with the
+    /// default body, the shortest chain that sets off); 0 turns the check off.
+    pub clear_column_m: f64,
+    /// How far the scout moves along the edge from a blocked column, metres (default 0.45 m;
+    /// 0.65 m and `max_side_steps` 4 measured no better).
+    pub side_step_m: f64,
+    /// Most side-steps in one search (default 2).
+    pub max_side_steps: u32,
 }
 
 impl Default for ScoutParams {
@@ -45,6 +63,9 @@ impl Default for ScoutParams {
             speed_mps: 0.3,
             blocked_distance_m: 0.2,
             robot_wait_s: 2.0,
+            clear_column_m: 1.2,
+            side_step_m: 0.45,
+            max_side_steps: 2,
         }
     }
 }
@@ -53,6 +74,12 @@ impl Default for ScoutParams {
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Stage {
     Searching,
+    /// Moving along the edge, heading `along`, with `remaining_m` to go; then it faces the
+    /// edge again and searches on.
+    SideStep {
+        along: f64,
+        remaining_m: f64,
+    },
     /// Stopped at an edge since `since_s`, facing across it.
     AtEdge {
         since_s: f64,
@@ -60,14 +87,30 @@ enum Stage {
 }
 
 /// One leader's search; see the module docs.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Scout {
-    /// The grid heading the scout drives along, radians.
+    /// The grid heading the scout drives along, radians (while it side-steps: the edge's
+    /// normal, which it faces again after).
     heading: f64,
     stage: Stage,
     /// Since when a robot has stood in the way, seconds.
     robot_ahead_since_s: Option<f64>,
+    /// Where the IR ring has shown obstacles and barriers during the search (facade frame), at
+    /// most [`REMEMBERED`] points, the oldest overwritten first.
+    seen: Vec<Point2<f64>>,
+    /// Where the next point goes once `seen` is full.
+    seen_next: usize,
+    side_steps: u32,
 }
+
+/// How many static IR hits a scout remembers.
+const REMEMBERED: usize = 48;
+
+/// A hit this close to one remembered is not remembered again, metres.
+const SEEN_SPACING_M: f64 = 0.05;
+
+/// Margin either side of a column beyond the body's radius, metres.
+const COLUMN_MARGIN_M: f64 = 0.03;
 
 /// Heading error within which the scout drives rather than turns, radians.
 const DRIVE_HEADING_RAD: f64 = 0.02;
@@ -84,6 +127,9 @@ impl Scout {
             heading: grid_heading(heading),
             stage: Stage::Searching,
             robot_ahead_since_s: None,
+            seen: Vec::with_capacity(REMEMBERED),
+            seen_next: 0,
+            side_steps: 0,
         }
     }
 
@@ -96,7 +142,7 @@ impl Scout {
     pub fn at_edge_since_s(&self) -> Option<f64> {
         match self.stage {
             Stage::AtEdge { since_s } => Some(since_s),
-            Stage::Searching => None,
+            Stage::Searching | Stage::SideStep { .. } => None,
         }
     }
 
@@ -112,18 +158,49 @@ impl Scout {
         rng: &mut dyn Rng,
     ) -> Twist {
         let pose = &sensors.pose;
-        if let Stage::AtEdge { .. } = self.stage {
-            return steering
-                .turn_to(pose, self.heading, 0.005)
-                .unwrap_or(Twist::STOP);
-        }
+        let along = match self.stage {
+            Stage::AtEdge { .. } => {
+                return steering
+                    .turn_to(pose, self.heading, 0.005)
+                    .unwrap_or(Twist::STOP);
+            }
+            Stage::SideStep { along, .. } => along,
+            Stage::Searching => self.heading,
+        };
+        self.remember_obstacles(sensors, body_radius_m);
         let cliff = sensors.cliff;
-        if let Some(turn) = steering.turn_to(pose, self.heading, DRIVE_HEADING_RAD) {
+        if let Some(turn) = steering.turn_to(pose, along, DRIVE_HEADING_RAD) {
             return turn;
         }
+        let ahead = |exempt_robots: bool| {
+            obstacle_ahead(
+                sensors,
+                body_radius_m,
+                |_| exempt_robots,
+                params.blocked_distance_m,
+                0.0,
+            )
+        };
+        if let Stage::SideStep { remaining_m, .. } = &mut self.stage {
+            *remaining_m -= sensors.odometry_m;
+            if *remaining_m <= 0.0 || cliff.centre || ahead(false) {
+                self.stage = Stage::Searching;
+                return Twist::STOP;
+            }
+            return self.drive(params, steering, pose.heading, along);
+        }
         if cliff.centre {
-            self.stage = Stage::AtEdge {
-                since_s: sensors.time_s,
+            self.stage = match self.side_step(params, sensors, body_radius_m, away, rng) {
+                Some(along) => {
+                    self.side_steps += 1;
+                    Stage::SideStep {
+                        along,
+                        remaining_m: params.side_step_m,
+                    }
+                }
+                None => Stage::AtEdge {
+                    since_s: sensors.time_s,
+                },
             };
             return Twist::STOP;
         }
@@ -137,15 +214,6 @@ impl Scout {
             self.heading = grid_heading(self.heading + turn);
             return Twist::STOP;
         }
-        let ahead = |exempt_robots: bool| {
-            obstacle_ahead(
-                sensors,
-                body_radius_m,
-                |_| exempt_robots,
-                params.blocked_distance_m,
-                0.0,
-            )
-        };
         let (static_ahead, anything_ahead) = (ahead(true), ahead(false));
         let robot_ahead = anything_ahead && !static_ahead;
         if robot_ahead {
@@ -156,24 +224,86 @@ impl Scout {
         }
         self.robot_ahead_since_s = None;
         if anything_ahead {
-            let left = Vector2::new(
-                (self.heading + FRAC_PI_2).cos(),
-                (self.heading + FRAC_PI_2).sin(),
-            );
-            let side = match left.dot(&away) {
-                d if d > 1e-6 => FRAC_PI_2,
-                d if d < -1e-6 => -FRAC_PI_2,
-                _ if rng.random_bool(0.5) => FRAC_PI_2,
-                _ => -FRAC_PI_2,
-            };
-            self.heading = grid_heading(self.heading + side);
+            self.heading = grid_heading(self.heading + side_away(self.heading, away, rng));
             return Twist::STOP;
         }
-        let error = wrap_angle(self.heading - pose.heading);
+        self.drive(params, steering, pose.heading, self.heading)
+    }
+
+    /// Driving along `along` from `heading`.
+    fn drive(&self, params: &ScoutParams, steering: &Steering, heading: f64, along: f64) -> Twist {
         Twist::new(
             params.speed_mps.min(steering.limits.linear_mps),
-            steering.heading_gain_per_s * error,
+            steering.heading_gain_per_s * wrap_angle(along - heading),
         )
+    }
+
+    /// Remembers where the IR rays that end on no robot hit (module docs).
+    fn remember_obstacles(&mut self, sensors: &Sensors, body_radius_m: f64) {
+        let pose = &sensors.pose;
+        for reading in obstacle_readings(sensors, body_radius_m, |_| true) {
+            let direction = pose.heading + reading.bearing;
+            let reach = body_radius_m + reading.distance_m;
+            let hit = pose.position + Vector2::new(direction.cos(), direction.sin()) * reach;
+            if self.seen.iter().any(|p| (p - hit).norm() < SEEN_SPACING_M) {
+                continue;
+            }
+            if self.seen.len() < REMEMBERED {
+                self.seen.push(hit);
+            } else {
+                self.seen[self.seen_next] = hit;
+                self.seen_next = (self.seen_next + 1) % REMEMBERED;
+            }
+        }
+    }
+
+    /// At an edge: the heading along the edge to side-step along, if the column behind holds a
+    /// remembered obstacle and one side's does not (module docs).
+    fn side_step(
+        &self,
+        params: &ScoutParams,
+        sensors: &Sensors,
+        body_radius_m: f64,
+        away: Vector2<f64>,
+        rng: &mut dyn Rng,
+    ) -> Option<f64> {
+        if params.clear_column_m <= 0.0 || self.side_steps >= params.max_side_steps {
+            return None;
+        }
+        let position = sensors.pose.position;
+        let back = -Vector2::new(self.heading.cos(), self.heading.sin());
+        let blocked = |lateral: Vector2<f64>| {
+            let start = position + lateral;
+            self.seen.iter().any(|p| {
+                let offset = p - start;
+                let behind = offset.dot(&back);
+                let aside = (offset - back * behind).norm();
+                behind > 0.0
+                    && behind <= params.clear_column_m + body_radius_m
+                    && aside < body_radius_m + COLUMN_MARGIN_M
+            })
+        };
+        if !blocked(Vector2::zeros()) {
+            return None;
+        }
+        let first = side_away(self.heading, away, rng);
+        [first, -first].into_iter().find_map(|side| {
+            let along = grid_heading(self.heading + side);
+            let lateral = Vector2::new(along.cos(), along.sin()) * params.side_step_m;
+            (!blocked(lateral)).then_some(along)
+        })
+    }
+}
+
+/// The right angle (±π/2) to turn from `heading` to the side that `away` points to; either,
+/// at random, when `away` points along `heading` or is zero.
+fn side_away(heading: f64, away: Vector2<f64>, rng: &mut dyn Rng) -> f64 {
+    let left = Vector2::new((heading + FRAC_PI_2).cos(), (heading + FRAC_PI_2).sin());
+    match left.dot(&away) {
+        d if d > 1e-6 => FRAC_PI_2,
+        d if d < -1e-6 => -FRAC_PI_2,
+        _ if rng.random_bool(0.5) => FRAC_PI_2,
+        _ => -FRAC_PI_2,
     }
 }
 
@@ -256,6 +386,58 @@ mod tests {
         // back towards them.
         step(&mut scout, &wall, Vector2::new(1.0, 0.0));
         assert!(scout.heading().abs() < 1e-12, "{}", scout.heading());
+    }
+
+    /// A scout at (2, 2) facing +x that has seen static hits at `hits` (facade frame) behind it,
+    /// then reaches an edge ahead.
+    fn at_edge_having_seen(scout: &mut Scout, hits: &[(f64, f64)], away: Vector2<f64>) {
+        for &(x, y) in hits {
+            let mut seeing = on_surface(0.0);
+            let (dx, dy) = (x - 2.0, y - 2.0);
+            seeing.ir = vec![IrRay {
+                bearing: dy.atan2(dx),
+                distance_m: Some(dx.hypot(dy) - 0.3),
+            }];
+            step(scout, &seeing, away);
+        }
+        let mut at_edge = on_surface(0.0);
+        at_edge.cliff.centre = true;
+        assert_eq!(step(scout, &at_edge, away), Twist::STOP);
+    }
+
+    #[test]
+    fn side_steps_along_the_edge_from_an_obstacle_in_the_chains_column() {
+        let mut scout = Scout::new(0.0);
+        // An obstacle 0.6 m behind, in the column; the others at +y.
+        let away = Vector2::new(0.0, -1.0);
+        at_edge_having_seen(&mut scout, &[(1.4, 2.0)], away);
+        assert_eq!(scout.at_edge_since_s(), None, "does not stop");
+        assert_eq!(scout.heading(), 0.0, "still the edge's normal");
+        // It turns to −y (away from the others), drives the side-step, then faces the edge.
+        let mut along = on_surface(-FRAC_PI_2);
+        assert!(step(&mut scout, &along, away).linear_mps > 0.0);
+        along.odometry_m = 0.5;
+        assert_eq!(step(&mut scout, &along, away), Twist::STOP);
+        let turn = step(&mut scout, &on_surface(-FRAC_PI_2), away);
+        assert!(turn.linear_mps == 0.0 && turn.angular_radps > 0.0);
+        // At the edge again, 0.45 m aside: the column is clear and it stays.
+        let mut at_edge = on_surface(0.0);
+        at_edge.pose = Pose::new(2.0, 1.55, 0.0);
+        at_edge.cliff.centre = true;
+        step(&mut scout, &at_edge, away);
+        assert!(scout.at_edge_since_s().is_some());
+    }
+
+    #[test]
+    fn stays_at_the_edge_when_its_column_is_clear_or_every_side_blocked() {
+        let mut clear = Scout::new(0.0);
+        // Beside the column, and beyond it.
+        at_edge_having_seen(&mut clear, &[(1.6, 2.5), (0.4, 2.0)], Vector2::zeros());
+        assert!(clear.at_edge_since_s().is_some());
+        let mut walled_in = Scout::new(0.0);
+        let wall: Vec<_> = (0..10).map(|i| (1.5, 1.0 + 0.2 * f64::from(i))).collect();
+        at_edge_having_seen(&mut walled_in, &wall, Vector2::zeros());
+        assert!(walled_in.at_edge_since_s().is_some());
     }
 
     #[test]
