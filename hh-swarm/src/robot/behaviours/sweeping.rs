@@ -7,7 +7,11 @@
 //!   members look ahead with their gap probes.
 //! - **Sweeping**: once every robot in sight has a slot, or `assembly_timeout_s` after `begin`,
 //!   or as soon as a member feels its line moving, members drive the line along x (those facing
-//!   against the travel drive backwards) and reverse at barriers and gaps ([`super::shuttle`]).
+//!   against the travel drive backwards) and reverse at barriers, robots and gaps
+//!   ([`super::shuttle`]). Docked, they ride over obstacles (`sim::physics`), as a bridging
+//!   chain does, and read barriers by the wall ring: a line that turned back at every obstacle
+//!   cleaned a strip between two of them (`--behaviours sweeping`, seeds 1–50, 50 iterations:
+//!   `obstacles` 9.0 unit areas against 40.8 riding, `gaps-obstacles` 5.1 against 10.8).
 //!   A robot still without a slot at the time-out sweeps on its own, turning round where the line
 //!   would reverse.
 //! - **Links from an earlier behaviour** (a bridging chain caught over a gap, say) are not a line:
@@ -158,7 +162,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Sweeping {
                     axis_heading: 0.0,
                     speed_mps: self.params.speed_mps,
                     gaps_block: true,
-                    obstacles_block: true,
+                    obstacles_block: false,
                     passing: None,
                     unsafe_towards: &[],
                     trailing: false,
@@ -246,6 +250,25 @@ mod tests {
             GripperCommand::Hold,
             "a member never lets go of its line"
         );
+    }
+
+    #[test]
+    fn a_member_rides_over_an_obstacle_ahead_and_reverses_at_a_wall() {
+        use crate::sim::controller::IrRay;
+        let mut sweeping = Sweeping::new(&BehaviourParams::default());
+        let mut sensors = member_below_anchor(0.0);
+        let ahead = vec![IrRay {
+            bearing: 0.0,
+            distance_m: Some(0.02),
+        }];
+        // The IR ring reads an obstacle ahead, the wall ring (above obstacles) nothing.
+        sensors.ir = ahead.clone();
+        let motion = run_once_formed_as(&mut sweeping, &sensors, RobotId(1), 0);
+        assert_eq!(motion.linear_mps, 0.5, "rides on");
+        sensors.walls = ahead;
+        let mut sweeping = Sweeping::new(&BehaviourParams::default());
+        let motion = run_once_formed_as(&mut sweeping, &sensors, RobotId(1), 0);
+        assert_eq!(motion.linear_mps, -0.5, "a barrier: reverses");
     }
 
     #[test]
