@@ -81,8 +81,28 @@ const BODY_FRICTION: f32 = 0.1;
 /// Below this linear speed a robot stands and may hold its ground (see [`Physics::set_velocity`]).
 const STANDING_SPEED_MPS: f64 = 1e-6;
 
-/// Dominance group of a robot that holds its ground over driving ones.
-const STANDING_DOMINANCE: i8 = 1;
+/// How a robot stands, for the contacts it meets ([`Physics::set_velocity`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Footing {
+    /// Wholly on a surface, and so is every member of its structure.
+    Surface,
+    /// Not wholly on a surface, or docked in a structure with a member that is not.
+    AtEdge,
+    /// Docked in an assembly with a member that hangs (`Simulation::lock_hanging_assemblies`).
+    BearsHanging,
+}
+
+impl Footing {
+    /// Its dominance group when it stands still (rapier's dominance: in a contact the higher
+    /// group moves as if it had infinite mass).
+    fn standing_dominance(self) -> i8 {
+        match self {
+            Footing::Surface => 0,
+            Footing::AtEdge => 1,
+            Footing::BearsHanging => 2,
+        }
+    }
+}
 
 /// Slack added to the free margin for f32 rounding of poses, metres.
 const FREE_SLACK_M: f64 = 1e-3;
@@ -130,7 +150,8 @@ struct Robot {
     linvel: Vector,
     angvel: f32,
     /// Whether it holds its ground this tick (see [`Physics::set_velocity`]).
-    holds_ground: bool,
+    /// Dominance group for the next step (see [`Physics::set_velocity`]).
+    dominance: i8,
     /// Gripper links holding it.
     joints: u32,
     /// Its distance to the nearest obstacle or barrier, as last measured.
@@ -210,7 +231,7 @@ impl Physics {
             rotation: *b.rotation(),
             linvel: Vector::ZERO,
             angvel: 0.0,
-            holds_ground: false,
+            dominance: 0,
             joints: 0,
             clearance: Clearance::UNMEASURED,
         });
@@ -230,24 +251,33 @@ impl Physics {
 
     /// Sets a robot's velocity for the next step: linear (m/s, facade frame) and angular (rad/s).
     ///
-    /// A robot that stands at an edge (`at_edge`: not wholly on a surface, or docked in a
-    /// structure with a member that is not — the structure's brakes hold as one) and does not
-    /// drive (no linear velocity; it may turn on the spot) holds its ground: its suction cups
+    /// A robot that stands at an edge ([`Footing::AtEdge`]: not wholly on a surface, or docked
+    /// in a structure with a member that is not — the structure's brakes hold as one) and does
+    /// not drive (no linear velocity; it may turn on the spot) holds its ground: its suction cups
     /// and braked wheels resist more than a driving robot's wheels can push, so in a contact
     /// between the two only the driving one gives way (rapier's dominance groups; joints are not
-    /// affected).
+    /// affected). A structure that bears a hanging robot ([`Footing::BearsHanging`]) and stands
+    /// holds its ground over those too: a structure at an edge that stood and drove by turns
+    /// pressed into one that held a robot over a gap, and the contact's correction, shared
+    /// while both stood, crept its anchor off its surface until the hanging robot fell
+    /// (`run --layout gaps --seed 10`, Table 1, with the cruise's gap memory).
     /// Anywhere else robots push each other as equal masses.
     pub(crate) fn set_velocity(
         &mut self,
         index: usize,
         linear: Vector2<f64>,
         angular_radps: f64,
-        at_edge: bool,
+        footing: Footing,
     ) {
         let robot = &mut self.robots[index];
         robot.linvel = vec(linear);
         robot.angvel = angular_radps as f32;
-        robot.holds_ground = at_edge && linear.norm_squared() < STANDING_SPEED_MPS.powi(2);
+        let stands = linear.norm_squared() < STANDING_SPEED_MPS.powi(2);
+        robot.dominance = if stands {
+            footing.standing_dominance()
+        } else {
+            0
+        };
     }
 
     /// A robot's pose and the unit vector along its heading; `None` once it is removed.
@@ -399,11 +429,7 @@ impl Physics {
                 let body = &mut self.world.bodies[handle];
                 body.set_linvel(robot.linvel, moving);
                 body.set_angvel(robot.angvel, moving);
-                body.set_dominance_group(if robot.holds_ground {
-                    STANDING_DOMINANCE
-                } else {
-                    0
-                });
+                body.set_dominance_group(robot.dominance);
                 any_stepped = true;
             }
         }

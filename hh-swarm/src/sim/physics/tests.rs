@@ -5,7 +5,7 @@ use nalgebra::{Point2, Vector2};
 use rapier2d::math::Vector;
 use rapier2d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder};
 
-use super::{Physics, integrate};
+use super::{Footing, Physics, integrate};
 use crate::sim::body::RobotParams;
 use crate::sim::controller::Pose;
 use crate::sim::facade::{Facade, FacadeSpec, Obstacle, Rect};
@@ -51,7 +51,7 @@ fn run(
     for tick in 0..ticks {
         for i in 0..starts.len() {
             let (v, w) = drive(i, tick);
-            physics.set_velocity(i, v, w, false);
+            physics.set_velocity(i, v, w, Footing::Surface);
         }
         let seen = now.clone();
         physics.step(
@@ -211,7 +211,7 @@ fn the_hybrid_is_deterministic() {
 /// Steps `physics` one tick, its `n` robots every one driven at `v`.
 fn step_driven(physics: &mut Physics, facade: &Facade, n: usize, v: Vector2<f64>) {
     for i in 0..n {
-        physics.set_velocity(i, v, 0.0, false);
+        physics.set_velocity(i, v, 0.0, Footing::Surface);
     }
     let now: Vec<Point2<f64>> = (0..n)
         .map(|i| physics.pose(i).expect("live").0.position)
@@ -289,5 +289,36 @@ fn a_lone_robot_does_not_ride_over_an_obstacle() {
     assert!(
         (obstacle.distance_to(p) - 0.3).abs() < 0.01,
         "held at it: {p}"
+    );
+}
+
+#[test]
+fn a_standing_structure_that_bears_a_hanging_robot_is_not_crept_aside_by_one_at_an_edge() {
+    // Robot 0 stands; robot 1 above it, at an edge, presses down into it and stands by turns.
+    // How far robot 0 has moved after 300 ticks, given robot 0's footing.
+    let shoved = |footing: Footing| {
+        let facade = facade(Vec::new());
+        let params = RobotParams::default();
+        let mut physics = Physics::new(&facade, TICK_S, 2);
+        let start = pose(2.0, 2.0, 0.0);
+        physics.add_robot(&start, &params);
+        physics.add_robot(&pose(2.0, 2.0 + 2.0 * params.radius_m, 0.0), &params);
+        for tick in 0..300 {
+            let press = if tick % 4 < 2 { -0.06 } else { 0.0 };
+            physics.set_velocity(0, Vector2::zeros(), 0.0, footing);
+            physics.set_velocity(1, Vector2::new(0.0, press), 0.0, Footing::AtEdge);
+            let now: Vec<Point2<f64>> = (0..2)
+                .map(|i| physics.pose(i).expect("live").0.position)
+                .collect();
+            physics.step(&facade, |i| now[i], |_| 0.0);
+        }
+        (physics.pose(0).expect("live").0.position - start.position).norm()
+    };
+    let held = shoved(Footing::BearsHanging);
+    let shared = shoved(Footing::AtEdge);
+    assert!(held < 1e-4, "moved {held} m");
+    assert!(
+        shared > 10.0 * held.max(1e-5),
+        "equals share the push: {shared} m"
     );
 }

@@ -66,7 +66,7 @@ use crate::sim::controller::{
 };
 use crate::sim::facade::Facade;
 use crate::sim::parallel::{BLOCK, on_threads};
-use crate::sim::physics::Physics;
+use crate::sim::physics::{Footing, Physics};
 use crate::sim::radio::{Radio, RadioStats};
 use crate::sim::sensing::Sensing;
 use crate::sim::state::RobotState;
@@ -477,8 +477,16 @@ impl<C: Controller> Simulation<C> {
         self.mark_at_edge();
         for (i, (c, r)) in self.commands.iter().zip(&self.robots).enumerate() {
             if r.alive {
+                // `locked` is this tick's for every docked robot (`lock_hanging_assemblies`).
+                let footing = if self.links.count(i) > 0 && self.locked[i] {
+                    Footing::BearsHanging
+                } else if self.at_edge[i] {
+                    Footing::AtEdge
+                } else {
+                    Footing::Surface
+                };
                 self.physics
-                    .set_velocity(i, c.linear, c.angular_radps, self.at_edge[i]);
+                    .set_velocity(i, c.linear, c.angular_radps, footing);
             }
         }
     }
