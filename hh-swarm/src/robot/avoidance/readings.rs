@@ -151,13 +151,20 @@ pub fn contact_ahead(
 /// one either side ahead (robots queued round it, an obstacle beside), each turn brings the other
 /// ahead, the two merge into one "dead ahead" ([`TIE_M`]) and the robot turns to and fro on the
 /// spot for as long as its cruise heading points between them. Facing this heading, every
-/// contact lies behind it.
-pub fn away_from_contacts(sensors: &Sensors, body_radius_m: f64, within_m: f64) -> Option<f64> {
+/// contact lies behind it. `gap_towards` (facade frame, radians) counts a gap met just before as
+/// one more contact that way: an obstacle beside an edge otherwise sends the robot, turning
+/// away from the obstacle, round through the gap's side, where the gap rule turns it back to
+/// the obstacle.
+pub fn away_from_contacts(
+    sensors: &Sensors,
+    body_radius_m: f64,
+    within_m: f64,
+    gap_towards: Option<f64>,
+) -> Option<f64> {
+    let unit = |direction: f64| Vector2::new(direction.cos(), direction.sin());
     let towards: Vector2<f64> = contacts(sensors, body_radius_m, within_m)
-        .map(|o| {
-            let direction = sensors.pose.heading + o.bearing;
-            Vector2::new(direction.cos(), direction.sin())
-        })
+        .map(|o| unit(sensors.pose.heading + o.bearing))
+        .chain(gap_towards.map(unit))
         .sum();
     (towards.norm() > EVENLY_SURROUNDED).then(|| (-towards.y).atan2(-towards.x))
 }
@@ -295,7 +302,7 @@ mod tests {
             )],
             ..Sensors::default()
         };
-        let out = away_from_contacts(&sensors, 0.3, 0.05).expect("hemmed in");
+        let out = away_from_contacts(&sensors, 0.3, 0.05, None).expect("hemmed in");
         let expected = (left - FRAC_PI_4) / 2.0 + PI;
         assert!(
             wrap_angle(out - expected).abs() < 1e-9,
@@ -322,10 +329,20 @@ mod tests {
             ..Sensors::default()
         };
         assert_eq!(
-            away_from_contacts(&docked, 0.3, 0.05),
+            away_from_contacts(&docked, 0.3, 0.05, None),
             None,
             "a partner is no contact"
         );
+        // A gap met just before (−y) and an obstacle touching ahead (+x): away from both.
+        let beside_a_gap = Sensors {
+            ir: vec![IrRay {
+                bearing: 0.0,
+                distance_m: Some(0.01),
+            }],
+            ..Sensors::default()
+        };
+        let out = away_from_contacts(&beside_a_gap, 0.3, 0.05, Some(-FRAC_PI_2)).unwrap();
+        assert!(wrap_angle(out - 3.0 * FRAC_PI_4).abs() < 1e-9, "{out}");
     }
 
     #[test]

@@ -80,10 +80,8 @@ impl Circling {
     /// Leaves the spiral: the first line continues the current heading.
     fn start_lines(&mut self, heading: f64, now_s: f64, rng: &mut dyn Rng) {
         self.phase = Phase::Lines;
-        self.cruise = Cruise {
-            heading,
-            renew_at_s: now_s + random_in(self.params.line_interval_s, rng),
-        };
+        self.cruise.heading = heading;
+        self.cruise.renew_at_s = now_s + random_in(self.params.line_interval_s, rng);
     }
 }
 

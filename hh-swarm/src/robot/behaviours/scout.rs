@@ -11,8 +11,7 @@
 //!   angle away from it;
 //! - a **barrier, obstacle or robot** within `blocked_distance_m` ahead: it turns a right angle,
 //!   to the side away from the robots it sees (the chain grows back towards them), or back if it
-//!   has just turned from the other side; a robot ahead first gets `robot_wait_s` to pass.
-//!
+//!   has just turned from the other side; a robot ahead first gets `robot_wait_s` to pass;
 //! - **a column blocked**: at an edge, the scout looks back along the column its chain will
 //!   take (`clear_column_m` behind it, a body wide) for the obstacles and barriers its IR ring
 //!   has shown it during the search. A chain forms in single file behind its leader and cannot

@@ -208,7 +208,23 @@ pub struct Cruise {
     pub heading: f64,
     /// When a new heading is due, seconds of simulated time.
     pub renew_at_s: f64,
+    /// The last gap met: the heading the robot faced when the gap rule took over, and when.
+    gap_met: Option<GapMet>,
+    /// Whether the gap rule acted last tick.
+    escaping_gap: bool,
 }
+
+/// A gap a cruise met ([`Cruise::follow_escape`]): the heading it faced, radians, and when,
+/// seconds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct GapMet {
+    heading: f64,
+    at_s: f64,
+}
+
+/// How long a gap met counts among the contacts a cruise heads away from, seconds (a turn
+/// away from an obstacle and back takes a few).
+const GAP_MEMORY_S: f64 = 5.0;
 
 impl Cruise {
     /// A new uniformly random heading, held for a uniformly random time in `interval_s`.
@@ -234,17 +250,34 @@ impl Cruise {
 
     /// After the avoidance turned the robot away from a gap, carry on the way it now faces rather
     /// than steering back to the edge; when the obstacle law met a contact, head away from every
-    /// contact ([`away_from_contacts`]) rather than back between them.
+    /// contact, and from a gap met in the last [`GAP_MEMORY_S`] ([`away_from_contacts`]), rather
+    /// than back between them.
     pub fn follow_escape(&mut self, reaction: Reaction, sensors: &Sensors, body_radius_m: f64) {
+        let escaping_gap = reaction == Reaction::Gap;
         match reaction {
-            Reaction::Gap => self.heading = sensors.pose.heading,
+            Reaction::Gap => {
+                if !self.escaping_gap {
+                    self.gap_met = Some(GapMet {
+                        heading: sensors.pose.heading,
+                        at_s: sensors.time_s,
+                    });
+                }
+                self.heading = sensors.pose.heading;
+            }
             Reaction::Obstacle(o) if o.distance_m <= CONTACT_M => {
-                if let Some(away) = away_from_contacts(sensors, body_radius_m, CONTACT_M) {
+                let gap_towards = self
+                    .gap_met
+                    .filter(|gap| sensors.time_s - gap.at_s <= GAP_MEMORY_S)
+                    .map(|gap| gap.heading);
+                if let Some(away) =
+                    away_from_contacts(sensors, body_radius_m, CONTACT_M, gap_towards)
+                {
                     self.heading = away;
                 }
             }
             _ => {}
         }
+        self.escaping_gap = escaping_gap;
     }
 }
 
@@ -390,6 +423,7 @@ mod tests {
         let mut cruise = Cruise {
             heading: 0.0,
             renew_at_s: 10.0,
+            ..Cruise::default()
         };
         cruise.follow_escape(contact(0.2), &sensors, 0.3);
         assert_eq!(
@@ -406,5 +440,43 @@ mod tests {
         turned.pose.heading = 2.0;
         cruise.follow_escape(Reaction::Gap, &turned, 0.3);
         assert_eq!(cruise.heading, 2.0, "after a gap, the way it now faces");
+    }
+
+    #[test]
+    fn a_cruise_that_met_a_gap_and_then_an_obstacle_heads_away_from_both() {
+        use crate::sim::controller::{IrRay, ObstacleReading};
+        use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
+        let mut cruise = Cruise::default();
+        // The gap rule takes over facing −y and turns the robot to +x …
+        let mut sensors = Sensors::default();
+        sensors.pose.heading = -FRAC_PI_2;
+        cruise.follow_escape(Reaction::Gap, &sensors, 0.3);
+        sensors.pose.heading = 0.0;
+        cruise.follow_escape(Reaction::Gap, &sensors, 0.3);
+        cruise.follow_escape(Reaction::Clear, &sensors, 0.3);
+        // … where it touches an obstacle: away from both, not back round through the gap.
+        sensors.ir = vec![IrRay {
+            bearing: 0.0,
+            distance_m: Some(0.01),
+        }];
+        sensors.time_s = 2.0;
+        let touching = Reaction::Obstacle(ObstacleReading {
+            distance_m: 0.01,
+            bearing: 0.0,
+        });
+        cruise.follow_escape(touching, &sensors, 0.3);
+        assert!(
+            (cruise.heading - 3.0 * FRAC_PI_4).abs() < 1e-9,
+            "{}",
+            cruise.heading
+        );
+        // Long after the gap, the obstacle alone counts.
+        sensors.time_s = 2.0 + GAP_MEMORY_S;
+        cruise.follow_escape(touching, &sensors, 0.3);
+        assert!(
+            (cruise.heading.abs() - PI).abs() < 1e-9,
+            "{}",
+            cruise.heading
+        );
     }
 }
