@@ -149,7 +149,6 @@ struct Robot {
     /// The velocity command of this tick, as rapier stores it.
     linvel: Vector,
     angvel: f32,
-    /// Whether it holds its ground this tick (see [`Physics::set_velocity`]).
     /// Dominance group for the next step (see [`Physics::set_velocity`]).
     dominance: i8,
     /// Gripper links holding it.
