@@ -69,6 +69,15 @@ pub struct ObstacleReading {
     pub bearing: f64,
 }
 
+impl ObstacleReading {
+    /// Where the reading's ray hit, relative to the centre of a robot of `body_radius_m` facing
+    /// `heading` (facade frame, metres).
+    pub fn offset(&self, heading: f64, body_radius_m: f64) -> Vector2<f64> {
+        let direction = heading + self.bearing;
+        Vector2::new(direction.cos(), direction.sin()) * (body_radius_m + self.distance_m)
+    }
+}
+
 /// The gap ("cliff") sensors: downward-looking probes just ahead of the body. `true` means the
 /// probe sees no surface under it (a gap or the facade's edge).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

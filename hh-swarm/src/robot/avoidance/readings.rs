@@ -102,19 +102,18 @@ pub fn obstacle_readings<'a>(
     // and a cosine per ray) are not needed.
     let any_exempt = sensors.neighbours.iter().any(&exempt);
     sensors.ir.iter().filter_map(move |ray| {
-        let distance_m = ray.distance_m?;
+        let reading = ObstacleReading {
+            distance_m: ray.distance_m?,
+            bearing: ray.bearing,
+        };
         let on_exempt = any_exempt && {
-            let direction = sensors.pose.heading + ray.bearing;
-            let hit = Vector2::new(direction.cos(), direction.sin()) * (body_radius_m + distance_m);
+            let hit = reading.offset(sensors.pose.heading, body_radius_m);
             sensors
                 .neighbours
                 .iter()
                 .any(|n| exempt(n) && (hit - n.offset).norm() <= body_radius_m + tolerance_m)
         };
-        (!on_exempt).then_some(ObstacleReading {
-            distance_m,
-            bearing: ray.bearing,
-        })
+        (!on_exempt).then_some(reading)
     })
 }
 

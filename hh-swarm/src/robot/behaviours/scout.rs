@@ -28,6 +28,7 @@
 use nalgebra::{Point2, Vector2};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use super::steering::Steering;
@@ -96,9 +97,7 @@ pub struct Scout {
     robot_ahead_since_s: Option<f64>,
     /// Where the IR ring has shown obstacles and barriers during the search (facade frame), at
     /// most [`REMEMBERED`] points, the oldest overwritten first.
-    seen: Vec<Point2<f64>>,
-    /// Where the next point goes once `seen` is full.
-    seen_next: usize,
+    seen: VecDeque<Point2<f64>>,
     side_steps: u32,
 }
 
@@ -126,8 +125,7 @@ impl Scout {
             heading: grid_heading(heading),
             stage: Stage::Searching,
             robot_ahead_since_s: None,
-            seen: Vec::with_capacity(REMEMBERED),
-            seen_next: 0,
+            seen: VecDeque::with_capacity(REMEMBERED),
             side_steps: 0,
         }
     }
@@ -241,18 +239,14 @@ impl Scout {
     fn remember_obstacles(&mut self, sensors: &Sensors, body_radius_m: f64) {
         let pose = &sensors.pose;
         for reading in obstacle_readings(sensors, body_radius_m, |_| true) {
-            let direction = pose.heading + reading.bearing;
-            let reach = body_radius_m + reading.distance_m;
-            let hit = pose.position + Vector2::new(direction.cos(), direction.sin()) * reach;
+            let hit = pose.position + reading.offset(pose.heading, body_radius_m);
             if self.seen.iter().any(|p| (p - hit).norm() < SEEN_SPACING_M) {
                 continue;
             }
-            if self.seen.len() < REMEMBERED {
-                self.seen.push(hit);
-            } else {
-                self.seen[self.seen_next] = hit;
-                self.seen_next = (self.seen_next + 1) % REMEMBERED;
+            if self.seen.len() == REMEMBERED {
+                self.seen.pop_front();
             }
+            self.seen.push_back(hit);
         }
     }
 
