@@ -218,6 +218,68 @@ fn a_leader_facing_a_gap_askew_squares_up_before_its_chain_crosses() {
     crosses_from(Side::West, 0.6, -0.6, 3);
 }
 
+/// A 6 m × 9 m facade whose start surface, along its south side, is only 1.5 m deep, with a
+/// gap of `gap_m` north of it; robot 0 nearest the gap facing it, the others behind it. A chain of three
+/// standing behind its leader at the edge needs about 1.9 m.
+fn shallow_surface(gap_m: f64) -> (Facade, Rect, Vec<Pose>) {
+    let (width_m, height_m, depth_m) = (6.0, 9.0, 1.5);
+    let far = Rect::new(0.0, depth_m + gap_m, width_m, height_m);
+    let facade = Facade::from_spec(FacadeSpec {
+        width_m,
+        height_m,
+        surfaces: vec![Rect::new(0.0, 0.0, width_m, depth_m), far],
+        obstacles: Vec::new(),
+        barrier_thickness_m: 0.2,
+        barriers: Default::default(),
+    })
+    .unwrap();
+    let north = std::f64::consts::FRAC_PI_2;
+    let starts = [
+        (3.0, 0.9, north),
+        (1.8, 0.45, 0.0),
+        (4.2, 0.45, std::f64::consts::PI),
+        (2.4, 0.4, 0.0),
+    ]
+    .iter()
+    .map(|&(x, y, heading)| Pose::new(x, y, heading))
+    .collect();
+    (facade, far, starts)
+}
+
+/// Bridging from a shallow surface (see [`shallow_surface`]) with `params`: whether a robot
+/// stands wholly on the far surface within 200 s (five episodes), and how many fell.
+fn leaves_shallow_surface(params: &BehaviourParams, gap_m: f64, seed: u64) -> (bool, usize) {
+    let (facade, far, starts) = shallow_surface(gap_m);
+    let mut sim = bridging_with(params, facade, &starts, seed);
+    let mut elapsed = 0;
+    let reached = |sim: &Simulation<FixedBehaviour>| {
+        sim.live_robots().any(|r| wholly_on(&far, r.pose.position))
+    };
+    while !reached(&sim) && elapsed < ticks(200.0) {
+        sim.run(8, &mut ());
+        elapsed += 8;
+    }
+    (reached(&sim), sim.lost_count())
+}
+
+#[test]
+fn a_chain_inches_out_of_a_surface_too_shallow_to_form_on_and_crosses() {
+    // A gap of 0.45 m: a chain of three crosses it, but three robots cannot stand in a row
+    // behind the edge of a 1.5 m surface. The leader inches one slot into the gap, the third
+    // member docks behind, the chain crosses.
+    let (reached, lost) = leaves_shallow_surface(&BehaviourParams::default(), 0.45, 1);
+    assert_eq!(lost, 0, "robots fell");
+    assert!(reached, "no robot reached the far surface in 200 s");
+    // Without inching the chain waits two robots long at the edge, episode after episode.
+    let mut still = BehaviourParams::default();
+    still.bridging.inching.until_s = 0.0;
+    let (reached, lost) = leaves_shallow_surface(&still, 0.45, 1);
+    assert!(
+        !reached && lost == 0,
+        "without inching: reached {reached}, {lost} fell"
+    );
+}
+
 #[test]
 fn bridging_alone_loses_no_robot_on_a_few_seeds_of_every_layout() {
     for layout in [

@@ -84,8 +84,9 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use super::formation::{
-    Approach, DockingParams, Formation, Role, Shape, drive_to_slot, hold_while_forming,
+    Approach, DockingParams, Formation, Role, Shape, Survey, drive_to_slot, hold_while_forming,
 };
+use super::inching::{self, Inching, InchingParams};
 use super::scout::{Scout, ScoutParams, grid_heading};
 use super::shuttle::{Leg, Shuttle, ShuttleParams};
 use super::steering::{Cruise, Driver};
@@ -134,6 +135,9 @@ pub struct BridgingParams {
     /// over seeds 1–100, bridging alone, pinned chains reached fewer surfaces, 3.70 of 5 on
     /// `gaps` against 3.86 and 2.28 on `gaps-obstacles` against 2.35 — nothing steers the bend).
     pub pinned: bool,
+    /// When a leader at an edge drives its forming chain on into the gap, a slot at a time, so
+    /// that the next member finds room behind it (see [`super::inching`]).
+    pub inching: InchingParams,
 }
 
 impl Default for BridgingParams {
@@ -156,6 +160,7 @@ impl Default for BridgingParams {
             disband_after_s: 30.0,
             extra_member_wait_s: 15.0,
             pinned: false,
+            inching: InchingParams::default(),
         }
     }
 }
@@ -373,6 +378,8 @@ pub struct Bridging {
     anchor_watch: AnchorWatch,
     /// Since when the forming chain has been `min_chain_length` long, seconds.
     long_enough_since_s: Option<f64>,
+    /// While this robot leads a forming chain at an edge: its inching into the gap.
+    inching: Inching,
 }
 
 /// A joiner's watch on the anchor it would join (the lowest id in sight): it grips only once
@@ -515,6 +522,7 @@ impl Bridging {
             episode: f64::NAN,
             anchor_watch: AnchorWatch::default(),
             long_enough_since_s: None,
+            inching: Inching::default(),
         }
     }
 
@@ -531,7 +539,45 @@ impl Bridging {
         self.last_support = sensors.support;
         self.scout = None;
         self.long_enough_since_s = None;
+        self.inching = Inching::default();
         self.episode = self.episode_of(sensors.time_s);
+    }
+
+    /// A slot's length along the chain: a body's diameter and the slot gap, metres.
+    fn spacing_m(&self) -> f64 {
+        2.0 * self.body_radius_m + self.docking.slot_gap_m
+    }
+
+    /// How deep into a gap a member of a chain `members` long may hang: two links back, or as
+    /// far as the chain goes, less [`HOLD_MARGIN_M`].
+    fn hold_reach_m(&self, members: usize) -> f64 {
+        let hold_links = HOLD_LINKS.min(members.saturating_sub(1) as f64);
+        hold_links * self.spacing_m() - HOLD_MARGIN_M
+    }
+
+    /// The leader's inching at an edge ([`super::inching`]): the command while it drives its
+    /// chain a slot on, `None` while it holds it.
+    fn inch(&mut self, sensors: &Sensors, survey: &Survey) -> Option<Twist> {
+        let at_hold = self
+            .crossing
+            .beyond_hold(sensors, self.hold_reach_m(survey.gripped), false)
+            .is_some();
+        let chain = inching::Chain {
+            gripped: survey.gripped,
+            wants_more: !survey.complete && survey.gripped <= self.params.min_chain_length,
+            since_begin_s: sensors.time_s - self.begun_s,
+            cramped: self.scout.as_ref().is_some_and(|scout| {
+                let next_slot_back_m =
+                    survey.gripped as f64 * self.spacing_m() + self.body_radius_m;
+                scout.room_behind_m(sensors.pose.position, self.body_radius_m)
+                    < next_slot_back_m + inching::APPROACH_MARGIN_M
+            }),
+            heading: survey.shape.heading,
+            spacing_m: self.spacing_m(),
+            at_hold,
+        };
+        self.inching
+            .lead(sensors, chain, &self.params.inching, &self.driver.steering)
     }
 
     fn episode_of(&self, time_s: f64) -> f64 {
@@ -648,10 +694,7 @@ impl Bridging {
                         || (walled && self.crossing.is_behind(n.offset)))
             })
             .map(|n| n.id);
-        let spacing_m = 2.0 * self.body_radius_m + self.docking.slot_gap_m;
-        // The hold reaches two links back, or as far as the chain goes.
-        let hold_links = HOLD_LINKS.min(members.saturating_sub(1) as f64);
-        let hold_reach_m = hold_links * spacing_m - HOLD_MARGIN_M;
+        let hold_reach_m = self.hold_reach_m(members);
         // Support ebbing while driving forwards and the probes see no gap ahead: an edge beside
         // the member, not ahead (the chain drifts along it); going on would take it over the
         // edge sideways, and going back drifts it away. Backing, the probes look away from the
@@ -805,11 +848,24 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         let long_enough = survey.gripped >= self.params.min_chain_length;
         // Motion felt in the first moments is the previous behaviour's (a sweeping line switched
         // to bridging is still moving): only later does it mean another member has set off.
-        let chain_moves = since_begin_s >= INHERITED_MOTION_S && sensors.speed_mps.abs() > 0.05;
+        // (An inching chain moves too, slower: see `super::inching`.)
+        let felt = since_begin_s >= INHERITED_MOTION_S;
+        let chain_moves = felt && inching::sets_off(sensors, self.params.inching.speed_mps);
+        let following = felt && inching::follow(sensors).is_some();
         // A leader that found an edge sets off once its chain is long enough and one more robot
         // has joined (the longer the chain, the wider the gap it holds a member over) or none
         // has for `extra_member_wait_s`.
         let at_edge = survey.role == Role::Anchor && self.scout.is_some() && !self.searching();
+        // Every forming member keeps track of the gap too: an inching chain hangs its front
+        // members over it before it sets off.
+        if docked && self.phase == Phase::Forming {
+            self.crossing.update(sensors);
+        }
+        let inch = if docked && self.phase == Phase::Forming && at_edge {
+            self.inch(sensors, &survey)
+        } else {
+            None
+        };
         self.long_enough_since_s = match self.long_enough_since_s {
             _ if !long_enough => None,
             Some(since) => Some(since),
@@ -818,8 +874,9 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         let waited_enough = self
             .long_enough_since_s
             .is_some_and(|since| sensors.time_s - since >= self.params.extra_member_wait_s);
-        let leader_goes =
-            at_edge && (survey.gripped > self.params.min_chain_length || waited_enough);
+        let leader_goes = at_edge
+            && inch.is_none()
+            && (survey.gripped > self.params.min_chain_length || waited_enough);
         if docked
             && self.phase == Phase::Forming
             && long_enough
@@ -853,6 +910,15 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
             (_, Role::Anchor | Role::Member) if timed_out => {
                 self.set_free(sensors, rng);
                 self.drive_on(io, rng);
+            }
+            (_, Role::Anchor) if docked && inch.is_some() => {
+                self.driver
+                    .command(io, inch.unwrap_or_default(), GripperCommand::Hold);
+            }
+            (_, Role::Member) if docked && following => {
+                let linear = inching::follow(sensors).unwrap_or_default();
+                self.driver
+                    .command(io, Twist::new(linear, 0.0), GripperCommand::Hold);
             }
             (_, Role::Anchor | Role::Member) if docked => {
                 hold_while_forming(&mut self.driver, io, &self.formation, &survey);

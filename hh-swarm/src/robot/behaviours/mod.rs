@@ -32,6 +32,7 @@ mod exploring;
 mod fixed;
 mod flocking;
 mod formation;
+mod inching;
 mod repository;
 mod scout;
 mod shuttle;

@@ -250,6 +250,22 @@ impl Scout {
         }
     }
 
+    /// How far behind `position`, along the scout's heading, its chain's column (a body wide
+    /// plus a margin either side) runs clear of every obstacle and barrier it remembers,
+    /// metres, from `position`; infinite if it remembers none there.
+    pub fn room_behind_m(&self, position: Point2<f64>, body_radius_m: f64) -> f64 {
+        let back = -Vector2::new(self.heading.cos(), self.heading.sin());
+        self.seen
+            .iter()
+            .filter_map(|p| {
+                let offset = p - position;
+                let behind = offset.dot(&back);
+                let aside = (offset - back * behind).norm();
+                (behind > 0.0 && aside < body_radius_m + COLUMN_MARGIN_M).then_some(behind)
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// At an edge: the heading along the edge to side-step along, if the column behind holds a
     /// remembered obstacle and one side's does not (module docs).
     fn side_step(
@@ -264,17 +280,9 @@ impl Scout {
             return None;
         }
         let position = sensors.pose.position;
-        let back = -Vector2::new(self.heading.cos(), self.heading.sin());
         let blocked = |lateral: Vector2<f64>| {
-            let start = position + lateral;
-            self.seen.iter().any(|p| {
-                let offset = p - start;
-                let behind = offset.dot(&back);
-                let aside = (offset - back * behind).norm();
-                behind > 0.0
-                    && behind <= params.clear_column_m + body_radius_m
-                    && aside < body_radius_m + COLUMN_MARGIN_M
-            })
+            self.room_behind_m(position + lateral, body_radius_m)
+                <= params.clear_column_m + body_radius_m
         };
         if !blocked(Vector2::zeros()) {
             return None;
@@ -384,6 +392,14 @@ mod tests {
     /// A scout at (2, 2) facing +x that has seen static hits at `hits` (facade frame) behind it,
     /// then reaches an edge ahead.
     fn at_edge_having_seen(scout: &mut Scout, hits: &[(f64, f64)], away: Vector2<f64>) {
+        having_seen(scout, hits, away);
+        let mut at_edge = on_surface(0.0);
+        at_edge.cliff.centre = true;
+        assert_eq!(step(scout, &at_edge, away), Twist::STOP);
+    }
+
+    /// A scout at (2, 2) facing +x that has seen static hits at `hits` (facade frame).
+    fn having_seen(scout: &mut Scout, hits: &[(f64, f64)], away: Vector2<f64>) {
         for &(x, y) in hits {
             let mut seeing = on_surface(0.0);
             let (dx, dy) = (x - 2.0, y - 2.0);
@@ -393,9 +409,6 @@ mod tests {
             }];
             step(scout, &seeing, away);
         }
-        let mut at_edge = on_surface(0.0);
-        at_edge.cliff.centre = true;
-        assert_eq!(step(scout, &at_edge, away), Twist::STOP);
     }
 
     #[test]
@@ -419,6 +432,23 @@ mod tests {
         at_edge.cliff.centre = true;
         step(&mut scout, &at_edge, away);
         assert!(scout.at_edge_since_s().is_some());
+    }
+
+    #[test]
+    fn the_room_behind_runs_to_the_nearest_remembered_hit_in_the_column() {
+        let mut scout = Scout::new(0.0);
+        // Behind in the column 0.8 m and 0.7 m back, beside it, and ahead of the scout.
+        having_seen(
+            &mut scout,
+            &[(1.2, 2.0), (1.3, 2.05), (1.6, 2.6), (2.7, 2.0)],
+            Vector2::zeros(),
+        );
+        let room = scout.room_behind_m(Point2::new(2.0, 2.0), 0.3);
+        assert!((room - 0.7).abs() < 1e-9, "{room}");
+        assert_eq!(
+            Scout::new(0.0).room_behind_m(Point2::new(2.0, 2.0), 0.3),
+            f64::INFINITY
+        );
     }
 
     #[test]
