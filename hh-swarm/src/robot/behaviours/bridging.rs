@@ -17,6 +17,11 @@
 //!   with pins (`BridgingParams::pinned`: the chain bends while none of its members hangs).
 //!   Nobody grips — or, on the final approach, pushes — an anchor that has not stood still for
 //!   [`ANCHOR_STILL_S`]: a leader still searching would drag its chain along.
+//! - **Inching** ([`super::inching`]): a leader at an edge whose chain has stopped growing — on
+//!   a surface shallower than the chain, the next slot lies over the barrier or the edge behind
+//!   — drives it a slot on into the gap and stands again, so a slot frees behind its free end;
+//!   at most once per member behind it and never past the hold. Its members follow the motion
+//!   they feel. (`gaps`, bridging alone, seeds 1–300: see `InchingParams`.)
 //! - **Crossing**: once the chain holds at least `min_chain_length` robots that grip — robots
 //!   merely parked near a slot do not count — its leader at the edge sets off when one more has
 //!   joined or none has for `extra_member_wait_s`; a chain formed elsewhere (links left by an
