@@ -141,7 +141,7 @@ pub struct BridgingParams {
     /// `gaps` against 3.86 and 2.28 on `gaps-obstacles` against 2.35 — nothing steers the bend).
     pub pinned: bool,
     /// When a leader at an edge drives its forming chain on into the gap, a slot at a time, so
-    /// that the next member finds room behind it (see [`super::inching`]).
+    /// that the next member finds room behind it (see [`InchingParams`]).
     pub inching: InchingParams,
 }
 
@@ -856,7 +856,7 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         // (An inching chain moves too, slower: see `super::inching`.)
         let felt = since_begin_s >= INHERITED_MOTION_S;
         let chain_moves = felt && inching::sets_off(sensors, self.params.inching.speed_mps);
-        let following = felt && inching::follow(sensors).is_some();
+        let follow_mps = if felt { inching::follow(sensors) } else { None };
         // A leader that found an edge sets off once its chain is long enough and one more robot
         // has joined (the longer the chain, the wider the gap it holds a member over) or none
         // has for `extra_member_wait_s`.
@@ -920,8 +920,8 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
                 self.driver
                     .command(io, inch.unwrap_or_default(), GripperCommand::Hold);
             }
-            (_, Role::Member) if docked && following => {
-                let linear = inching::follow(sensors).unwrap_or_default();
+            (_, Role::Member) if docked && follow_mps.is_some() => {
+                let linear = follow_mps.unwrap_or_default();
                 self.driver
                     .command(io, Twist::new(linear, 0.0), GripperCommand::Hold);
             }

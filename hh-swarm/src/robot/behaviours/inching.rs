@@ -6,20 +6,21 @@
 //! 1.9 m behind the edge, one of four 2.55 m) the slots behind the free end lie over the barrier
 //! or the edge beyond, and the chain waits out its episode two robots long — `gaps`, seed 4:
 //! every surface 1.2–1.6 m deep, every chain formed against a wall, no robot's centre ever past
-//! the start surface. So a leader whose chain has not grown for [`BridgingParams::inch_after_s`]
-//! (see `bridging`) drives it on by one slot (a body's diameter and the slot gap), slowly, and
-//! stands again: its slot's occupant takes its place at the edge and a slot frees behind the
-//! free end. It inches at most once per member behind it and never beyond the hold (two links
-//! from the robot wholly on the surface), so every robot it hangs over the gap stays held.
+//! the start surface. So a leader at an edge whose chain has not grown for
+//! [`InchingParams::after_s`] — sooner when it remembers an obstacle or barrier where the next
+//! slot would be (`Chain::cramped`) — drives it on by one slot (a body's diameter and the slot
+//! gap), slowly, and stands again: its slot's occupant takes its place at the edge and a slot
+//! frees behind the free end. It inches at most once per member behind it, never beyond the
+//! hold (two links from the robot wholly on the surface), so every robot it hangs over the gap
+//! stays held, and only early in an episode ([`InchingParams::until_s`]). Bridging alone, 50
+//! iterations, seeds 1–300 (a9f7eba → with inching): 3.82 → 4.20 of 5 surfaces on `gaps`,
+//! 2.55 → 2.87 on `gaps-obstacles`; Table 1 3.01 → 3.15 and 1.80 → 1.95.
 //!
 //! The members have no radio for it: they feel the chain move (a rigid link drags them) and
 //! follow at a little less than the speed they feel, which brings the chain near the leader's
 //! speed while it drives and to a stop within a few ticks once it stands (the leader, standing,
-//! follows none of it). A chain setting off drives
-//! at full speed: its members feel more than an inch and take it for the start
-//! ([`sets_off`]).
-//!
-//! [`BridgingParams::inch_after_s`]: super::bridging::BridgingParams::inch_after_s
+//! follows none of it). A chain setting off drives at full speed: its members feel more than an
+//! inch and take it for the start ([`sets_off`]).
 
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};

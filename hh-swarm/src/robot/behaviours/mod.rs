@@ -47,6 +47,7 @@ pub use exploring::{Exploring, ExploringParams};
 pub use fixed::FixedBehaviour;
 pub use flocking::{Flocking, FlockingParams};
 pub use formation::DockingParams;
+pub use inching::InchingParams;
 pub use repository::{BehaviourFactory, Repository, RepositoryError};
 pub use scout::ScoutParams;
 pub use shuttle::ShuttleParams;
