@@ -882,10 +882,16 @@ impl<'a> Heuristic<BehaviourIo<'a>> for Bridging {
         let leader_goes = at_edge
             && inch.is_none()
             && (survey.gripped > self.params.min_chain_length || waited_enough);
+        // A leader that inched has moved away from robots still on their way, which may drop
+        // out of sight: it sets off on a new member, the wait or the time-out, not on seeing no
+        // one left to wait for.
         if docked
             && self.phase == Phase::Forming
             && long_enough
-            && (leader_goes || survey.complete || timed_out || chain_moves)
+            && (leader_goes
+                || (survey.complete && !self.inching.inched())
+                || timed_out
+                || chain_moves)
         {
             self.phase = Phase::Moving {
                 axis_heading: survey.shape.heading,

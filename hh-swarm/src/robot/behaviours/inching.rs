@@ -112,6 +112,11 @@ const FELT_MPS: f64 = 0.01;
 const FOLLOW_GAIN: f64 = 0.95;
 
 impl Inching {
+    /// Whether the chain has inched this episode.
+    pub(super) fn inched(&self) -> bool {
+        self.steps > 0 || self.step_from.is_some()
+    }
+
     /// The leader's command while it inches (`None`: it holds the chain where it stands).
     pub(super) fn lead(
         &mut self,
