@@ -13,8 +13,8 @@
 //! frees behind the free end. It inches at most once per member behind it, never beyond the
 //! hold (two links from the robot wholly on the surface), so every robot it hangs over the gap
 //! stays held, and only early in an episode ([`InchingParams::until_s`]). Bridging alone, 50
-//! iterations, seeds 1–300 (a9f7eba → with inching): 3.82 → 4.20 of 5 surfaces on `gaps`,
-//! 2.55 → 2.87 on `gaps-obstacles`; Table 1 3.01 → 3.15 and 1.80 → 1.95.
+//! iterations, seeds 1–300 (a9f7eba → 77ad509): 3.82 → 4.23 of 5 surfaces on `gaps`,
+//! 2.55 → 2.87 on `gaps-obstacles`; Table 1 3.01 → 3.13 and 1.80 → 1.94.
 //!
 //! The members have no radio for it: they feel the chain move (a rigid link drags them) and
 //! follow at a little less than the speed they feel, which brings the chain near the leader's

@@ -247,6 +247,10 @@ impl BehaviourParams {
     pub fn validate(&self) -> Result<(), BehaviourParamsError> {
         let positive = [
             ("limits.linear_mps", self.limits.linear_mps),
+            (
+                "bridging.inching.speed_mps",
+                self.bridging.inching.speed_mps,
+            ),
             ("limits.angular_radps", self.limits.angular_radps),
             ("avoidance.k_rise", self.avoidance.k_rise),
             ("avoidance.r_avoid_m", self.avoidance.r_avoid_m),
@@ -331,6 +335,7 @@ impl BehaviourParams {
                 "bridging.extra_member_wait_s",
                 self.bridging.extra_member_wait_s,
             ),
+            ("bridging.inching.until_s", self.bridging.inching.until_s),
         ];
         let fractions = [
             (
@@ -351,6 +356,14 @@ impl BehaviourParams {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(BehaviourParamsError::Negative { field, value });
             }
+        }
+        // Infinite is allowed: it leaves inching to chains with no room behind them.
+        let after_s = self.bridging.inching.after_s;
+        if after_s.is_nan() || after_s < 0.0 {
+            return Err(BehaviourParamsError::Negative {
+                field: "bridging.inching.after_s",
+                value: after_s,
+            });
         }
         for (field, value) in fractions {
             if !(0.0..=1.0).contains(&value) {
@@ -459,6 +472,16 @@ mod tests {
         let mut p = BehaviourParams::default();
         p.sweeping.shuttle.follow_fraction = 2.0;
         assert!(p.validate().is_err());
+        // Inching: a NaN wait and a standing inch are errors; an infinite wait is allowed.
+        let mut p = BehaviourParams::default();
+        p.bridging.inching.after_s = f64::NAN;
+        let message = p.validate().unwrap_err().to_string();
+        assert!(message.contains("bridging.inching.after_s"), "{message}");
+        p.bridging.inching.after_s = f64::INFINITY;
+        assert_eq!(p.validate(), Ok(()));
+        p.bridging.inching.speed_mps = 0.0;
+        let message = p.validate().unwrap_err().to_string();
+        assert!(message.contains("bridging.inching.speed_mps"), "{message}");
         // A chain still forming when the next episode begins starts over: with 45 s of 40 it
         // never disbands, and bridging alone cleaned 2.6 unit areas on gaps-obstacles, not 18.6.
         let mut p = BehaviourParams::default();
