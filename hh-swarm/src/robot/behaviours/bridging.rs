@@ -567,16 +567,19 @@ impl Bridging {
             .crossing
             .beyond_hold(sensors, self.hold_reach_m(survey.gripped), false)
             .is_some();
+        let wants_more = !survey.complete && survey.gripped <= self.params.min_chain_length;
         let chain = inching::Chain {
             gripped: survey.gripped,
-            wants_more: !survey.complete && survey.gripped <= self.params.min_chain_length,
+            wants_more,
             since_begin_s: sensors.time_s - self.begun_s,
-            cramped: self.scout.as_ref().is_some_and(|scout| {
-                let next_slot_back_m =
-                    survey.gripped as f64 * self.spacing_m() + self.body_radius_m;
-                scout.room_behind_m(sensors.pose.position, self.body_radius_m)
-                    < next_slot_back_m + inching::APPROACH_MARGIN_M
-            }),
+            // The scan of the scout's memory only for a chain that would wait for a member.
+            cramped: wants_more
+                && self.scout.as_ref().is_some_and(|scout| {
+                    let next_slot_back_m =
+                        survey.gripped as f64 * self.spacing_m() + self.body_radius_m;
+                    scout.room_behind_m(sensors.pose.position, self.body_radius_m)
+                        < next_slot_back_m + inching::APPROACH_MARGIN_M
+                }),
             heading: survey.shape.heading,
             spacing_m: self.spacing_m(),
             at_hold,
